@@ -1,0 +1,35 @@
+# Each target sets itself up: a .venv from PyPI, rebuilt when pyproject.toml changes.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint bench clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/showme demo
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+# mypy cannot follow setuptools' editable mapping, so it reads a tree of links that
+# mirrors the installed layout (showme/schema -> ../schema, ...).
+TYPECHECK := .typecheck
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	rm -rf $(TYPECHECK) && mkdir -p $(TYPECHECK)/showme
+	cp showme/__init__.py showme/py.typed $(TYPECHECK)/showme/
+	for d in schema service clients robotd migrations; do [ -d $$d ] && ln -s ../../$$d $(TYPECHECK)/showme/$$d || true; done
+	cd $(TYPECHECK) && ../$(BIN)/mypy --config-file ../pyproject.toml -p showme
+
+bench: $(STAMP)
+	$(BIN)/showme eval --game connect4 --policy all --episodes 100 --seed 1
+
+clean:
+	rm -rf $(VENV) build *.egg-info

@@ -1,0 +1,105 @@
+"""Boards: a rows x cols matrix of cells, row 0 at the bottom.
+
+A cell index is `row * cols + col`, so the paper's column win at 4, 11, 18, 25 is column
+4, rows 0-3. Every cell holds a stack of piece codes, bottom first; only Gobblet ever
+stacks more than one. Boards are values: every change returns a new board.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterable
+
+from pydantic import BaseModel, ConfigDict, model_validator
+
+from showme.schema.game import GameSpec
+
+Cells = tuple[tuple[str, ...], ...]
+
+
+class InvalidBoardError(ValueError):
+    """A board that cannot stand on the real table: the message says why."""
+
+
+class Board(BaseModel):
+    model_config = ConfigDict(frozen=True)
+
+    rows: int
+    cols: int
+    cells: Cells
+
+    @model_validator(mode="after")
+    def _size_matches(self) -> Board:
+        if len(self.cells) != self.rows * self.cols:
+            raise ValueError(
+                f"a {self.rows}x{self.cols} board has {self.rows * self.cols} cells, "
+                f"got {len(self.cells)}"
+            )
+        return self
+
+    @classmethod
+    def empty(cls, spec: GameSpec) -> Board:
+        return cls(rows=spec.rows, cols=spec.cols, cells=((),) * spec.cells)
+
+    @classmethod
+    def from_pieces(cls, spec: GameSpec, pieces: Iterable[tuple[int, str]]) -> Board:
+        """A board with one piece on each given cell (cells given twice stack in order)."""
+        cells: list[tuple[str, ...]] = [()] * spec.cells
+        for cell, piece in pieces:
+            cells[cell] = (*cells[cell], piece)
+        return cls(rows=spec.rows, cols=spec.cols, cells=tuple(cells))
+
+    def top(self, cell: int) -> str | None:
+        stack = self.cells[cell]
+        return stack[-1] if stack else None
+
+    def tops(self) -> dict[int, str]:
+        return {i: s[-1] for i, s in enumerate(self.cells) if s}
+
+    def place(self, cell: int, piece: str) -> Board:
+        cells = list(self.cells)
+        cells[cell] = (*cells[cell], piece)
+        return self.model_copy(update={"cells": tuple(cells)})
+
+    def row_col(self, cell: int) -> tuple[int, int]:
+        return divmod(cell, self.cols)
+
+    def piece_count(self) -> Counter[str]:
+        return Counter(p for stack in self.cells for p in stack)
+
+
+def board_problems(spec: GameSpec, board: Board) -> list[str]:
+    """Every reason the board is not physically possible in this game (empty: it is)."""
+    problems: list[str] = []
+    if (board.rows, board.cols) != (spec.rows, spec.cols):
+        return [f"{spec.title} is played on {spec.rows}x{spec.cols}, not {board.rows}x{board.cols}"]
+    codes = set(dict(spec.supply))
+    for cell, stack in enumerate(board.cells):
+        unknown = [p for p in stack if p not in codes]
+        if unknown:
+            problems.append(f"cell {cell} holds {unknown[0]!r}, which is no {spec.title} piece")
+        if len(stack) > 1 and not spec.stacking:
+            problems.append(f"cell {cell} holds {len(stack)} pieces; {spec.title} does not stack")
+        if spec.stacking and len(stack) > 1:
+            sizes = [p[spec.feature_index("size")] for p in stack]
+            if any(a >= b for a, b in zip(sizes, sizes[1:], strict=False)):
+                problems.append(f"cell {cell}: a piece may only cover a smaller one")
+    for piece, count in board.piece_count().items():
+        if piece in codes and count > spec.supply_of(piece):
+            problems.append(
+                f"{count} x {spec.describe_piece(piece)}, but the game has {spec.supply_of(piece)}"
+            )
+    if spec.gravity:
+        for cell, stack in enumerate(board.cells):
+            below = cell - spec.cols
+            if stack and below >= 0 and not board.cells[below]:
+                row, col = board.row_col(cell)
+                problems.append(f"the {spec.piece_word} at row {row}, column {col} floats")
+    return problems
+
+
+def require_valid(spec: GameSpec, board: Board) -> Board:
+    problems = board_problems(spec, board)
+    if problems:
+        raise InvalidBoardError(f"not a legal {spec.title} board: " + "; ".join(problems))
+    return board

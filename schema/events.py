@@ -1,0 +1,118 @@
+"""Domain events: everything that ever happened to a learner, in the past tense.
+
+A learner (a robot's knowledge of one game) is the fold of its events; sessions are
+intervals inside its stream. Each event carries `schema_version` so that an older
+payload can be upcast on read and never rewritten.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from showme.schema.acts import Demonstration, RobotAct, TeacherAct
+from showme.schema.board import Board
+
+
+class _Event(BaseModel):
+    model_config = ConfigDict(frozen=True)
+
+    session_id: str
+    schema_version: int = 1
+
+
+class SessionStarted(_Event):
+    type: Literal["SessionStarted"] = "SessionStarted"
+    learner: str
+    game: str
+    policy: str
+    seed: int
+    params: dict[str, Any] = {}
+    teacher: str = "sim"
+    resumed_from: str | None = None
+
+
+class SpokenAct(BaseModel):
+    """One side of a turn exchange: the act, its formal form and its words."""
+
+    model_config = ConfigDict(frozen=True)
+
+    act: RobotAct | TeacherAct
+    formal: str
+    nl: str
+
+
+class TurnExchanged(_Event):
+    type: Literal["TurnExchanged"] = "TurnExchanged"
+    turn: int
+    agent: SpokenAct
+    teacher: SpokenAct
+    boards: tuple[Board, ...] = ()
+    claim: bool = True
+    images: tuple[str, ...] = ()
+    timings: dict[str, float] = {}
+
+
+class DemonstrationObserved(_Event):
+    type: Literal["DemonstrationObserved"] = "DemonstrationObserved"
+    turn: int
+    demonstration: Demonstration
+    source: Literal["teacher", "camera"] = "teacher"
+
+
+class RuleInitialized(_Event):
+    type: Literal["RuleInitialized"] = "RuleInitialized"
+    rule: int
+    player: int
+    pattern: tuple[tuple[int, str], ...]
+    pivot: int
+
+
+class BeliefValue(BaseModel):
+    """One position of a belief vector: `p` its probability, `confidence` how much has been heard."""
+
+    model_config = ConfigDict(frozen=True)
+
+    p: float = 0.0
+    confidence: float = 0.0
+    yes: int = 0
+    no: int = 0
+
+
+class BeliefUpdated(_Event):
+    type: Literal["BeliefUpdated"] = "BeliefUpdated"
+    turn: int
+    rule: int
+    component: str
+    position: str
+    before: BeliefValue
+    after: BeliefValue
+
+
+class SessionPaused(_Event):
+    type: Literal["SessionPaused"] = "SessionPaused"
+    reason: str
+
+
+class SessionResumed(_Event):
+    type: Literal["SessionResumed"] = "SessionResumed"
+    reason: str
+
+
+class SessionFinished(_Event):
+    type: Literal["SessionFinished"] = "SessionFinished"
+    reason: str
+
+
+Event = Annotated[
+    SessionStarted
+    | TurnExchanged
+    | DemonstrationObserved
+    | RuleInitialized
+    | BeliefUpdated
+    | SessionPaused
+    | SessionResumed
+    | SessionFinished,
+    Field(discriminator="type"),
+]

@@ -1,9 +1,10 @@
 """The communicative acts of Table 5, robot side and teacher side.
 
 A robot question names a set of concrete boards (`Question.boards`) and a claim about
-them: `claim=True` says "every one of these is a win for the player", `claim=False`
-"none of them is". That is all a teacher needs to answer, which is why one simulated
-teacher serves every game and why a person can be shown exactly what is being asked.
+them: `all` says "every one of these is a win for the player", `none` "none of them
+is", `not_all` "at least one of them is not". The teacher affirms exactly when the claim
+holds. That is all a teacher needs to answer, which is why one simulated teacher serves
+every game and why a person can be shown exactly what is being asked.
 """
 
 from __future__ import annotations
@@ -14,6 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from showme.schema.board import Board
 from showme.schema.functions import Function
+
+Claim = Literal["all", "none", "not_all"]
+PatternSpec = tuple[tuple[int, str], ...]
 
 
 class _Act(BaseModel):
@@ -39,7 +43,7 @@ class RequestNewWinCondition(_Act):
     cooperative teacher can show something new."""
 
     type: Literal["RequestNewWinCondition"] = "RequestNewWinCondition"
-    known: tuple[tuple[int, ...], ...] = ()
+    known: tuple[PatternSpec, ...] = ()
 
     def formal(self) -> str:
         return "RequestNewWinCondition()"
@@ -133,7 +137,7 @@ class Question(BaseModel):
 
     act: RobotAct
     boards: tuple[Board, ...] = ()
-    claim: bool = True
+    claim: Claim = "all"
 
 
 def answer_value(act: TeacherStart | TeacherFinish | Inform | Affirm | Negate) -> bool | None:

@@ -7,6 +7,7 @@ stacks more than one. Boards are values: every change returns a new board.
 
 from __future__ import annotations
 
+import itertools
 from collections import Counter
 from collections.abc import Iterable
 
@@ -82,7 +83,7 @@ def board_problems(spec: GameSpec, board: Board) -> list[str]:
             problems.append(f"cell {cell} holds {len(stack)} pieces; {spec.title} does not stack")
         if spec.stacking and len(stack) > 1:
             sizes = [p[spec.feature_index("size")] for p in stack]
-            if any(a >= b for a, b in zip(sizes, sizes[1:], strict=False)):
+            if any(a >= b for a, b in itertools.pairwise(sizes)):
                 problems.append(f"cell {cell}: a piece may only cover a smaller one")
     for piece, count in board.piece_count().items():
         if piece in codes and count > spec.supply_of(piece):

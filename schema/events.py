@@ -11,7 +11,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from showme.schema.acts import Demonstration, RobotAct, TeacherAct
+from showme.schema.acts import Claim, Demonstration, RobotAct, TeacherAct
 from showme.schema.board import Board
 
 
@@ -49,7 +49,7 @@ class TurnExchanged(_Event):
     agent: SpokenAct
     teacher: SpokenAct
     boards: tuple[Board, ...] = ()
-    claim: bool = True
+    claim: Claim = "all"
     images: tuple[str, ...] = ()
     timings: dict[str, float] = {}
 
@@ -70,7 +70,7 @@ class RuleInitialized(_Event):
 
 
 class BeliefValue(BaseModel):
-    """One position of a belief vector: `p` its probability, `confidence` how much has been heard."""
+    """One position of a belief vector: `p` its probability, `confidence` how much was heard."""
 
     model_config = ConfigDict(frozen=True)
 

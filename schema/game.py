@@ -66,6 +66,8 @@ class GameSpec(BaseModel):
         ("rotate", 0.7),
         ("permute", 0.9),
         ("other_player", 0.8),
+        ("quantity", 0.8),
+        ("pattern", 0.9),
         ("feature", 0.5),
     )
 
@@ -161,10 +163,11 @@ QUARTO = GameSpec(
     stacking=False,
     features=_QUARTO_FEATURES,
     owner_feature=None,
-    players=(Player(id=1, name="first player", owns=None), Player(id=2, name="second player", owns=None)),
-    supply=_supply(
-        [h + c + s + f for h in "TS" for c in "DL" for s in "RQ" for f in "FH"], 1
+    players=(
+        Player(id=1, name="first player", owns=None),
+        Player(id=2, name="second player", owns=None),
     ),
+    supply=_supply([h + c + s + f for h in "TS" for c in "DL" for s in "RQ" for f in "FH"], 1),
     property_features=("quantity", "pattern", "height", "color", "shape", "fill"),
     piece_word="piece",
 )

@@ -39,10 +39,7 @@ def parse_board(spec: GameSpec, text: str) -> Board:
         )
     cells: list[tuple[str, ...]] = []
     for index, row in enumerate(rows):
-        if _code_width(spec) == 1 and not spec.stacking:
-            tokens = list(row)
-        else:
-            tokens = row.split(",")
+        tokens = list(row) if _code_width(spec) == 1 and not spec.stacking else row.split(",")
         if len(tokens) != spec.cols:
             raise InvalidBoardError(
                 f"row {index} has {len(tokens)} cells, {spec.title} rows have {spec.cols}"

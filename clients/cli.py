@@ -1,0 +1,190 @@
+"""The `showme` command: demo, teach, eval."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from functools import partial
+from typing import Any
+
+from rich.console import Console
+from rich.progress import Progress
+from rich.table import Table
+
+from showme.clients.display import belief_table, knowledge_summary, print_transcript
+from showme.clients.evaluate import evaluate
+from showme.clients.session import PAPER_DEMONSTRATIONS, SessionResult, describe, run_session
+from showme.clients.simteacher import DemonstrationError
+from showme.schema.events import DemonstrationObserved
+from showme.schema.game import GAMES, UnknownGameError, game_spec
+from showme.service.dialog.manager import AnswerError
+from showme.service.dialog.policies import POLICIES, UnknownPolicyError
+from showme.service.knowledge.tree import tree_text
+
+EVAL_POLICIES = ("best", "semi-random", "visual")
+
+
+def _print_session(result: SessionResult, as_json: bool) -> None:
+    description = describe(result)
+    if as_json:
+        print(json.dumps(description, indent=2))
+        return
+    console = Console()
+    spec = game_spec(result.state.game)
+    boards = {
+        e.turn: e.demonstration.board for e in result.events if isinstance(e, DemonstrationObserved)
+    }
+    console.rule(f"[bold]{spec.title}: {result.state.policy} policy, seed {result.state.seed}")
+    print_transcript(console, spec, description, boards)
+    console.print(belief_table(description))
+    console.print("[bold]Learned extensive-form tree[/bold]")
+    console.print(tree_text(description["tree"]), markup=False, highlight=False)
+    console.print(knowledge_summary(description))
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
+    _print_session(result, args.json)
+    return 0
+
+
+def cmd_teach(args: argparse.Namespace) -> int:
+    if args.teacher != "sim":
+        raise SystemExit(
+            f"showme teach: teacher {args.teacher!r} is not available yet; use --teacher sim"
+        )
+    result = run_session(
+        args.game, args.policy, args.seed, noise=args.noise, max_turns=args.max_turns, p_u=args.pu
+    )
+    _print_session(result, args.json)
+    return 0
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    policies = EVAL_POLICIES if args.policy == "all" else (args.policy,)
+    game_spec(args.game)
+    rows: list[dict[str, Any]] = []
+    with Progress(disable=args.json, transient=True) as progress:
+        for policy in policies:
+            task = progress.add_task(f"{args.game} / {policy}", total=args.episodes)
+            rows.append(
+                evaluate(
+                    args.game,
+                    policy,
+                    args.episodes,
+                    args.seed,
+                    noise=args.noise,
+                    max_turns=args.max_turns,
+                    progress=partial(progress.advance, task),
+                )
+            )
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    table = Table(
+        title=f"{args.game}: {args.episodes} episodes, seed {args.seed}, noise {args.noise}"
+    )
+    columns = (
+        "policy",
+        "turns_mean",
+        "turns_max",
+        "coverage_mean",
+        "precision_mean",
+        "full_knowledge_rate",
+        "sessions_per_s",
+    )
+    for column in columns:
+        table.add_column(column, justify="right")
+    for row in rows:
+        table.add_row(
+            *(f"{row[c]:.3f}" if isinstance(row[c], float) else str(row[c]) for c in columns)
+        )
+    Console().print(table)
+    return 0
+
+
+def _choice(choices: Sequence[str], kind: str) -> Any:
+    def check(value: str) -> str:
+        if value not in choices:
+            raise argparse.ArgumentTypeError(
+                f"unknown {kind} {value!r}: choose one of {', '.join(choices)}"
+            )
+        return value
+
+    return check
+
+
+def _session_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--game",
+        type=_choice(list(GAMES), "game"),
+        default="connect4",
+        help="connect4, tictactoe, quarto or gobblet",
+    )
+    p.add_argument(
+        "--seed", type=int, default=0, help="seeds the teacher's demonstrations and the policy"
+    )
+    p.add_argument(
+        "--noise",
+        type=float,
+        default=0.0,
+        help="probability that the simulated teacher answers wrongly",
+    )
+    p.add_argument(
+        "--max-turns", type=int, default=None, help="stop after this many question exchanges"
+    )
+    p.add_argument(
+        "--pu", type=float, default=1.0, help="P_u, the confidence in each answer (eq. 2-3)"
+    )
+    p.add_argument(
+        "--json", action="store_true", help="print one JSON object instead of the transcript"
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="showme",
+        description="A robot that learns to win board games by asking the person who teaches it.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+    demo = sub.add_parser(
+        "demo", help="the paper's example dialog (section 4.3), by the general mechanism"
+    )
+    demo.add_argument("--json", action="store_true", help="print one JSON object")
+    demo.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence in each answer")
+    demo.set_defaults(run=cmd_demo)
+    teach = sub.add_parser("teach", help="one teaching session with a teacher")
+    _session_options(teach)
+    teach.add_argument(
+        "--teacher", default="sim", help="sim: the simulated teacher that knows the true rules"
+    )
+    teach.add_argument(
+        "--policy", type=_choice(list(POLICIES), "policy"), default="best", help=", ".join(POLICIES)
+    )
+    teach.set_defaults(run=cmd_teach)
+    ev = sub.add_parser("eval", help="many sessions per policy, summarised in a table")
+    _session_options(ev)
+    ev.add_argument(
+        "--policy",
+        type=_choice([*POLICIES, "all"], "policy"),
+        default="all",
+        help="a policy, or all",
+    )
+    ev.add_argument("--episodes", type=int, default=100)
+    ev.set_defaults(run=cmd_eval)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.run(args))
+    except (UnknownGameError, UnknownPolicyError, DemonstrationError, AnswerError) as error:
+        print(f"showme: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""What a person sees in the terminal: coloured boards, a readable transcript, the beliefs
+and the learned tree."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+from rich.text import Text
+
+from showme.schema.board import Board
+from showme.schema.game import GameSpec
+
+_COLOURS = {
+    "Y": "bold yellow",
+    "R": "bold red",
+    "X": "bold cyan",
+    "O": "bold magenta",
+    "B": "bold blue",
+}
+_QUARTO = {"D": "bold white on grey23", "L": "bold black on grey85"}
+
+
+def _cell_text(spec: GameSpec, stack: tuple[str, ...]) -> Text:
+    if not stack:
+        return Text(" · ", style="dim")
+    piece = stack[-1]
+    if spec.name == "quarto":
+        return Text(f"{piece}", style=_QUARTO[piece[1]])
+    if spec.name == "gobblet":
+        colour = "bold blue" if piece[0] == "B" else "bold dark_orange"
+        return Text(f" {'sml'[int(piece[1]) - 1].upper()} ", style=colour)
+    if spec.name == "connect4":
+        return Text(" ● ", style=_COLOURS[piece])
+    return Text(f" {piece} ", style=_COLOURS[piece])
+
+
+def board_text(spec: GameSpec, board: Board, highlight: tuple[int, ...] = ()) -> Text:
+    """Row 0 at the bottom, as the board stands on the table; highlighted cells underlined."""
+    text = Text()
+    for row in reversed(range(board.rows)):
+        text.append(f"{row} ", style="dim")
+        for col in range(board.cols):
+            cell = row * board.cols + col
+            piece = _cell_text(spec, board.cells[cell])
+            if cell in highlight:
+                piece.stylize("underline")
+            text.append_text(piece)
+            text.append(" " if spec.name == "quarto" else "")
+        text.append("\n")
+    text.append(
+        "  "
+        + "".join(f" {c} " + (" " * 2 if spec.name == "quarto" else "") for c in range(board.cols)),
+        style="dim",
+    )
+    return text
+
+
+def print_transcript(
+    console: Console, spec: GameSpec, description: dict[str, Any], boards: dict[int, Board]
+) -> None:
+    for turn in description["turns"]:
+        agent, teacher = turn["agent"], turn["teacher"]
+        console.print(f"[bold]Turn exchange {turn['turn']}[/bold]")
+        console.print(f"  [green]Robot[/green]   [dim]{agent['formal']}[/dim]")
+        console.print(f"          {agent['nl']}")
+        if turn["boards"]:
+            console.print(f"          [dim](about {turn['boards']} board(s))[/dim]")
+        console.print(f"  [cyan]Teacher[/cyan] [dim]{teacher['formal']}[/dim]")
+        console.print(f"          {teacher['nl']}")
+        if turn["turn"] in boards:
+            console.print(board_text(spec, boards[turn["turn"]]))
+
+
+def belief_table(description: dict[str, Any]) -> Table:
+    table = Table(title="Final beliefs (eq. 1), one row per rule and component")
+    for column in ("rule", "component", "vector"):
+        table.add_column(column)
+    for rule in description["beliefs"]["final"]:
+        for component, vector in rule["vectors"].items():
+            shown = ", ".join(f"{k}: {v:g}" for k, v in vector.items()) or "(empty)"
+            table.add_row(str(rule["rule"]), component, shown)
+    return table
+
+
+def knowledge_summary(description: dict[str, Any]) -> str:
+    k = description["knowledge"]
+    props = ", ".join(
+        f"{name} {'right' if p['right'] else 'wrong/unknown'}"
+        for name, p in k["properties"].items()
+    )
+    return (
+        f"recognises {len(k['win_lines'])} winning patterns, coverage {k['coverage']:.3f} "
+        f"({round(k['coverage'] * k['true_patterns'])} of {k['true_patterns']}), "
+        f"precision {k['precision']:.3f}; "
+        f"{props}; full knowledge: {'yes' if k['full_knowledge'] else 'no'}"
+    )

@@ -1,0 +1,49 @@
+"""`showme eval`: many sessions of one policy against the simulated teacher, summarised."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from statistics import mean
+from typing import Any
+
+from showme.clients.measure import knowledge_report
+from showme.clients.session import run_session
+
+
+def evaluate(
+    game: str,
+    policy: str,
+    episodes: int,
+    seed: int,
+    noise: float = 0.0,
+    max_turns: int | None = None,
+    progress: Callable[[], None] | None = None,
+) -> dict[str, Any]:
+    turns: list[int] = []
+    coverage: list[float] = []
+    precision: list[float] = []
+    full = 0
+    started = time.perf_counter()
+    for episode in range(episodes):
+        result = run_session(game, policy, seed + episode, noise=noise, max_turns=max_turns)
+        report = knowledge_report(result.state)
+        turns.append(result.question_turns)
+        coverage.append(report["coverage"])
+        precision.append(report["precision"])
+        full += bool(report["full_knowledge"])
+        if progress:
+            progress()
+    elapsed = time.perf_counter() - started
+    return {
+        "game": game,
+        "policy": policy,
+        "episodes": episodes,
+        "noise": noise,
+        "turns_mean": mean(turns),
+        "turns_max": max(turns),
+        "coverage_mean": mean(coverage),
+        "precision_mean": mean(precision),
+        "full_knowledge_rate": full / episodes,
+        "sessions_per_s": episodes / elapsed if elapsed > 0 else float("inf"),
+    }

@@ -1,0 +1,146 @@
+"""The simulated teacher: an oracle that knows the true rules and answers any question by
+judging the boards it denotes.
+
+It is cooperative: asked for a new win condition it shows a true pattern the robot does
+not yet recognise (the robot says what it knows), and when there is none it says so.
+With `noise` it answers a yes/no question wrongly with that probability. A scripted
+teacher is the same oracle with its demonstrations given in advance (section 4.3).
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Sequence
+
+from showme.clients.rules import (
+    by_cells,
+    claim_holds,
+    covered_by,
+    is_win,
+    true_patterns,
+    winning_lines,
+)
+from showme.schema.acts import (
+    Affirm,
+    Demonstration,
+    Finish,
+    Inform,
+    Negate,
+    Question,
+    RequestNewWinCondition,
+    Start,
+    TeacherAct,
+    TeacherFinish,
+    TeacherStart,
+)
+from showme.schema.board import Board, board_problems
+from showme.schema.game import WILDCARD, GameSpec
+
+
+class DemonstrationError(ValueError):
+    """A demonstration that is not a legal board or not a win: nothing is learned from it."""
+
+
+class SimulatedTeacher:
+    kind = "sim"
+
+    def __init__(
+        self,
+        spec: GameSpec,
+        seed: int = 0,
+        noise: float = 0.0,
+        script: Sequence[Sequence[int]] = (),
+        player: int = 1,
+    ) -> None:
+        self.spec = spec
+        self.rng = random.Random(f"teacher:{seed}")
+        self.noise = noise
+        self.script = [tuple(cells) for cells in script]
+        self.player = player
+
+    def answer(self, question: Question) -> TeacherAct:
+        act = question.act
+        if isinstance(act, Start):
+            return TeacherStart()
+        if isinstance(act, Finish):
+            return TeacherFinish()
+        if isinstance(act, RequestNewWinCondition):
+            return self._demonstrate(act)
+        truth = claim_holds(self.spec, question.boards, question.claim, self.player)
+        if self.noise and self.rng.random() < self.noise:
+            truth = not truth
+        if getattr(act, "win_value", None) is None:
+            return Inform(value=truth)
+        return Affirm() if truth else Negate()
+
+    def _demonstrate(self, act: RequestNewWinCondition) -> TeacherAct:
+        if self.script:
+            cells = self.script.pop(0)
+            pieces = [(cell, self.spec.player(self.player).owns or "") for cell in cells]
+            return Inform(demonstration=self.demonstration(pieces))
+        known = by_cells(act.known)
+        unknown = [t for t in true_patterns(self.spec, self.player) if not covered_by(t, known)]
+        if not unknown:
+            return Negate()
+        target = self.rng.choice(unknown)
+        return Inform(demonstration=self.demonstration(self._instance(target)))
+
+    def _instance(self, pattern: tuple[tuple[int, str], ...]) -> list[tuple[int, str]]:
+        """Concrete pieces for a true pattern, drawn at random. A good teacher avoids
+        coincidences: it redraws (a few times) pieces that share more than they must."""
+        wanted = sum(c != WILDCARD for c in pattern[0][1])
+        pieces = self._draw(pattern)
+        for _ in range(20):
+            shared = sum(len({p[i] for _, p in pieces}) == 1 for i in range(len(pieces[0][1])))
+            if shared <= wanted:
+                break
+            pieces = self._draw(pattern)
+        return pieces
+
+    def _draw(self, pattern: tuple[tuple[int, str], ...]) -> list[tuple[int, str]]:
+        codes = [code for code, _ in self.spec.supply]
+        used: dict[str, int] = {}
+        pieces = []
+        for cell, wanted in pattern:
+            options = [
+                c
+                for c in codes
+                if all(w in (WILDCARD, v) for w, v in zip(wanted, c, strict=True))
+                and used.get(c, 0) < self.spec.supply_of(c)
+            ]
+            choice = self.rng.choice(options)
+            used[choice] = used.get(choice, 0) + 1
+            pieces.append((cell, choice))
+        return pieces
+
+    def demonstration(self, pieces: list[tuple[int, str]]) -> Demonstration:
+        """Set up the pieces (with supports that make no win of their own) and check it."""
+        board = Board.from_pieces(self.spec, pieces)
+        if self.spec.gravity:
+            board = self._supported(board, {cell for cell, _ in pieces})
+        problems = board_problems(self.spec, board)
+        if problems:
+            raise DemonstrationError(
+                "that demonstration is not a legal board: " + "; ".join(problems)
+            )
+        cells = tuple(sorted(cell for cell, _ in pieces))
+        if cells not in winning_lines(self.spec, board, self.player) and not (
+            self.spec.owner_feature is None and is_win(self.spec, board, self.player)
+        ):
+            raise DemonstrationError(f"cells {list(cells)} are not a win in {self.spec.title}")
+        return Demonstration(board=board, pattern=cells, player=self.player)
+
+    def _supported(self, board: Board, pattern: set[int]) -> Board:
+        other = self.spec.opponent(self.player).owns or ""
+        own = self.spec.player(self.player).owns or ""
+        cols = self.spec.cols
+        for cell in range(self.spec.cells):
+            if board.cells[cell] or not any(
+                c in pattern for c in range(cell + cols, self.spec.cells, cols)
+            ):
+                continue
+            trial = board.place(cell, other)
+            if is_win(self.spec, trial, self.spec.opponent(self.player).id):
+                trial = board.place(cell, own)
+            board = trial
+        return board

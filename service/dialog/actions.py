@@ -1,0 +1,176 @@
+"""The communicative action space, generated from the game spec and current knowledge.
+
+Nothing here is a fixed list of questions: each candidate is a Table 5 act instantiated
+with the functions of Tables 2-4 that make sense for the current rule and that can still
+add knowledge (a component not yet settled, a board set that is not empty). Each carries
+its `effects`: which belief positions the answer moves, by how much, and which way.
+Compound questions join one ChangeDisk and one ShiftBoard function, or two ShiftBoard
+functions (a natural extension of Table 5); only a "yes" to a compound is informative.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations
+
+from showme.schema.acts import RequestInfo, RequestNewWinCondition, RequestOtherPlayer, RobotAct
+from showme.schema.functions import (
+    ANGLES,
+    AddPiece,
+    Function,
+    Permute,
+    RemovePiece,
+    Rotate,
+    Translate,
+    WinProperty,
+)
+from showme.service.knowledge.beliefs import resolved
+from showme.service.knowledge.denotation import denote
+from showme.service.knowledge.geometry import offsets, rotate
+from showme.service.knowledge.learner import GAME_LEVEL, LearnerState
+from showme.service.knowledge.realize import realize
+from showme.service.knowledge.rules import Rule
+
+#: How far one concrete confirmation moves the general belief (visual induction): two
+#: agreeing boards are needed before the robot generalises.
+INDUCTION = 0.35
+SINGLE_BOARD = 0.6
+
+
+@dataclass(frozen=True)
+class Effect:
+    rule: int
+    component: str
+    position: str
+    weight: float = 1.0
+    sign: int = 1  # +1: a yes raises the position; -1: a yes lowers it
+
+
+@dataclass(frozen=True)
+class Candidate:
+    act: RobotAct
+    category: str
+    effects: tuple[Effect, ...] = ()
+    compound: bool = False
+
+
+def _component(f: Function) -> tuple[str, str]:
+    if isinstance(f, Translate):
+        return "translate", "All" if f.offset is None else f"{f.offset[0]},{f.offset[1]}"
+    if isinstance(f, Rotate):
+        return "rotate", "All" if f.angle is None else str(f.angle)
+    if isinstance(f, Permute):
+        return "permute", "any_order"
+    if isinstance(f, AddPiece):
+        return "other_player", "no_effect"
+    if isinstance(f, RemovePiece):
+        return "property", "quantity"
+    assert isinstance(f, WinProperty)
+    return "property", f.feature
+
+
+def effects_of(state: LearnerState, act: RobotAct) -> tuple[Effect, ...]:
+    """Which belief positions an answer to `act` moves: the one mapping used both to rank
+    questions and to learn from their answers."""
+    if isinstance(act, RequestOtherPlayer):
+        return (Effect(act.rule, "other_player", "no_effect"),)
+    if not isinstance(act, RequestInfo):
+        return ()
+    if not act.visual:
+        return tuple(Effect(act.rule, *_component(f)) for f in act.functions)
+    f = act.functions[0]
+    if isinstance(f, Translate):
+        return (Effect(act.rule, *_component(f)), Effect(act.rule, "translate", "All", INDUCTION))
+    if isinstance(f, Rotate):
+        return (Effect(act.rule, *_component(f)), Effect(act.rule, "rotate", "All", INDUCTION))
+    if isinstance(f, RemovePiece):
+        return (Effect(act.rule, "property", "quantity", SINGLE_BOARD, sign=-1),)
+    return (Effect(act.rule, "other_player", "no_effect", SINGLE_BOARD),)
+
+
+def is_open(state: LearnerState, rule: Rule, key: tuple[str, str]) -> bool:
+    if key in GAME_LEVEL:
+        return not state.game_resolved(*key)
+    return not resolved(rule.belief(*key))
+
+
+def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Candidate | None:
+    act = RequestInfo(player=rule.player, rule=rule.id, functions=functions)
+    if (rule.id, act.formal()) in state.asked:
+        return None
+    boards = denote(state, act)[0]
+    shows_only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
+    if not boards or (shows_only_base and Permute() not in functions):
+        return None
+    keys = [_component(f) for f in functions]
+    if not all(is_open(state, rule, k) for k in keys):
+        return None
+    effects = effects_of(state, act)
+    category = "property" if functions[0].family == "property" else functions[0].family
+    return Candidate(act, category, effects, compound=len(functions) > 1)
+
+
+def _generalising(state: LearnerState, rule: Rule) -> list[Function]:
+    spec = state.spec
+    found: list[Function] = [Permute()]
+    turns = any(rotate(rule.base, a, spec.rows, spec.cols) for a in ANGLES)
+    if turns or offsets(rule.base, spec.rows, spec.cols):
+        found.append(Translate())
+    if turns:
+        found.append(Rotate())
+    return found
+
+
+def verbal_candidates(state: LearnerState) -> list[Candidate]:
+    found: list[Candidate] = []
+    if not state.no_more_rules:
+        found.append(
+            Candidate(RequestNewWinCondition(known=tuple(sorted(state.recognised()))), "new_rule")
+        )
+    rule = state.current_rule
+    if rule is None:
+        return found
+    shifts = _generalising(state, rule)
+    other = RequestOtherPlayer(player=rule.player, rule=rule.id)
+    if is_open(state, rule, ("other_player", "no_effect")) and denote(state, other)[0]:
+        found.append(Candidate(other, "other_player", effects_of(state, other)))
+    groups: list[tuple[Function, ...]] = [(f,) for f in shifts if not isinstance(f, Permute)]
+    groups.append((Permute(),))
+    groups += [(WinProperty(feature=name),) for name in state.spec.property_features]
+    groups += list(combinations(shifts, 2))
+    groups += [(AddPiece(), f) for f in shifts]
+    for functions in groups:
+        candidate = _question(state, rule, functions)
+        if candidate is not None:
+            found.append(candidate)
+    return found
+
+
+def _visual(state: LearnerState, rule: Rule, function: Function) -> Candidate:
+    act = RequestInfo(
+        player=rule.player, rule=rule.id, functions=(function,), win_value=True, visual=True
+    )
+    return Candidate(act, "visual", effects_of(state, act))
+
+
+def visual_candidates(state: LearnerState) -> list[Candidate]:
+    """Concrete "is this a win?" boards about the current rule: shifted, reduced, opposed."""
+    rule = state.current_rule
+    if rule is None:
+        return [Candidate(RequestNewWinCondition(), "new_rule")]
+    spec = state.spec
+    found = []
+    if is_open(state, rule, ("translate", "All")):
+        for shift in sorted(
+            offsets(rule.base, spec.rows, spec.cols), key=lambda o: (abs(o[0]) + abs(o[1]), o)
+        ):
+            found.append(_visual(state, rule, Translate(offset=shift)))
+    if is_open(state, rule, ("property", "quantity")):
+        for cell in rule.base.cells:
+            found.append(_visual(state, rule, RemovePiece(position=cell)))
+    if is_open(state, rule, ("other_player", "no_effect")):
+        for cell in range(spec.cells):
+            found.append(_visual(state, rule, AddPiece(position=cell)))
+    return [
+        c for c in found if (rule.id, c.act.formal()) not in state.asked and denote(state, c.act)[0]
+    ]

@@ -1,0 +1,165 @@
+"""The dialog manager, pure: the next question from state and policy, and the events an
+answer causes. Nothing here touches a clock, a socket or a database.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+
+from showme.schema.acts import (
+    Demonstration,
+    Finish,
+    Inform,
+    Question,
+    RequestNewWinCondition,
+    RobotAct,
+    Start,
+    TeacherAct,
+    answer_value,
+)
+from showme.schema.board import board_problems
+from showme.schema.events import (
+    BeliefUpdated,
+    BeliefValue,
+    DemonstrationObserved,
+    Event,
+    RuleInitialized,
+    SpokenAct,
+    TurnExchanged,
+)
+from showme.service.dialog.actions import effects_of
+from showme.service.dialog.nl import robot_says, teacher_says
+from showme.service.dialog.policies import policy_named
+from showme.service.knowledge.beliefs import update
+from showme.service.knowledge.denotation import denote
+from showme.service.knowledge.geometry import first_cell
+from showme.service.knowledge.learner import LearnerState
+
+DEFAULT_MAX_TURNS = 200
+
+
+class AnswerError(ValueError):
+    """An answer that does not fit its question, or a demonstration that cannot be used."""
+
+
+def policy_rng(state: LearnerState) -> random.Random:
+    """The policy's generator, derived from the seed and the position in the learner's
+    history, so replaying the same events draws the same numbers."""
+    return random.Random(f"{state.seed}:{state.sessions}:{state.turn}")
+
+
+def decide_next_question(state: LearnerState) -> Question:
+    if state.turn == 0:
+        return Question(act=Start())
+    max_turns = int(state.params.get("max_turns", DEFAULT_MAX_TURNS))
+    policy = policy_named(state.policy)
+    candidate = None if state.turn > max_turns else policy(state, policy_rng(state))
+    if candidate is None:
+        return Question(act=Finish())
+    boards, claim = denote(state, candidate.act)
+    return Question(act=candidate.act, boards=boards, claim=claim)
+
+
+def _spoken_robot(state: LearnerState, act: RobotAct) -> SpokenAct:
+    return SpokenAct(act=act, formal=act.formal(), nl=robot_says(state.spec, act, not state.rules))
+
+
+def _demonstration_events(state: LearnerState, turn: int, demo: Demonstration) -> list[Event]:
+    spec = state.spec
+    problems = board_problems(spec, demo.board)
+    if problems:
+        raise AnswerError("that demonstration is not a legal board: " + "; ".join(problems))
+    tops = demo.board.tops()
+    if not demo.pattern or any(cell not in tops for cell in demo.pattern):
+        raise AnswerError(f"the demonstrated cells {list(demo.pattern)} are not all occupied")
+    owner = spec.player(demo.player).owns
+    if owner is not None and any(spec.owner_of(tops[c]) != owner for c in demo.pattern):
+        raise AnswerError(f"the demonstrated cells are not all {spec.player(demo.player).name}")
+    sid = state.session_id or ""
+    rule_id = len(state.rules) + 1
+    events: list[Event] = [
+        DemonstrationObserved(session_id=sid, turn=turn, demonstration=demo),
+        RuleInitialized(
+            session_id=sid,
+            rule=rule_id,
+            player=demo.player,
+            pattern=tuple((c, tops[c]) for c in sorted(demo.pattern)),
+            pivot=first_cell(list(demo.pattern)),
+        ),
+    ]
+    for cell in sorted(demo.pattern):
+        after = update(BeliefValue(), True, state.p_u)
+        events.append(
+            BeliefUpdated(
+                session_id=sid,
+                turn=turn,
+                rule=rule_id,
+                component="coordinate",
+                position=str(cell),
+                before=BeliefValue(),
+                after=after,
+            )
+        )
+    return events
+
+
+def _belief_events(state: LearnerState, turn: int, act: RobotAct, yes: bool) -> list[Event]:
+    effects = effects_of(state, act)
+    if len(effects) > 1 and not yes and not getattr(act, "visual", False):
+        return []  # a "no" to a compound question says only that not everything holds
+    events: list[Event] = []
+    for e in effects:
+        before = state.rule(e.rule).belief(e.component, e.position) or BeliefValue()
+        raise_it = yes == (e.sign > 0)
+        weight = e.weight if raise_it else 1.0
+        after = update(before, raise_it, state.p_u * weight)
+        events.append(
+            BeliefUpdated(
+                session_id=state.session_id or "",
+                turn=turn,
+                rule=e.rule,
+                component=e.component,
+                position=e.position,
+                before=before,
+                after=after,
+            )
+        )
+    return events
+
+
+def decide_answer(
+    state: LearnerState,
+    question: Question,
+    answer: TeacherAct,
+    timings: Mapping[str, float] | None = None,
+    images: tuple[str, ...] = (),
+) -> list[Event]:
+    """Events for one turn exchange: the exchange itself, then what it taught."""
+    act = question.act
+    turn = state.turn
+    exchange = TurnExchanged(
+        session_id=state.session_id or "",
+        turn=turn,
+        agent=_spoken_robot(state, act),
+        teacher=SpokenAct(
+            act=answer, formal=answer.formal(), nl=teacher_says(state.spec, act, answer)
+        ),
+        boards=question.boards,
+        claim=question.claim,
+        images=images,
+        timings=dict(timings or {}),
+    )
+    events: list[Event] = [exchange]
+    if isinstance(act, Start | Finish):
+        return events
+    if isinstance(act, RequestNewWinCondition):
+        if isinstance(answer, Inform) and answer.demonstration is not None:
+            return events + _demonstration_events(state, turn, answer.demonstration)
+        if answer_value(answer) is False:
+            return events
+        raise AnswerError("asked for a demonstration: show a win, or say there is none left")
+    value = answer_value(answer)
+    if value is None:
+        raise AnswerError(f"{act.formal()} needs a yes or a no")
+    return events + _belief_events(state, turn, act, value)

@@ -1,0 +1,147 @@
+"""Dialog policies: which candidate to ask next, or None to finish.
+
+* `scripted`: the act sequence of the paper's section 4.3, each step matched against the
+  generated action space (the script names act kinds, never boards or sentences).
+* `semi-random`: the paper's: a random act type among those that can still add
+  knowledge, then a random question of that type; single functions only.
+* `visual`: the earlier robot: one demonstration, then only "is this a win?" questions
+  on concrete boards, generalising by induction, at most 11 of them.
+* `best`: the question with the most expected knowledge, compound ones included; stops
+  when nothing is left to learn or a turn costs more than it can teach.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Callable
+from dataclasses import replace
+
+from showme.schema.acts import RequestInfo, RequestNewWinCondition
+from showme.schema.events import BeliefValue
+from showme.service.dialog.actions import Candidate, is_open, verbal_candidates, visual_candidates
+from showme.service.knowledge.beliefs import update
+from showme.service.knowledge.learner import LearnerState
+from showme.service.knowledge.rules import recognised_patterns
+
+Policy = Callable[[LearnerState, random.Random], Candidate | None]
+
+#: Section 4.3, as (act type, function kinds, win value).
+PAPER_SCRIPT: tuple[tuple[str, tuple[str, ...], bool | None], ...] = (
+    ("RequestNewWinCondition", (), None),
+    ("RequestInfo", ("Permute",), None),
+    ("RequestInfo", ("Translate",), None),
+    ("RequestOtherPlayer", (), None),
+    ("RequestNewWinCondition", (), None),
+    ("RequestInfo", ("Rotate",), True),
+    ("RequestInfo", ("WinProperty:quantity",), None),
+)
+VISUAL_LIMIT = 11
+TURN_COST = 0.3
+RESOLUTION_WEIGHT = {"pattern": 0.25}
+
+
+def _kinds(candidate: Candidate) -> tuple[str, ...]:
+    act = candidate.act
+    if not isinstance(act, RequestInfo):
+        return ()
+    return tuple(
+        f"WinProperty:{f.feature}" if f.kind == "WinProperty" else f.kind for f in act.functions
+    )
+
+
+def scripted(state: LearnerState, rng: random.Random) -> Candidate | None:
+    step = state.turn - 1
+    if step >= len(PAPER_SCRIPT):
+        return None
+    act_type, kinds, win_value = PAPER_SCRIPT[step]
+    for candidate in verbal_candidates(state):
+        if candidate.act.type == act_type and _kinds(candidate) == kinds:
+            if isinstance(candidate.act, RequestInfo):
+                return replace(
+                    candidate, act=candidate.act.model_copy(update={"win_value": win_value})
+                )
+            return candidate
+    raise LookupError(f"scripted step {step + 1} ({act_type} {kinds}) is not in the action space")
+
+
+def semi_random(state: LearnerState, rng: random.Random) -> Candidate | None:
+    singles = [c for c in verbal_candidates(state) if not c.compound]
+    if not singles:
+        return None
+    categories = sorted({c.category for c in singles})
+    category = rng.choice(categories)
+    return rng.choice([c for c in singles if c.category == category])
+
+
+def visual(state: LearnerState, rng: random.Random) -> Candidate | None:
+    if state.rules and state.turn > VISUAL_LIMIT + 1:
+        return None
+    if state.rules:
+        options = [c for c in visual_candidates(state) if c.category == "visual"]
+    else:
+        options = visual_candidates(state)
+    return options[0] if options else None
+
+
+def _prior(state: LearnerState, component: str, position: str) -> float:
+    family = {"property": position if position in ("quantity", "pattern") else "feature"}.get(
+        component, component
+    )
+    return state.spec.prior(family)
+
+
+def _after_yes(state: LearnerState, candidate: Candidate) -> LearnerState:
+    rules = list(state.rules)
+    for e in candidate.effects:
+        rule = rules[e.rule - 1]
+        old = rule.belief(e.component, e.position)
+        new = update(old or BeliefValue(), e.sign > 0, state.p_u * e.weight)
+        rules[e.rule - 1] = rule.with_belief(e.component, e.position, new)
+    return replace(state, rules=tuple(rules))
+
+
+def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
+    """Expected gain: newly recognised patterns on a yes, plus settled components."""
+    if isinstance(candidate.act, RequestNewWinCondition):
+        return 1.0 if not state.rules else 0.5
+    rule = state.current_rule
+    assert rule is not None
+    p_yes = 1.0
+    settled = 0.0
+    for e in candidate.effects:
+        if is_open(state, rule, (e.component, e.position)):
+            p_yes *= _prior(state, e.component, e.position)
+            settled += RESOLUTION_WEIGHT.get(e.position, 1.0)
+    before = len(recognised_patterns(state.spec, state.rules))
+    after = len(recognised_patterns(state.spec, _after_yes(state, candidate).rules))
+    gain_yes = (after - before) + settled
+    gain_no = 0.0 if candidate.compound else settled
+    return p_yes * gain_yes + (1 - p_yes) * gain_no
+
+
+def best(state: LearnerState, rng: random.Random) -> Candidate | None:
+    scored = [(expected_knowledge(state, c), -i, c) for i, c in enumerate(verbal_candidates(state))]
+    if not scored:
+        return None
+    value, _, choice = max(scored, key=lambda s: (s[0], s[1]))
+    return choice if value > TURN_COST else None
+
+
+POLICIES: dict[str, Policy] = {
+    "scripted": scripted,
+    "semi-random": semi_random,
+    "visual": visual,
+    "best": best,
+}
+
+
+class UnknownPolicyError(ValueError):
+    pass
+
+
+def policy_named(name: str) -> Policy:
+    try:
+        return POLICIES[name]
+    except KeyError:
+        choices = ", ".join(POLICIES)
+        raise UnknownPolicyError(f"unknown policy {name!r}: choose one of {choices}") from None

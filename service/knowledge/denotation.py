@@ -1,0 +1,173 @@
+"""What a question is about: the set of concrete boards it denotes and the claim it makes.
+
+Every question is answered by judging boards, so the same teacher works for every game and
+a person can be shown exactly what is being asked. Every board here is physically valid
+for its game (see `realize`); a variation that cannot stand on the table is never shown.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from functools import lru_cache
+from itertools import product
+
+from showme.schema.acts import Claim, RequestInfo, RequestOtherPlayer, RobotAct
+from showme.schema.board import Board
+from showme.schema.functions import AddPiece, Function, Permute, RemovePiece, Rotate, Translate
+from showme.schema.game import GameSpec, game_spec
+from showme.service.knowledge.extension import Moves, closure
+from showme.service.knowledge.geometry import Pattern, Placement, rotate, translate
+from showme.service.knowledge.learner import LearnerState
+from showme.service.knowledge.realize import realize, stack_onto
+
+Denotation = tuple[tuple[Board, ...], Claim]
+
+
+def other_pieces(spec: GameSpec, board: Board, player: int) -> list[str]:
+    """Pieces the other side could add: the opponent's, or any unused piece in Quarto."""
+    used = board.piece_count()
+    if spec.owner_feature is None:
+        return [code for code, n in spec.supply if used[code] < n]
+    owner = spec.opponent(player).owns or ""
+    index = spec.feature_index(spec.owner_feature)
+    return [code for code, n in spec.supply if code[index] == owner and used[code] < n]
+
+
+def additions(spec: GameSpec, board: Board, player: int, cell: int | None = None) -> list[Board]:
+    cells = range(spec.cells) if cell is None else [cell]
+    found = []
+    for target in cells:
+        for code in other_pieces(spec, board, player):
+            added = stack_onto(spec, board, target, code)
+            if added is not None:
+                found.append(added)
+    return found
+
+
+def shifted_patterns(spec: GameSpec, base: Pattern, shifts: Sequence[Function]) -> list[Pattern]:
+    """The closure for `All` functions (base included); one moved pattern for a concrete one."""
+    for f in shifts:
+        if isinstance(f, Translate) and f.offset is not None:
+            moved = translate(base, f.offset, spec.rows, spec.cols)
+            return [moved] if moved else []
+        if isinstance(f, Rotate) and f.angle is not None:
+            turned = rotate(base, f.angle, spec.rows, spec.cols)
+            return [turned] if turned else []
+    moves = Moves(
+        translate_all=any(isinstance(f, Translate) for f in shifts),
+        rotate_all=any(isinstance(f, Rotate) for f in shifts),
+    )
+    members = closure(base, moves, spec.rows, spec.cols)
+    return sorted(members, key=lambda m: (m != base, m.key()))
+
+
+def reduced(base: Pattern, position: int | None = None) -> list[list[Placement]]:
+    pieces = sorted(base.pieces)
+    return [[p for p in pieces if p[0] != cell] for cell, _ in pieces if position in (None, cell)]
+
+
+def rearranged(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
+    """The same pieces with one moved elsewhere, into a shape no rotation or shift makes."""
+    congruent = {
+        m.cells
+        for m in closure(base, Moves(translate_all=True, rotate_all=True), spec.rows, spec.cols)
+    }
+    pieces = sorted(base.pieces)
+    occupied = {cell for cell, _ in pieces}
+    found = []
+    for moved_cell, code in pieces:
+        for target in range(spec.cells):
+            if target in occupied:
+                continue
+            candidate = [p for p in pieces if p[0] != moved_cell] + [(target, code)]
+            if tuple(sorted(c for c, _ in candidate)) not in congruent:
+                found.append(candidate)
+    return found
+
+
+def varied(
+    spec: GameSpec, base: Pattern, free: frozenset[str], feature: str
+) -> list[list[Placement]]:
+    """The pattern with `feature` (and every feature already believed free) changed: at one
+    cell at a time, and at all cells alike. Judging single-cell changes is what tells a
+    shared feature from a coincidence."""
+    names = sorted({feature} | free)
+    indices = [spec.feature_index(n) for n in names]
+    combos = list(product(*(spec.feature(n).values for n in names)))
+    pieces = sorted(base.pieces)
+
+    def with_values(code: str, values: tuple[str, ...]) -> str:
+        chars = list(code)
+        for index, value in zip(indices, values, strict=True):
+            chars[index] = value
+        return "".join(chars)
+
+    found = []
+    for at, (cell, code) in enumerate(pieces):
+        for values in combos:
+            changed = with_values(code, values)
+            if changed != code:
+                found.append([*pieces[:at], (cell, changed), *pieces[at + 1 :]])
+    for values in combos:
+        found.append([(cell, with_values(code, values)) for cell, code in pieces])
+    return found
+
+
+def _boards(spec: GameSpec, candidates: list[list[Placement]]) -> list[Board]:
+    boards = []
+    for pieces in candidates:
+        board = realize(spec, pieces)
+        if board is not None:
+            boards.append(board)
+    return boards
+
+
+def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:
+    if feature == "quantity":
+        return tuple(_boards(spec, reduced(base))), "none"
+    if feature == "pattern":
+        return tuple(_boards(spec, rearranged(spec, base))), "none"
+    return tuple(_boards(spec, varied(spec, base, free, feature))), "not_all"
+
+
+def _request_info(
+    spec: GameSpec, base: Pattern, free: frozenset[str], player: int, act: RequestInfo
+) -> Denotation:
+    for f in act.functions:
+        if f.kind == "WinProperty":
+            return _property(spec, base, free, f.feature)
+    shifts = [f for f in act.functions if isinstance(f, Translate | Rotate | Permute)]
+    patterns = shifted_patterns(spec, base, shifts)
+    claim: Claim = "all"
+    boards = _boards(spec, [sorted(p.pieces) for p in patterns])
+    for f in act.functions:
+        if isinstance(f, RemovePiece):
+            candidates = [r for p in patterns for r in reduced(p, f.position)]
+            boards = _boards(spec, candidates)
+            claim = "all" if act.visual else "none"
+        elif isinstance(f, AddPiece):
+            boards = [a for b in boards for a in additions(spec, b, player, f.position)]
+    return tuple(boards), claim
+
+
+@lru_cache(maxsize=1 << 14)
+def _denote(
+    game: str,
+    base: Pattern,
+    free: frozenset[str],
+    player: int,
+    act: RequestInfo | RequestOtherPlayer,
+) -> Denotation:
+    spec = game_spec(game)
+    if isinstance(act, RequestOtherPlayer):
+        board = realize(spec, base.pieces)
+        return tuple(additions(spec, board, player) if board else []), "all"
+    return _request_info(spec, base, free, player, act)
+
+
+def denote(state: LearnerState, act: RobotAct) -> Denotation:
+    """The boards and claim of a question; a pure function of the rule it is about, cached."""
+    if isinstance(act, RequestOtherPlayer | RequestInfo):
+        rule = state.rule(act.rule)
+        return _denote(state.game, rule.base, rule.free_features(state.spec), rule.player, act)
+    return (), "all"

@@ -1,0 +1,103 @@
+"""Patterns and the two ShiftBoard functions that move them: Translate and Rotate.
+
+A pattern is a set of (cell, piece spec) with a pivot: its base's first disc, the lowest
+then leftmost, where play starts in Connect Four. Translate moves pattern and pivot
+together; Rotate turns the pattern about its pivot. Rotation on a square grid turns every
+offset along its Chebyshev ring (the square of cells at the same king distance), one
+cell per ring step, so a 45 degree turn maps each king direction to the next one and a
+straight line stays a straight line. A result is valid only when every cell stays on
+the board.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+Placement = tuple[int, str]
+
+
+@dataclass(frozen=True, slots=True)
+class Pattern:
+    pivot: int
+    pieces: frozenset[Placement]
+
+    @property
+    def cells(self) -> tuple[int, ...]:
+        return tuple(sorted(cell for cell, _ in self.pieces))
+
+    def key(self) -> tuple[Placement, ...]:
+        """The pattern without its pivot: what a board shows."""
+        return tuple(sorted(self.pieces))
+
+
+def first_cell(cells: tuple[int, ...] | list[int]) -> int:
+    """Lowest row, then leftmost column: cell indices already sort that way."""
+    return min(cells)
+
+
+def pattern_from(pieces: tuple[Placement, ...] | list[Placement]) -> Pattern:
+    return Pattern(pivot=first_cell([c for c, _ in pieces]), pieces=frozenset(pieces))
+
+
+def translate(pattern: Pattern, offset: tuple[int, int], rows: int, cols: int) -> Pattern | None:
+    d_row, d_col = offset
+    moved = []
+    for cell, piece in pattern.pieces:
+        row, col = divmod(cell, cols)
+        row, col = row + d_row, col + d_col
+        if not (0 <= row < rows and 0 <= col < cols):
+            return None
+        moved.append((row * cols + col, piece))
+    p_row, p_col = divmod(pattern.pivot, cols)
+    pivot = (p_row + d_row) * cols + p_col + d_col
+    return Pattern(pivot=pivot, pieces=frozenset(moved))
+
+
+def offsets(pattern: Pattern, rows: int, cols: int) -> list[tuple[int, int]]:
+    """Every non-zero offset that keeps the whole pattern on the board."""
+    coords = [divmod(cell, cols) for cell, _ in pattern.pieces]
+    lo_r = -min(r for r, _ in coords)
+    hi_r = rows - 1 - max(r for r, _ in coords)
+    lo_c = -min(c for _, c in coords)
+    hi_c = cols - 1 - max(c for _, c in coords)
+    return [
+        (dr, dc)
+        for dr in range(lo_r, hi_r + 1)
+        for dc in range(lo_c, hi_c + 1)
+        if (dr, dc) != (0, 0)
+    ]
+
+
+def _ring_step(x: int, y: int, n: int) -> tuple[int, int]:
+    """One cell counter-clockwise along the ring of half-width n (x: column, y: row)."""
+    if x == n and y < n:
+        return x, y + 1
+    if y == n and x > -n:
+        return x - 1, y
+    if x == -n and y > -n:
+        return x, y - 1
+    return x + 1, y
+
+
+def rotate_offset(d_row: int, d_col: int, angle: int) -> tuple[int, int]:
+    steps = (angle // 45) % 8
+    x, y = d_col, d_row
+    n = max(abs(x), abs(y))
+    if n == 0:
+        return 0, 0
+    for _ in range(steps * n):
+        x, y = _ring_step(x, y, n)
+    return y, x
+
+
+def rotate(pattern: Pattern, angle: int, rows: int, cols: int) -> Pattern | None:
+    p_row, p_col = divmod(pattern.pivot, cols)
+    turned = []
+    for cell, piece in pattern.pieces:
+        row, col = divmod(cell, cols)
+        d_row, d_col = rotate_offset(row - p_row, col - p_col, angle)
+        row, col = p_row + d_row, p_col + d_col
+        if not (0 <= row < rows and 0 <= col < cols):
+            return None
+        turned.append((row * cols + col, piece))
+    return Pattern(pivot=pattern.pivot, pieces=frozenset(turned))

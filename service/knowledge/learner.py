@@ -1,0 +1,153 @@
+"""The learner: a robot's knowledge of one game, as the fold of its events.
+
+`evolve(state, event)` is the one place state changes; `replay(events)` folds it. A
+learner outlives its sessions: a new session starts from every rule and belief before.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from showme.schema.acts import Finish, Negate, RequestNewWinCondition
+from showme.schema.events import (
+    BeliefUpdated,
+    DemonstrationObserved,
+    Event,
+    RuleInitialized,
+    SessionFinished,
+    SessionPaused,
+    SessionResumed,
+    SessionStarted,
+    TurnExchanged,
+)
+from showme.schema.game import GameSpec, game_spec
+from showme.service.knowledge.beliefs import resolved
+from showme.service.knowledge.geometry import Pattern
+from showme.service.knowledge.rules import Recognised, Rule, recognised_patterns
+
+#: Components that describe the game rather than one pattern: settled once, for all rules.
+GAME_LEVEL = {
+    ("permute", "any_order"),
+    ("other_player", "no_effect"),
+    ("property", "quantity"),
+    ("property", "pattern"),
+}
+
+
+@dataclass(frozen=True)
+class LearnerState:
+    learner: str = ""
+    game: str = ""
+    session_id: str | None = None
+    policy: str = ""
+    seed: int = 0
+    params: Mapping[str, Any] = field(default_factory=dict)
+    rules: tuple[Rule, ...] = ()
+    turn: int = 0
+    sessions: int = 0
+    asked: frozenset[tuple[int, str]] = frozenset()
+    no_more_rules: bool = False
+    status: str = "new"
+    version: int = 0
+
+    @property
+    def spec(self) -> GameSpec:
+        return game_spec(self.game)
+
+    @property
+    def p_u(self) -> float:
+        return float(self.params.get("p_u", 1.0))
+
+    def rule(self, rule_id: int) -> Rule:
+        return self.rules[rule_id - 1]
+
+    @property
+    def current_rule(self) -> Rule | None:
+        return self.rules[-1] if self.rules else None
+
+    def game_resolved(self, component: str, position: str) -> bool:
+        return any(resolved(r.belief(component, position)) for r in self.rules)
+
+    def game_belief_rule(self, component: str, position: str) -> Rule | None:
+        """The latest rule that has heard about a game-level component."""
+        for rule in reversed(self.rules):
+            if rule.belief(component, position) is not None:
+                return rule
+        return None
+
+    def recognised(self) -> frozenset[Recognised]:
+        return recognised_patterns(self.spec, self.rules)
+
+
+def _started(state: LearnerState, event: SessionStarted) -> LearnerState:
+    return replace(
+        state,
+        learner=event.learner,
+        game=event.game,
+        session_id=event.session_id,
+        policy=event.policy,
+        seed=event.seed,
+        params=dict(event.params),
+        turn=0,
+        sessions=state.sessions + 1,
+        status="running",
+    )
+
+
+def _exchanged(state: LearnerState, event: TurnExchanged) -> LearnerState:
+    act = event.agent.act
+    asked = state.asked
+    rule = getattr(act, "rule", None)
+    if rule is not None:
+        asked = asked | {(rule, act.formal())}
+    no_more = state.no_more_rules or (
+        isinstance(act, RequestNewWinCondition) and isinstance(event.teacher.act, Negate)
+    )
+    status = "finished" if isinstance(act, Finish) else state.status
+    return replace(state, turn=event.turn + 1, asked=asked, no_more_rules=no_more, status=status)
+
+
+def _rule_initialized(state: LearnerState, event: RuleInitialized) -> LearnerState:
+    rule = Rule(
+        id=event.rule,
+        player=event.player,
+        base=Pattern(pivot=event.pivot, pieces=frozenset(event.pattern)),
+    )
+    return replace(state, rules=(*state.rules, rule))
+
+
+def _belief_updated(state: LearnerState, event: BeliefUpdated) -> LearnerState:
+    rules = list(state.rules)
+    index = event.rule - 1
+    rules[index] = rules[index].with_belief(event.component, event.position, event.after)
+    return replace(state, rules=tuple(rules))
+
+
+def evolve(state: LearnerState, event: Event) -> LearnerState:
+    state = replace(state, version=state.version + 1)
+    if isinstance(event, SessionStarted):
+        return _started(state, event)
+    if isinstance(event, TurnExchanged):
+        return _exchanged(state, event)
+    if isinstance(event, RuleInitialized):
+        return _rule_initialized(state, event)
+    if isinstance(event, BeliefUpdated):
+        return _belief_updated(state, event)
+    if isinstance(event, SessionPaused):
+        return replace(state, status="paused")
+    if isinstance(event, SessionResumed):
+        return replace(state, status="running", session_id=event.session_id)
+    if isinstance(event, SessionFinished):
+        return replace(state, status="finished")
+    if isinstance(event, DemonstrationObserved):
+        return state
+    raise TypeError(f"no fold for event {type(event).__name__}")
+
+
+def replay(events: Iterable[Event], state: LearnerState | None = None) -> LearnerState:
+    state = state or LearnerState()
+    for event in events:
+        state = evolve(state, event)
+    return state

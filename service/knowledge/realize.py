@@ -1,0 +1,116 @@
+"""Turn a pattern into a board a teacher can be shown: physically valid for its game.
+
+In Connect Four no disc floats, so every empty cell under a pattern disc gets a filler.
+The robot cannot know every win in advance, so it colours fillers so that nothing new
+looks like one: each filler takes the colour that makes the shorter run of equal pieces
+through its cell (the other player's on a tie), and a board where fillers still line up
+three of a kind is not shown at all. The teacher judges the board exactly as shown.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from functools import lru_cache
+
+from showme.schema.board import Board, board_problems
+from showme.schema.game import GameSpec
+from showme.service.knowledge.geometry import Placement
+
+_DIRECTIONS = ((0, 1), (1, 0), (1, 1), (1, -1))
+FILLER_RUN_LIMIT = 3
+
+
+def _run_through(
+    spec: GameSpec, tops: dict[int, str], cell: int, piece: str, among: set[int] | None
+) -> int:
+    """The longest line of `piece` through `cell` (counting only cells in `among`, if given)."""
+    row, col = divmod(cell, spec.cols)
+    longest = 1
+    for d_row, d_col in _DIRECTIONS:
+        run = 1
+        for sign in (1, -1):
+            r, c = row + sign * d_row, col + sign * d_col
+            while 0 <= r < spec.rows and 0 <= c < spec.cols:
+                other = r * spec.cols + c
+                if tops.get(other) != piece or (among is not None and other not in among):
+                    break
+                run += 1
+                r, c = r + sign * d_row, c + sign * d_col
+        longest = max(longest, run)
+    return longest
+
+
+def _filler_codes(spec: GameSpec, player_piece: str) -> tuple[str, str]:
+    """The other player's piece first, then the player's own."""
+    own = spec.owner_of(player_piece)
+    other = next(v for v in spec.feature(spec.owner_feature or "").values if v != own)
+    return other + player_piece[1:], player_piece
+
+
+def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
+    """Fill every cell under a pattern piece; a filler may neither line up three fillers
+    of one colour nor reach, with the pattern's pieces, as many in a line as the pattern
+    has. Small backtracking search, since a greedy choice can paint itself into a corner."""
+    player_piece = next(iter(pieces.values()))
+    fillers = _filler_codes(spec, player_piece)
+    limit = max(FILLER_RUN_LIMIT, len(pieces))
+    holes = [
+        cell
+        for cell in range(spec.cells)
+        if cell not in pieces
+        and any(c in pieces for c in range(cell + spec.cols, spec.cells, spec.cols))
+    ]
+    tops = dict(pieces)
+    filled: set[int] = set()
+
+    def fill(index: int) -> bool:
+        if index == len(holes):
+            return True
+        cell = holes[index]
+        options = []
+        for rank, code in enumerate(fillers):
+            run = _run_through(spec, tops, cell, code, None)
+            if (
+                run < limit
+                and _run_through(spec, tops, cell, code, filled | {cell}) < FILLER_RUN_LIMIT
+            ):
+                options.append((run, rank, code))
+        for _, _, code in sorted(options):
+            tops[cell] = code
+            filled.add(cell)
+            if fill(index + 1):
+                return True
+            del tops[cell]
+            filled.discard(cell)
+        return False
+
+    return tops if fill(0) else None
+
+
+@lru_cache(maxsize=1 << 16)
+def _realize(spec: GameSpec, pieces: tuple[Placement, ...]) -> Board | None:
+    placed: dict[int, str] = dict(pieces)
+    if spec.gravity and placed:
+        supported = _support(spec, placed)
+        if supported is None:
+            return None
+        placed = supported
+    board = Board.from_pieces(spec, sorted(placed.items()))
+    return None if board_problems(spec, board) else board
+
+
+def realize(spec: GameSpec, pieces: Iterable[Placement]) -> Board | None:
+    """The board showing these pieces, supported where needed; None when none can be shown."""
+    return _realize(spec, tuple(sorted(pieces)))
+
+
+def stack_onto(spec: GameSpec, board: Board, cell: int, piece: str) -> Board | None:
+    """The board with one more piece placed at `cell`, if that is a legal placement."""
+    if spec.gravity:
+        below = cell - spec.cols
+        if board.cells[cell] or (below >= 0 and not board.cells[below]):
+            return None
+    elif board.cells[cell] and not spec.stacking:
+        return None
+    placed = board.place(cell, piece)
+    return None if board_problems(spec, placed) else placed

@@ -1,0 +1,117 @@
+"""Knowledge as a generalised extensive-form tree (the paper's Figures 2 and 4).
+
+The root is the player to move. A rule believed to move anywhere becomes an abstract path
+set: all paths of its shape, named once with how many concrete paths it stands for. What
+no abstract set covers stays a specific path: the robot's cell actions with the other
+player's turns as `?`. With order believed not to matter, a path may be played in any order.
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import Any
+
+from showme.schema.functions import ANGLES
+from showme.schema.game import GameSpec
+from showme.service.knowledge.beliefs import believed
+from showme.service.knowledge.geometry import Pattern, rotate
+from showme.service.knowledge.learner import LearnerState
+from showme.service.knowledge.rules import Rule
+
+_SHAPES = {(0, 1): "horizontal", (1, 0): "vertical", (1, 1): "diagonal", (1, -1): "anti-diagonal"}
+
+
+def shape_of(cells: tuple[int, ...], cols: int) -> str:
+    coords = sorted(divmod(c, cols) for c in cells)
+    steps = {(b[0] - a[0], b[1] - a[1]) for a, b in itertools.pairwise(coords)}
+    if len(steps) == 1:
+        (step,) = steps
+        if step in _SHAPES:
+            return f"{_SHAPES[step]} line of {len(cells)}"
+        if (-step[0], -step[1]) in _SHAPES:
+            return f"{_SHAPES[(-step[0], -step[1])]} line of {len(cells)}"
+    return f"shape of {len(cells)}"
+
+
+def _path(cells: tuple[int, ...]) -> list[int | str]:
+    path: list[int | str] = []
+    for cell in cells:
+        if path:
+            path.append("?")
+        path.append(cell)
+    return path
+
+
+def _how(rule: Rule, member: Pattern, spec: GameSpec) -> str:
+    if member == rule.base:
+        return "demonstrated"
+    for angle in ANGLES:
+        if rotate(rule.base, angle, spec.rows, spec.cols) == member:
+            return f"Rotate({angle})"
+    return "generalised"
+
+
+def knowledge_tree(state: LearnerState) -> dict[str, Any]:
+    spec = state.spec
+    any_order = any(believed(r.belief("permute", "any_order")) for r in state.rules)
+    branches: list[dict[str, Any]] = []
+    abstract_cells: set[tuple[int, ...]] = set()
+    for rule in state.rules:
+        moves = rule.moves()
+        if not (moves.translate_all or moves.offsets):
+            continue
+        by_shape: dict[str, list[tuple[int, ...]]] = {}
+        for member in rule.members(spec):
+            by_shape.setdefault(shape_of(member.cells, spec.cols), []).append(member.cells)
+        for shape, members in sorted(by_shape.items()):
+            abstract_cells.update(members)
+            branches.append(
+                {
+                    "kind": "abstract",
+                    "rule": rule.id,
+                    "shape": shape,
+                    "paths": len(members),
+                    "example": _path(min(members)),
+                    "order": "any" if any_order else "as shown",
+                }
+            )
+    for rule in state.rules:
+        for member in sorted(rule.members(spec), key=lambda m: m.cells):
+            if member.cells in abstract_cells:
+                continue
+            abstract_cells.add(member.cells)
+            branches.append(
+                {
+                    "kind": "specific",
+                    "rule": rule.id,
+                    "shape": shape_of(member.cells, spec.cols),
+                    "path": _path(member.cells),
+                    "via": _how(rule, member, spec),
+                    "order": "any" if any_order else "as shown",
+                }
+            )
+    player = spec.players[0].name
+    return {"root": {"to_move": player, "branches": branches}}
+
+
+def tree_text(tree: dict[str, Any]) -> str:
+    root = tree["root"]
+    lines = [f"start: {root['to_move']} to move"]
+    branches = root["branches"]
+    for index, branch in enumerate(branches):
+        joint = "└──" if index == len(branches) - 1 else "├──"
+        order = ", any order" if branch["order"] == "any" else ""
+        if branch["kind"] == "abstract":
+            example = " ".join(str(s) for s in branch["example"])
+            lines.append(
+                f"{joint} [all {branch['paths']} paths] every {branch['shape']}"
+                f" (rule {branch['rule']}{order}),"
+                f" e.g. {example} -> win"
+            )
+        else:
+            path = " ".join(str(s) for s in branch["path"])
+            lines.append(
+                f"{joint} [specific] {path} -> win  ({branch['shape']}, rule {branch['rule']},"
+                f" {branch['via']}{order})"
+            )
+    return "\n".join(lines)

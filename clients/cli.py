@@ -7,7 +7,7 @@ import json
 import sys
 from collections.abc import Sequence
 from functools import partial
-from typing import Any
+from typing import Any, NoReturn
 
 from rich.console import Console
 from rich.progress import Progress
@@ -77,6 +77,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
                     args.seed,
                     noise=args.noise,
                     max_turns=args.max_turns,
+                    p_u=args.pu,
                     progress=partial(progress.advance, task),
                 )
             )
@@ -143,12 +144,19 @@ def _session_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Usage errors in one line a person reads at a glance, instead of a usage dump."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="showme",
         description="A robot that learns to win board games by asking the person who teaches it.",
     )
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     demo = sub.add_parser(
         "demo", help="the paper's example dialog (section 4.3), by the general mechanism"
     )

@@ -18,6 +18,7 @@ def evaluate(
     seed: int,
     noise: float = 0.0,
     max_turns: int | None = None,
+    p_u: float = 1.0,
     progress: Callable[[], None] | None = None,
 ) -> dict[str, Any]:
     turns: list[int] = []
@@ -26,7 +27,9 @@ def evaluate(
     full = 0
     started = time.perf_counter()
     for episode in range(episodes):
-        result = run_session(game, policy, seed + episode, noise=noise, max_turns=max_turns)
+        result = run_session(
+            game, policy, seed + episode, noise=noise, max_turns=max_turns, p_u=p_u
+        )
         report = knowledge_report(result.state)
         turns.append(result.question_turns)
         coverage.append(report["coverage"])
@@ -40,6 +43,7 @@ def evaluate(
         "policy": policy,
         "episodes": episodes,
         "noise": noise,
+        "p_u": p_u,
         "turns_mean": mean(turns),
         "turns_max": max(turns),
         "coverage_mean": mean(coverage),

@@ -96,8 +96,8 @@ def is_open(state: LearnerState, rule: Rule, key: tuple[str, str]) -> bool:
 
 def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Candidate | None:
     act = RequestInfo(player=rule.player, rule=rule.id, functions=functions)
-    if (rule.id, act.formal()) in state.asked:
-        return None
+    if len(functions) > 1 and (rule.id, act.formal()) in state.asked:
+        return None  # a compound is asked once; a single one until its belief is settled
     boards = denote(state, act)[0]
     shows_only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
     if not boards or (shows_only_base and Permute() not in functions):

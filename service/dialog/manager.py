@@ -4,7 +4,6 @@ answer causes. Nothing here touches a clock, a socket or a database.
 
 from __future__ import annotations
 
-import random
 from collections.abc import Mapping
 
 from showme.schema.acts import (
@@ -33,6 +32,7 @@ from showme.service.dialog.nl import robot_says, teacher_says
 from showme.service.dialog.policies import policy_named
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.denotation import denote
+from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.geometry import first_cell
 from showme.service.knowledge.learner import LearnerState
 
@@ -43,10 +43,10 @@ class AnswerError(ValueError):
     """An answer that does not fit its question, or a demonstration that cannot be used."""
 
 
-def policy_rng(state: LearnerState) -> random.Random:
-    """The policy's generator, derived from the seed and the position in the learner's
-    history, so replaying the same events draws the same numbers."""
-    return random.Random(f"{state.seed}:{state.sessions}:{state.turn}")
+def policy_rng(state: LearnerState) -> SeededDraws:
+    """The policy's draws, keyed by the seed and the position in the learner's history,
+    so replaying the same events draws the same numbers."""
+    return SeededDraws(state.seed, state.sessions, state.turn)
 
 
 def decide_next_question(state: LearnerState) -> Question:

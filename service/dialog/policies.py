@@ -12,7 +12,6 @@
 
 from __future__ import annotations
 
-import random
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -20,10 +19,11 @@ from showme.schema.acts import RequestInfo, RequestNewWinCondition
 from showme.schema.events import BeliefValue
 from showme.service.dialog.actions import Candidate, is_open, verbal_candidates, visual_candidates
 from showme.service.knowledge.beliefs import update
+from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.rules import recognised_patterns
 
-Policy = Callable[[LearnerState, random.Random], Candidate | None]
+Policy = Callable[[LearnerState, SeededDraws], Candidate | None]
 
 #: Section 4.3, as (act type, function kinds, win value).
 PAPER_SCRIPT: tuple[tuple[str, tuple[str, ...], bool | None], ...] = (
@@ -49,7 +49,7 @@ def _kinds(candidate: Candidate) -> tuple[str, ...]:
     )
 
 
-def scripted(state: LearnerState, rng: random.Random) -> Candidate | None:
+def scripted(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     step = state.turn - 1
     if step >= len(PAPER_SCRIPT):
         return None
@@ -64,7 +64,7 @@ def scripted(state: LearnerState, rng: random.Random) -> Candidate | None:
     raise LookupError(f"scripted step {step + 1} ({act_type} {kinds}) is not in the action space")
 
 
-def semi_random(state: LearnerState, rng: random.Random) -> Candidate | None:
+def semi_random(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     singles = [c for c in verbal_candidates(state) if not c.compound]
     if not singles:
         return None
@@ -73,7 +73,7 @@ def semi_random(state: LearnerState, rng: random.Random) -> Candidate | None:
     return rng.choice([c for c in singles if c.category == category])
 
 
-def visual(state: LearnerState, rng: random.Random) -> Candidate | None:
+def visual(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     if state.rules and state.turn > VISUAL_LIMIT + 1:
         return None
     if state.rules:
@@ -119,7 +119,7 @@ def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
     return p_yes * gain_yes + (1 - p_yes) * gain_no
 
 
-def best(state: LearnerState, rng: random.Random) -> Candidate | None:
+def best(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     scored = [(expected_knowledge(state, c), -i, c) for i, c in enumerate(verbal_candidates(state))]
     if not scored:
         return None

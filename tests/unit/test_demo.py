@@ -1,0 +1,79 @@
+"""The paper's example (section 4.3) comes out of the general mechanism."""
+
+import json
+
+from showme.clients.cli import main
+from showme.clients.session import PAPER_DEMONSTRATIONS, describe, run_session
+
+PAPER_ACTS = [
+    "Start()",
+    "RequestNewWinCondition()",
+    "RequestInfo(1, Permute(), WinValue=None)",
+    "RequestInfo(1, Translate(All), WinValue=None)",
+    "RequestOtherPlayer()",
+    "RequestNewWinCondition()",
+    "RequestInfo(1, Rotate(All), WinValue=True)",
+    "RequestInfo(1, WinProperty(quantity), WinValue=None)",
+    "Finish()",
+]
+
+
+def _paper() -> dict:  # type: ignore[type-arg]
+    return describe(run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS))
+
+
+def test_scripted_demo_asks_the_papers_questions_in_order() -> None:
+    turns = _paper()["turns"]
+    assert [t["agent"]["formal"] for t in turns] == PAPER_ACTS
+    assert [t["teacher"]["act"] for t in turns] == [
+        "Start",
+        "Inform",
+        "Inform",
+        "Inform",
+        "Inform",
+        "Inform",
+        "Affirm",
+        "Inform",
+        "Finish",
+    ]
+
+
+def test_scripted_demo_learns_26_lines_with_precision_one() -> None:
+    knowledge = _paper()["knowledge"]
+    horizontals = [[r * 7 + c + i for i in range(4)] for r in range(6) for c in range(4)]
+    expected = sorted([*horizontals, [6, 13, 20, 27], [6, 12, 18, 24]])
+    assert knowledge["win_lines"] == expected
+    assert len(knowledge["win_lines"]) == 26
+    assert knowledge["precision"] == 1.0
+    assert round(knowledge["coverage"] * 69) == 26
+    assert all(p["right"] for p in knowledge["properties"].values())
+
+
+def test_beliefs_start_on_none_and_tree_has_the_three_branches() -> None:
+    paper = _paper()
+    initial = paper["beliefs"]["initial"]
+    assert initial["coordinate"] == {}
+    assert all(v == {"None": 1.0} for k, v in initial.items() if k != "coordinate")
+    rule1, rule2 = paper["beliefs"]["final"]
+    assert rule1["vectors"]["translate"]["All"] == 1.0
+    assert rule2["vectors"]["rotate"]["All"] == 1.0
+    assert "All" not in rule2["vectors"]["translate"]
+    branches = paper["tree"]["root"]["branches"]
+    kinds = sorted((b["kind"], b["shape"]) for b in branches)
+    assert kinds == [
+        ("abstract", "horizontal line of 4"),
+        ("specific", "anti-diagonal line of 4"),
+        ("specific", "vertical line of 4"),
+    ]
+
+
+def test_demo_command_prints_the_json_object(capsys) -> None:  # type: ignore[no-untyped-def]
+    assert main(["demo", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert {"turns", "beliefs", "knowledge"} <= printed.keys()
+    assert {"rules", "win_lines", "coverage", "precision"} <= printed["knowledge"].keys()
+    assert printed["turns"][0]["agent"] == {
+        "act": "Start",
+        "formal": "Start()",
+        "nl": printed["turns"][0]["agent"]["nl"],
+    }

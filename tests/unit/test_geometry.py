@@ -1,0 +1,54 @@
+from showme.schema.game import CONNECT4, TICTACTOE
+from showme.service.knowledge.extension import Moves, closure
+from showme.service.knowledge.geometry import (
+    offsets,
+    pattern_from,
+    rotate,
+    rotate_offset,
+    translate,
+)
+
+ROWS, COLS = CONNECT4.rows, CONNECT4.cols
+VERTICAL_LAST_COLUMN = pattern_from([(6, "Y"), (13, "Y"), (20, "Y"), (27, "Y")])
+
+
+def test_pivot_is_lowest_then_leftmost_disc() -> None:
+    assert VERTICAL_LAST_COLUMN.pivot == 6
+    assert pattern_from([(9, "Y"), (8, "Y"), (15, "Y")]).pivot == 8
+
+
+def test_rotation_walks_king_directions_counter_clockwise() -> None:
+    assert rotate_offset(1, 0, 45) == (1, -1)  # up -> up-left
+    assert rotate_offset(1, 0, 90) == (0, -1)  # up -> left
+    assert rotate_offset(1, 0, -45) == (1, 1)  # up -> up-right
+    assert rotate_offset(3, 0, 180) == (-3, 0)
+    for d in [(1, 2), (-2, 3), (0, 3)]:
+        assert rotate_offset(*rotate_offset(*d, 90), -90) == d
+
+
+def test_vertical_in_last_column_turns_only_to_anti_diagonal_and_horizontal() -> None:
+    valid = {}
+    for angle in (45, 90, 135, 180, -45, -90, -135):
+        turned = rotate(VERTICAL_LAST_COLUMN, angle, ROWS, COLS)
+        if turned is not None:
+            valid[angle] = turned.cells
+    assert valid == {45: (6, 12, 18, 24), 90: (3, 4, 5, 6)}
+
+
+def test_translate_moves_pivot_and_refuses_leaving_the_board() -> None:
+    row = pattern_from([(1, "Y"), (2, "Y"), (3, "Y"), (4, "Y")])
+    moved = translate(row, (2, -1), ROWS, COLS)
+    assert moved is not None and moved.cells == (14, 15, 16, 17) and moved.pivot == 14
+    assert translate(row, (0, 3), ROWS, COLS) is None
+    assert len(offsets(row, ROWS, COLS)) == 6 * 4 - 1
+
+
+def test_closure_of_a_line_under_both_moves_is_every_line() -> None:
+    row = pattern_from([(1, "Y"), (2, "Y"), (3, "Y"), (4, "Y")])
+    both = closure(row, Moves(translate_all=True, rotate_all=True), ROWS, COLS)
+    assert len({m.cells for m in both}) == 69
+    rotating = closure(VERTICAL_LAST_COLUMN, Moves(rotate_all=True), ROWS, COLS)
+    assert {m.cells for m in rotating} == {(6, 13, 20, 27), (6, 12, 18, 24), (3, 4, 5, 6)}
+    diagonal = pattern_from([(0, "X"), (4, "X"), (8, "X")])
+    tic = closure(diagonal, Moves(translate_all=True, rotate_all=True), 3, 3)
+    assert len({m.cells for m in tic}) == 8 == TICTACTOE.rows + TICTACTOE.cols + 2

@@ -39,16 +39,16 @@ def _clause(spec: GameSpec, f: Function) -> str:
         return f"I place my {pieces} in any order"
     if isinstance(f, Translate):
         if f.offset is None:
-            return "I move this pattern to any row and column where it fits"
+            return "I move it to any row and column where it fits"
         return f"I shift it by {f.offset[0]} row(s) and {f.offset[1]} column(s)"
     if isinstance(f, Rotate):
         if f.angle is None:
-            return "I turn this pattern to every angle that fits on the board"
+            return "I turn it to every angle that fits on the board"
         return f"I turn it by {f.angle} degrees"
     if isinstance(f, AddPiece):
-        return (
-            "you add one of your pieces anywhere" if f.position is None else "you add a piece there"
-        )
+        if f.position is None:
+            return f"you add one of your {pieces} anywhere"
+        return "you add one there"
     if isinstance(f, RemovePiece):
         return "I take one of these away"
     return f"the {f.feature} changes"

@@ -80,8 +80,8 @@ class SimulatedTeacher:
             return Inform(demonstration=self.demonstration(pieces))
         known = by_cells(act.known)
         unknown = [t for t in true_patterns(self.spec, self.player) if not covered_by(t, known)]
-        if not unknown:
-            return Negate()
+        if not unknown or (self.noise and self.rng.random() < self.noise):
+            return Negate()  # with noise, a teacher may also wrongly say that was all
         target = self.rng.choice(unknown)
         return Inform(demonstration=self.demonstration(self._instance(target)))
 

@@ -35,9 +35,10 @@ def other_pieces(spec: GameSpec, board: Board, player: int) -> list[str]:
 
 def additions(spec: GameSpec, board: Board, player: int, cell: int | None = None) -> list[Board]:
     cells = range(spec.cells) if cell is None else [cell]
+    codes = other_pieces(spec, board, player)
     found = []
     for target in cells:
-        for code in other_pieces(spec, board, player):
+        for code in codes:
             added = stack_onto(spec, board, target, code)
             if added is not None:
                 found.append(added)
@@ -66,19 +67,31 @@ def reduced(base: Pattern, position: int | None = None) -> list[list[Placement]]
     return [[p for p in pieces if p[0] != cell] for cell, _ in pieces if position in (None, cell)]
 
 
+def _neighbourhood(spec: GameSpec, cells: set[int]) -> set[int]:
+    found = set()
+    for cell in cells:
+        row, col = divmod(cell, spec.cols)
+        for d_row in (-1, 0, 1):
+            for d_col in (-1, 0, 1):
+                r, c = row + d_row, col + d_col
+                if 0 <= r < spec.rows and 0 <= c < spec.cols:
+                    found.add(r * spec.cols + c)
+    return found
+
+
 def rearranged(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
-    """The same pieces with one moved elsewhere, into a shape no rotation or shift makes."""
+    """The same pieces with one moved next to the others, into a shape no rotation or shift
+    makes: the smallest change that keeps the count and breaks the shape."""
     congruent = {
         m.cells
         for m in closure(base, Moves(translate_all=True, rotate_all=True), spec.rows, spec.cols)
     }
     pieces = sorted(base.pieces)
     occupied = {cell for cell, _ in pieces}
+    near = sorted(_neighbourhood(spec, occupied) - occupied)
     found = []
     for moved_cell, code in pieces:
-        for target in range(spec.cells):
-            if target in occupied:
-                continue
+        for target in near:
             candidate = [p for p in pieces if p[0] != moved_cell] + [(target, code)]
             if tuple(sorted(c for c, _ in candidate)) not in congruent:
                 found.append(candidate)

@@ -37,30 +37,50 @@ class Moves:
         )
 
 
-def _neighbours(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
-    found: list[Pattern] = []
+def _shape(member: Pattern, cols: int) -> frozenset[tuple[int, int, str]]:
+    """The member seen from its pivot: equal for all translations of one another."""
+    p_row, p_col = divmod(member.pivot, cols)
+    return frozenset(
+        (row - p_row, col - p_col, piece)
+        for cell, piece in member.pieces
+        for row, col in [divmod(cell, cols)]
+    )
+
+
+def _translations(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
     shifts = offsets(member, rows, cols) if moves.translate_all else sorted(moves.offsets)
-    for shift in shifts:
-        moved = translate(member, shift, rows, cols)
-        if moved is not None:
-            found.append(moved)
-    for angle in ANGLES if moves.rotate_all else sorted(moves.angles):
-        turned = rotate(member, angle, rows, cols)
-        if turned is not None:
-            found.append(turned)
-    return found
+    return [m for shift in shifts if (m := translate(member, shift, rows, cols)) is not None]
+
+
+def _rotations(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
+    angles = ANGLES if moves.rotate_all else sorted(moves.angles)
+    return [m for angle in angles if (m := rotate(member, angle, rows, cols)) is not None]
+
+
+def _neighbours(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
+    return _translations(member, moves, rows, cols) + _rotations(member, moves, rows, cols)
 
 
 @lru_cache(maxsize=1 << 16)
 def closure(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Pattern]:
+    """Fixpoint of the believed moves. Under Translate(All) one member of each shape stands
+    for all its translations, so only the first of a shape is translated; every member is
+    still rotated, since rotation about a pivot near the edge can differ."""
     members = {base}
     frontier = [base]
+    translated: set[frozenset[tuple[int, int, str]]] = set()
     while frontier:
         member = frontier.pop()
-        for found in _neighbours(member, moves, rows, cols):
-            if found not in members:
-                members.add(found)
-                frontier.append(found)
+        found = _rotations(member, moves, rows, cols)
+        shape = _shape(member, cols) if moves.translate_all else None
+        if shape is None or shape not in translated:
+            found += _translations(member, moves, rows, cols)
+            if shape is not None:
+                translated.add(shape)
+        for new in found:
+            if new not in members:
+                members.add(new)
+                frontier.append(new)
     return frozenset(members)
 
 

@@ -105,12 +105,17 @@ def realize(spec: GameSpec, pieces: Iterable[Placement]) -> Board | None:
 
 
 def stack_onto(spec: GameSpec, board: Board, cell: int, piece: str) -> Board | None:
-    """The board with one more piece placed at `cell`, if that is a legal placement."""
+    """The board with one more piece at `cell`, if that is a legal placement; `board` is
+    legal already and `piece` one the game still has to give, so only the cell is checked."""
+    stack = board.cells[cell]
     if spec.gravity:
         below = cell - spec.cols
-        if board.cells[cell] or (below >= 0 and not board.cells[below]):
+        if stack or (below >= 0 and not board.cells[below]):
             return None
-    elif board.cells[cell] and not spec.stacking:
-        return None
-    placed = board.place(cell, piece)
-    return None if board_problems(spec, placed) else placed
+    elif stack:
+        if not spec.stacking:
+            return None
+        size = spec.feature_index("size")
+        if piece[size] <= stack[-1][size]:
+            return None
+    return board.place(cell, piece)

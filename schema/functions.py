@@ -72,6 +72,18 @@ class RemovePiece(_Function):
         return f"RemovePiece(position={where})"
 
 
+class ReplacePieces(_Function):
+    """Every piece swapped for one whose `feature` takes another value, the same for all:
+    RemovePiece then AddPiece at each position (Table 4), asked as one change."""
+
+    kind: Literal["ReplacePieces"] = "ReplacePieces"
+    family: Literal["change"] = "change"
+    feature: str
+
+    def formal(self) -> str:
+        return f"ReplacePieces(feature={self.feature})"
+
+
 class WinProperty(_Function):
     kind: Literal["WinProperty"] = "WinProperty"
     family: Literal["property"] = "property"
@@ -82,6 +94,6 @@ class WinProperty(_Function):
 
 
 Function = Annotated[
-    Permute | Translate | Rotate | AddPiece | RemovePiece | WinProperty,
+    Permute | Translate | Rotate | AddPiece | RemovePiece | ReplacePieces | WinProperty,
     Field(discriminator="kind"),
 ]

@@ -20,12 +20,14 @@ from showme.schema.functions import (
     Function,
     Permute,
     RemovePiece,
+    ReplacePieces,
     Rotate,
     Translate,
     WinProperty,
 )
-from showme.service.knowledge.beliefs import resolved
+from showme.service.knowledge.beliefs import believed, resolved
 from showme.service.knowledge.denotation import denote
+from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import offsets, rotate
 from showme.service.knowledge.learner import GAME_LEVEL, LearnerState
 from showme.service.knowledge.realize import realize
@@ -65,6 +67,8 @@ def _component(f: Function) -> tuple[str, str]:
         return "other_player", "no_effect"
     if isinstance(f, RemovePiece):
         return "property", "quantity"
+    if isinstance(f, ReplacePieces):
+        return "property", f"{f.feature}:either"
     assert isinstance(f, WinProperty)
     return "property", f.feature
 
@@ -111,14 +115,30 @@ def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) 
 
 
 def _generalising(state: LearnerState, rule: Rule) -> list[Function]:
+    """The ShiftBoard functions that can show something new about this rule, alone or
+    together: a row that cannot turn where it stands may still turn once moved."""
     spec = state.spec
     found: list[Function] = [Permute()]
-    turns = any(rotate(rule.base, a, spec.rows, spec.cols) for a in ANGLES)
-    if turns or offsets(rule.base, spec.rows, spec.cols):
+    moved = closure(rule.base, Moves(translate_all=True), spec.rows, spec.cols)
+    turns = any(rotate(m, a, spec.rows, spec.cols) for m in moved for a in ANGLES)
+    if turns or len(moved) > 1:
         found.append(Translate())
     if turns:
         found.append(Rotate())
     return found
+
+
+def _shared_relevant(state: LearnerState, rule: Rule) -> list[str]:
+    """Features that matter for this rule and that all its pieces share: the ones whose
+    other value is worth asking about."""
+    spec = state.spec
+    names = []
+    for feature in spec.piece_features():
+        index = spec.feature_index(feature.name)
+        shared = len({code[index] for _, code in rule.base.pieces}) == 1
+        if shared and believed(rule.belief("property", feature.name)):
+            names.append(feature.name)
+    return names
 
 
 def verbal_candidates(state: LearnerState) -> list[Candidate]:
@@ -137,6 +157,7 @@ def verbal_candidates(state: LearnerState) -> list[Candidate]:
     groups: list[tuple[Function, ...]] = [(f,) for f in shifts if not isinstance(f, Permute)]
     groups.append((Permute(),))
     groups += [(WinProperty(feature=name),) for name in state.spec.property_features]
+    groups += [(ReplacePieces(feature=name),) for name in _shared_relevant(state, rule)]
     groups += list(combinations(shifts, 2))
     groups += [(AddPiece(), f) for f in shifts]
     for functions in groups:

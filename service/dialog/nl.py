@@ -26,6 +26,7 @@ from showme.schema.functions import (
     Function,
     Permute,
     RemovePiece,
+    ReplacePieces,
     Rotate,
     Translate,
     WinProperty,
@@ -51,6 +52,8 @@ def _clause(spec: GameSpec, f: Function) -> str:
         return "you add one there"
     if isinstance(f, RemovePiece):
         return "I take one of these away"
+    if isinstance(f, ReplacePieces):
+        return f"all these pieces had another {f.feature}, the same for all"
     return f"the {f.feature} changes"
 
 

@@ -126,6 +126,18 @@ def varied(
     return found
 
 
+def replaced(spec: GameSpec, base: Pattern, feature: str) -> list[list[Placement]]:
+    """The pattern with every piece's `feature` set to each other shared value."""
+    index = spec.feature_index(feature)
+    pieces = sorted(base.pieces)
+    current = {code[index] for _, code in pieces}
+    return [
+        [(cell, code[:index] + value + code[index + 1 :]) for cell, code in pieces]
+        for value in spec.feature(feature).values
+        if {value} != current
+    ]
+
+
 def _boards(spec: GameSpec, candidates: list[list[Placement]]) -> list[Board]:
     boards = []
     for pieces in candidates:
@@ -149,6 +161,8 @@ def _request_info(
     for f in act.functions:
         if f.kind == "WinProperty":
             return _property(spec, base, free, f.feature)
+        if f.kind == "ReplacePieces":
+            return tuple(_boards(spec, replaced(spec, base, f.feature))), "all"
     shifts = [f for f in act.functions if isinstance(f, Translate | Rotate | Permute)]
     patterns = shifted_patterns(spec, base, shifts)
     claim: Claim = "all"

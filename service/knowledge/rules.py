@@ -63,18 +63,37 @@ class Rule:
     def members(self, spec: GameSpec) -> frozenset[Pattern]:
         return closure(self.base, self.moves(), spec.rows, spec.cols)
 
+    def either_value(self, spec: GameSpec) -> frozenset[str]:
+        """Features whose value may change, all pieces alike, and still win."""
+        return frozenset(
+            f.name
+            for f in spec.piece_features()
+            if believed(self.belief("property", f"{f.name}:either"))
+        )
+
     def recognised(self, spec: GameSpec) -> frozenset[Recognised]:
-        return _recognised(spec.name, self.base, self.moves(), self.free_features(spec))
+        return _recognised(
+            spec.name, self.base, self.moves(), self.free_features(spec), self.either_value(spec)
+        )
 
 
 @lru_cache(maxsize=1 << 14)
 def _recognised(
-    game: str, base: Pattern, moves: Moves, free: frozenset[str]
+    game: str, base: Pattern, moves: Moves, free: frozenset[str], either: frozenset[str]
 ) -> frozenset[Recognised]:
     spec = game_spec(game)
     indices = sorted(spec.feature_index(name) for name in free)
     members = closure(base, moves, spec.rows, spec.cols)
-    return frozenset(generalise(m.key(), indices) for m in members)
+    found = {generalise(m.key(), indices) for m in members}
+    for name in sorted(either):
+        index = spec.feature_index(name)
+        found |= {with_value(p, index, v) for p in found for v in spec.feature(name).values}
+    return frozenset(found)
+
+
+def with_value(pieces: Recognised, index: int, value: str) -> Recognised:
+    """The pattern with one feature set to `value` in every piece."""
+    return tuple((cell, code[:index] + value + code[index + 1 :]) for cell, code in pieces)
 
 
 def generalise(pieces: Recognised, free_indices: list[int]) -> Recognised:

@@ -7,6 +7,7 @@ import json
 import sys
 from collections.abc import Sequence
 from functools import partial
+from pathlib import Path
 from typing import Any, NoReturn
 
 from rich.console import Console
@@ -15,6 +16,7 @@ from rich.table import Table
 
 from showme.clients.display import belief_table, knowledge_summary, print_transcript
 from showme.clients.evaluate import evaluate
+from showme.clients.pictures import tree_svg
 from showme.clients.session import PAPER_DEMONSTRATIONS, SessionResult, describe, run_session
 from showme.clients.simteacher import DemonstrationError
 from showme.schema.events import DemonstrationObserved
@@ -26,8 +28,10 @@ from showme.service.knowledge.tree import tree_text
 EVAL_POLICIES = ("best", "semi-random", "visual")
 
 
-def _print_session(result: SessionResult, as_json: bool) -> None:
+def _print_session(result: SessionResult, as_json: bool, svg: Path | None = None) -> None:
     description = describe(result)
+    if svg is not None:
+        svg.write_text(tree_svg(game_spec(result.state.game), description["tree"]))
     if as_json:
         print(json.dumps(description, indent=2))
         return
@@ -42,11 +46,13 @@ def _print_session(result: SessionResult, as_json: bool) -> None:
     console.print("[bold]Learned extensive-form tree[/bold]")
     console.print(tree_text(description["tree"]), markup=False, highlight=False)
     console.print(knowledge_summary(description))
+    if svg is not None:
+        console.print(f"learned tree drawn in {svg}")
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
     result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
-    _print_session(result, args.json)
+    _print_session(result, args.json, args.svg)
     return 0
 
 
@@ -58,7 +64,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
     result = run_session(
         args.game, args.policy, args.seed, noise=args.noise, max_turns=args.max_turns, p_u=args.pu
     )
-    _print_session(result, args.json)
+    _print_session(result, args.json, args.svg)
     return 0
 
 
@@ -161,6 +167,9 @@ def build_parser() -> argparse.ArgumentParser:
         "demo", help="the paper's example dialog (section 4.3), by the general mechanism"
     )
     demo.add_argument("--json", action="store_true", help="print one JSON object")
+    demo.add_argument(
+        "--svg", type=Path, help="also draw the learned tree (Figure 4) in this SVG file"
+    )
     demo.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence in each answer")
     demo.set_defaults(run=cmd_demo)
     teach = sub.add_parser("teach", help="one teaching session with a teacher")
@@ -171,6 +180,7 @@ def build_parser() -> argparse.ArgumentParser:
     teach.add_argument(
         "--policy", type=_choice(list(POLICIES), "policy"), default="best", help=", ".join(POLICIES)
     )
+    teach.add_argument("--svg", type=Path, help="also draw the learned tree in this SVG file")
     teach.set_defaults(run=cmd_teach)
     ev = sub.add_parser("eval", help="many sessions per policy, summarised in a table")
     _session_options(ev)

@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench-learn clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,8 +28,14 @@ lint: $(STAMP)
 	for d in schema service clients robotd migrations; do [ -d $$d ] && ln -s ../../$$d $(TYPECHECK)/showme/$$d || true; done
 	cd $(TYPECHECK) && ../$(BIN)/mypy --config-file ../pyproject.toml -p showme
 
-bench: $(STAMP)
-	$(BIN)/showme eval --game connect4 --policy all --episodes 100 --seed 1
+# The learning figures of the README: every game, every policy, with and without noise.
+bench-learn: $(STAMP)
+	for game in connect4 tictactoe gobblet; do \
+	  $(BIN)/showme eval --game $$game --policy all --episodes 100 --seed 1; \
+	  $(BIN)/showme eval --game $$game --policy all --episodes 100 --seed 1 --noise 0.1; \
+	done
+	$(BIN)/showme eval --game quarto --policy all --episodes 20 --seed 1
+	$(BIN)/showme eval --game quarto --policy all --episodes 20 --seed 1 --noise 0.1
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -58,7 +58,7 @@ def tree_svg(spec: GameSpec, tree: dict[str, Any]) -> str:
         centre = x + spec.cols * CELL / 2
         colour = COLOURS[branch["kind"]]
         parts.append(
-            f'<line x1="{root_x}" y1="46" x2="{centre}" y2="100" stroke="{colour}" '
+            f'<line x1="{root_x}" y1="68" x2="{centre}" y2="100" stroke="{colour}" '
             f'stroke-width="2"/>'
         )
         path = branch["example"] if branch["kind"] == "abstract" else branch["path"]

@@ -1,0 +1,80 @@
+"""A learner state as plain JSON and back: what a snapshot stores.
+
+The store keeps a snapshot every N events so that resuming a long-lived learner reads one
+row and a few events instead of its whole history; a snapshot plus the events after it
+must fold to exactly the state of the full log (tested).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from showme.schema.events import BeliefValue
+from showme.service.knowledge.geometry import Pattern
+from showme.service.knowledge.learner import LearnerState
+from showme.service.knowledge.rules import Rule
+
+SNAPSHOT_VERSION = 1
+
+
+def _rule_to_json(rule: Rule) -> dict[str, Any]:
+    return {
+        "id": rule.id,
+        "player": rule.player,
+        "pivot": rule.base.pivot,
+        "pieces": sorted([cell, piece] for cell, piece in rule.base.pieces),
+        "beliefs": [
+            [component, position, value.model_dump()]
+            for (component, position), value in sorted(rule.beliefs.items())
+        ],
+    }
+
+
+def _rule_from_json(data: dict[str, Any]) -> Rule:
+    return Rule(
+        id=data["id"],
+        player=data["player"],
+        base=Pattern(pivot=data["pivot"], pieces=frozenset((c, p) for c, p in data["pieces"])),
+        beliefs={(c, p): BeliefValue(**v) for c, p, v in data["beliefs"]},
+    )
+
+
+def state_to_json(state: LearnerState) -> dict[str, Any]:
+    return {
+        "snapshot_version": SNAPSHOT_VERSION,
+        "learner": state.learner,
+        "game": state.game,
+        "session_id": state.session_id,
+        "policy": state.policy,
+        "seed": state.seed,
+        "params": dict(state.params),
+        "rules": [_rule_to_json(r) for r in state.rules],
+        "turn": state.turn,
+        "sessions": state.sessions,
+        "asked": sorted([rule, formal] for rule, formal in state.asked),
+        "no_more_rules": state.no_more_rules,
+        "status": state.status,
+        "version": state.version,
+    }
+
+
+def state_from_json(data: dict[str, Any]) -> LearnerState:
+    if data.get("snapshot_version") != SNAPSHOT_VERSION:
+        raise ValueError(
+            f"snapshot version {data.get('snapshot_version')!r} is not {SNAPSHOT_VERSION}"
+        )
+    return LearnerState(
+        learner=data["learner"],
+        game=data["game"],
+        session_id=data["session_id"],
+        policy=data["policy"],
+        seed=data["seed"],
+        params=dict(data["params"]),
+        rules=tuple(_rule_from_json(r) for r in data["rules"]),
+        turn=data["turn"],
+        sessions=data["sessions"],
+        asked=frozenset((rule, formal) for rule, formal in data["asked"]),
+        no_more_rules=data["no_more_rules"],
+        status=data["status"],
+        version=data["version"],
+    )

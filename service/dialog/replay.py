@@ -82,7 +82,7 @@ def _check_consequences(
 def _brief(payload: dict[str, Any]) -> str:
     if payload["type"] == "BeliefUpdated":
         return f"{payload['component']}[{payload['position']}] -> {payload['after']['p']:.3f}"
-    return payload["type"]
+    return str(payload["type"])
 
 
 def _check_belief(state: LearnerState, event: BeliefUpdated) -> Divergence | None:

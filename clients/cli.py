@@ -21,6 +21,7 @@ from showme.clients.session import PAPER_DEMONSTRATIONS, SessionResult, describe
 from showme.clients.simteacher import DemonstrationError
 from showme.schema.events import DemonstrationObserved
 from showme.schema.game import GAMES, UnknownGameError, game_spec
+from showme.schema.jsonschema import json_schemas
 from showme.service.dialog.manager import AnswerError
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
 from showme.service.knowledge.tree import tree_text
@@ -112,6 +113,18 @@ def cmd_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_schema(args: argparse.Namespace) -> int:
+    schemas = json_schemas()
+    if args.out is None:
+        print(json.dumps(schemas, indent=2))
+        return 0
+    args.out.mkdir(parents=True, exist_ok=True)
+    for name, document in schemas.items():
+        (args.out / f"{name}.schema.json").write_text(json.dumps(document, indent=2) + "\n")
+    print(f"wrote {len(schemas)} JSON Schema files to {args.out}")
+    return 0
+
+
 def _choice(choices: Sequence[str], kind: str) -> Any:
     def check(value: str) -> str:
         if value not in choices:
@@ -192,6 +205,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument("--episodes", type=int, default=100)
     ev.set_defaults(run=cmd_eval)
+    schema = sub.add_parser("schema", help="JSON Schema of boards, acts, questions and events")
+    schema.add_argument("--out", type=Path, help="write one file per document here instead of printing")
+    schema.set_defaults(run=cmd_schema)
     return parser
 
 

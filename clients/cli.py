@@ -206,7 +206,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--episodes", type=int, default=100)
     ev.set_defaults(run=cmd_eval)
     schema = sub.add_parser("schema", help="JSON Schema of boards, acts, questions and events")
-    schema.add_argument("--out", type=Path, help="write one file per document here instead of printing")
+    schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
     return parser
 

@@ -1,0 +1,96 @@
+"""The one place that knows both domain events and stored rows.
+
+A stored row keeps the envelope (`type`, `schema_version`, `session_id`) in columns and
+the rest of the event in a JSON payload. Reading refuses what this code cannot honestly
+understand (an unknown type, a version from the future) instead of guessing, and lifts
+older versions through the upcasters in `upcasters.py`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from functools import cache
+from typing import Any, get_args
+
+from pydantic import BaseModel, ValidationError
+
+from showme.schema.events import Event
+from showme.service.store.errors import (
+    InvalidEventError,
+    MissingUpcasterError,
+    NewerSchemaVersionError,
+    UnknownEventTypeError,
+)
+from showme.service.store.upcasters import UPCASTERS, Upcaster
+
+_ENVELOPE = frozenset({"type", "schema_version", "session_id"})
+
+
+@cache
+def event_classes() -> Mapping[str, type[BaseModel]]:
+    """Every member of the `Event` union by its `type` tag."""
+    union = get_args(Event)[0]
+    classes: dict[str, type[BaseModel]] = {}
+    for cls in get_args(union):
+        classes[cls.model_fields["type"].default] = cls
+    return classes
+
+
+@cache
+def current_versions() -> Mapping[str, int]:
+    """The schema version this code writes for each event type."""
+    return {t: int(c.model_fields["schema_version"].default) for t, c in event_classes().items()}
+
+
+def encode(event: Event) -> tuple[str, int, str, dict[str, Any]]:
+    """`(type, schema_version, session_id, payload)` of a domain event, as written."""
+    payload = event.model_dump(mode="json", exclude=set(_ENVELOPE))
+    return event.type, current_versions()[event.type], event.session_id, payload
+
+
+def upcast(
+    event_type: str,
+    version: int,
+    payload: dict[str, Any],
+    *,
+    where: str,
+    upcasters: Mapping[tuple[str, int], Upcaster] = UPCASTERS,
+) -> dict[str, Any]:
+    """Lift `payload` from `version` to the current version of its type, step by step."""
+    current = current_versions().get(event_type)
+    if current is None:
+        raise UnknownEventTypeError(event_type, where)
+    if version > current:
+        raise NewerSchemaVersionError(event_type, version, current, where)
+    while version < current:
+        step = upcasters.get((event_type, version))
+        if step is None:
+            raise MissingUpcasterError(event_type, version, where)
+        payload = step(payload)
+        version += 1
+    return payload
+
+
+def decode(
+    event_type: str,
+    version: int,
+    session_id: str,
+    payload: dict[str, Any],
+    *,
+    where: str,
+    upcasters: Mapping[tuple[str, int], Upcaster] = UPCASTERS,
+) -> Event:
+    """The domain event of a stored row; `where` names the row in error messages."""
+    lifted = upcast(event_type, version, payload, where=where, upcasters=upcasters)
+    cls = event_classes()[event_type]
+    fields = {**lifted, "type": event_type, "session_id": session_id}
+    fields["schema_version"] = current_versions()[event_type]
+    try:
+        event: Event = cls.model_validate(fields)  # type: ignore[assignment]
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        at = ".".join(str(p) for p in first["loc"])
+        raise InvalidEventError(
+            f"{where}: {event_type} v{version} invalid at {at}: {first['msg']}"
+        ) from exc
+    return event

@@ -1,0 +1,156 @@
+"""The event store as a port: what the dialog service needs, whatever the database.
+
+One stream per learner (a robot's knowledge of one game); its events are numbered
+1, 2, 3, ... by `stream_version`, and every event also gets a global `position` across all
+streams. `append` takes the version the caller last saw and fails with `ConcurrencyError`
+if someone else wrote since: that is the whole concurrency story. One `append` is one
+transaction: a turn exchange and its belief updates land together or not at all.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from datetime import datetime
+from typing import Any
+
+from showme.schema.events import Event
+
+JsonObject = dict[str, Any]
+StateSource = Callable[[], JsonObject]
+"""Gives the learner state after an append, as JSON; called only when a snapshot is due."""
+
+
+@dataclass(frozen=True)
+class StoredRecord:
+    """An event as stored: its envelope and its payload exactly as written, never upcast."""
+
+    stream_id: str
+    stream_version: int
+    session_id: str
+    type: str
+    schema_version: int
+    recorded_at: datetime
+    payload: JsonObject
+    position: int | None = None
+
+
+@dataclass(frozen=True)
+class RecordedEvent:
+    """A domain event read back, upcast to the current schema, with where it sits."""
+
+    position: int
+    stream_id: str
+    stream_version: int
+    recorded_at: datetime
+    event: Event
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """A learner state as of `version`; `state_version` is the format of `state`."""
+
+    stream_id: str
+    version: int
+    state_version: int
+    state: JsonObject
+    taken_at: datetime
+
+
+@dataclass(frozen=True)
+class SnapshotPolicy:
+    """Snapshot when an append crosses a multiple of `every` stream versions.
+
+    A snapshot is only a cache of the fold: `state_version` names the format of the
+    state, and a reader that expects another format ignores the snapshot and folds.
+    """
+
+    every: int = 250
+    state_version: int = 1
+    keep: int = 2
+
+    def due(self, old_version: int, new_version: int) -> bool:
+        return self.every > 0 and new_version // self.every > old_version // self.every
+
+
+@dataclass(frozen=True)
+class SessionSummary:
+    """One row of the sessions projection, for listing without folding anything."""
+
+    session_id: str
+    stream_id: str
+    learner: str
+    game: str
+    policy: str
+    teacher: str
+    status: str
+    turns: int
+    started_at: datetime
+    updated_at: datetime
+    finished_at: datetime | None
+    reason: str | None
+    last_version: int
+
+
+class EventStore(ABC):
+    """The port. Implementations: `SqlAlchemyEventStore` (SQLite, PostgreSQL)."""
+
+    @abstractmethod
+    def append(
+        self,
+        stream_id: str,
+        expected_version: int,
+        events: Sequence[Event],
+        *,
+        state: StateSource | None = None,
+    ) -> list[int]:
+        """Append `events` as versions expected_version+1..; return their positions."""
+
+    @abstractmethod
+    def read(
+        self, stream_id: str, *, after: int = 0, limit: int | None = None
+    ) -> list[RecordedEvent]:
+        """The stream's events with version > `after`, oldest first."""
+
+    @abstractmethod
+    def read_all(self, *, after: int = 0, limit: int | None = None) -> list[RecordedEvent]:
+        """Every stream's events with global position > `after`, in position order."""
+
+    @abstractmethod
+    def read_records(
+        self, *, stream_id: str | None = None, session_id: str | None = None
+    ) -> list[StoredRecord]:
+        """Stored rows as written (for export), filtered by stream and/or session."""
+
+    @abstractmethod
+    def import_records(self, records: Sequence[StoredRecord]) -> list[int]:
+        """Write foreign rows as they are, in one transaction; each stream must continue."""
+
+    @abstractmethod
+    def stream_version(self, stream_id: str) -> int:
+        """The last version written to the stream (0: it does not exist)."""
+
+    @abstractmethod
+    def latest_snapshot(self, stream_id: str) -> Snapshot | None:
+        """The newest snapshot of the stream, whatever its state format."""
+
+    @abstractmethod
+    def save_snapshot(self, stream_id: str, version: int, state: JsonObject) -> None:
+        """Store a snapshot taken outside an append (e.g. after a full fold)."""
+
+    @abstractmethod
+    def sessions(self, *, learner: str | None = None) -> list[SessionSummary]:
+        """The sessions projection, oldest first, optionally for one learner."""
+
+    @abstractmethod
+    def session(self, session_id: str) -> SessionSummary | None:
+        """One session of the projection."""
+
+    @abstractmethod
+    def session_events(self, session_id: str) -> list[RecordedEvent]:
+        """The events of one session, in stream order."""
+
+    @abstractmethod
+    def close(self) -> None:
+        """Release connections; the store is unusable afterwards."""

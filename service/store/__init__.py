@@ -6,6 +6,7 @@ the command line does; `resume` folds a learner back from its snapshot and event
 
 from __future__ import annotations
 
+from showme.service.store import mapper
 from showme.service.store.engine import Synchronous, create_store_engine, resolve_db_url
 from showme.service.store.errors import (
     ConcurrencyError,
@@ -75,6 +76,7 @@ __all__ = [
     "StoreError",
     "StoredRecord",
     "UnknownEventTypeError",
+    "mapper",
     "open_store",
     "resolve_db_url",
     "resume",

@@ -1,0 +1,39 @@
+"""Child process of the SIGKILL test: append exchanges forever, acknowledging each commit.
+
+A version is printed (and flushed) only after `append` returned, i.e. after the
+transaction committed; whatever the parent reads from the pipe was acknowledged.
+"""
+
+from __future__ import annotations
+
+import random
+import sys
+
+from showme.service.store import SnapshotPolicy, open_store
+from showme.service.store.synthetic import exchange, fold_beliefs, initial_beliefs
+from showme.service.store.synthetic import session_started as started
+
+STREAM = "learner/killed/connect4"
+
+
+def main(url: str) -> None:
+    store = open_store(url, policy=SnapshotPolicy(every=20))
+    state, version = initial_beliefs(), 0
+    for item in store.read(STREAM):
+        state, version = fold_beliefs(state, item.event), item.stream_version
+    session = f"s{version}"
+    store.append(STREAM, version, [started(session, learner="killed")])
+    version += 1
+    print(version, flush=True)
+    rng, turn = random.Random(version), 1
+    while True:
+        batch = exchange(session, turn, rng)
+        for event in batch:
+            state = fold_beliefs(state, event)
+        store.append(STREAM, version, batch, state=lambda s=state: s)  # type: ignore[misc]
+        version, turn = version + len(batch), turn + 1
+        print(version, flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

@@ -1,0 +1,82 @@
+"""Kill a writer with SIGKILL at random points, many times: nothing acknowledged is lost.
+
+After every kill the log is reopened and checked: every version the child acknowledged
+(printed after its commit) is there, versions are 1..N without a gap, every exchange is
+whole (a TurnExchanged followed by its four BeliefUpdated of the same turn), the
+projection agrees with the log, and the snapshot plus later events equals the full fold.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from appender_child import STREAM
+
+from showme.schema.events import BeliefUpdated, SessionStarted, TurnExchanged
+from showme.service.store import RecordedEvent, open_store, resume
+from showme.service.store.synthetic import fold_beliefs, initial_beliefs
+
+CHILD = Path(__file__).with_name("appender_child.py")
+KILLS = 12
+
+
+def _run_and_kill(url: str, delay: float) -> list[int]:
+    child = subprocess.Popen(
+        [sys.executable, str(CHILD), url],
+        stdout=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(CHILD.parent)},
+    )
+    time.sleep(delay)
+    child.send_signal(signal.SIGKILL)
+    out, _ = child.communicate(timeout=30)
+    assert child.returncode == -signal.SIGKILL, "the child died before it was killed"
+    return [int(line) for line in out.split()]
+
+
+def _check_whole_exchanges(recorded: list[RecordedEvent]) -> None:
+    i = 0
+    while i < len(recorded):
+        event = recorded[i].event
+        if isinstance(event, SessionStarted):
+            i += 1
+            continue
+        assert isinstance(event, TurnExchanged), f"version {i + 1} starts no exchange"
+        updates = [r.event for r in recorded[i + 1 : i + 5]]
+        assert len(updates) == 4, f"exchange at version {i + 1} is partial"
+        assert all(isinstance(u, BeliefUpdated) and u.turn == event.turn for u in updates)
+        i += 5
+
+
+@pytest.mark.parametrize("backend", ["sqlite_url", "postgres_url"])
+def test_sigkill_at_random_points_loses_nothing_acknowledged(
+    backend: str, request: pytest.FixtureRequest
+) -> None:
+    url: str = request.getfixturevalue(backend)
+    rng = random.Random(20261213)
+    acknowledged: list[int] = []
+    grew = 0
+    for _ in range(KILLS):
+        acks = _run_and_kill(url, rng.uniform(0.35, 1.0))
+        grew += bool(acks)
+        acknowledged += acks
+        store = open_store(url)
+        recorded = store.read(STREAM)
+        versions = [r.stream_version for r in recorded]
+        assert versions == list(range(1, len(versions) + 1))
+        assert set(acknowledged) <= set(versions), "an acknowledged batch was lost"
+        _check_whole_exchanges(recorded)
+        fold = {"initial": initial_beliefs(), "evolve": fold_beliefs, "load_state": dict}
+        fast = resume(store, STREAM, **fold)  # type: ignore[arg-type]
+        assert fast.state == resume(store, STREAM, use_snapshot=False, **fold).state  # type: ignore[arg-type]
+        turns = sum(s.turns for s in store.sessions(learner="killed"))
+        assert turns == sum(isinstance(r.event, TurnExchanged) for r in recorded)
+        store.close()
+    assert grew >= KILLS // 2, f"only {grew} of {KILLS} runs got to append before the kill"

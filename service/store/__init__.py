@@ -75,6 +75,7 @@ __all__ = [
     "SqlAlchemyEventStore",
     "StoreError",
     "StoredRecord",
+    "Synchronous",
     "UnknownEventTypeError",
     "mapper",
     "open_store",

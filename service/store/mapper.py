@@ -8,6 +8,7 @@ older versions through the upcasters in `upcasters.py`.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping
 from functools import cache
 from typing import Any, get_args
@@ -87,6 +88,49 @@ def decode(
     fields["schema_version"] = current_versions()[event_type]
     try:
         event: Event = cls.model_validate(fields)  # type: ignore[assignment]
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        at = ".".join(str(p) for p in first["loc"])
+        raise InvalidEventError(
+            f"{where}: {event_type} v{version} invalid at {at}: {first['msg']}"
+        ) from exc
+    return event
+
+
+def decode_json(
+    event_type: str,
+    version: int,
+    session_id: str,
+    payload_json: str,
+    *,
+    where: str,
+    upcasters: Mapping[tuple[str, int], Upcaster] = UPCASTERS,
+) -> Event:
+    """`decode` of a payload still in JSON text: the hot path of every replay.
+
+    An event at the current version goes straight to pydantic's JSON parser, its envelope
+    spliced in last (so it wins over any stray key of the payload); that halves the cost
+    of a read. Older versions need the dict for their upcasters and take `decode`.
+    """
+    current = current_versions().get(event_type)
+    body = payload_json.strip()
+    if current is None or version != current or not body.endswith("}"):
+        return decode(
+            event_type,
+            version,
+            session_id,
+            json.loads(payload_json),
+            where=where,
+            upcasters=upcasters,
+        )
+    envelope = (
+        f'"type":{json.dumps(event_type)},"schema_version":{current},'
+        f'"session_id":{json.dumps(session_id)}}}'
+    )
+    head = body[:-1].rstrip()
+    text = head + ("" if head.endswith("{") else ",") + envelope
+    try:
+        event: Event = event_classes()[event_type].model_validate_json(text)  # type: ignore[assignment]
     except ValidationError as exc:
         first = exc.errors()[0]
         at = ".".join(str(p) for p in first["loc"])

@@ -13,7 +13,18 @@ from datetime import UTC, datetime
 from itertools import groupby
 from typing import Any
 
-from sqlalchemy import Connection, Engine, Row, delete, func, insert, select, update
+from sqlalchemy import (
+    Connection,
+    Engine,
+    Row,
+    Text,
+    cast,
+    delete,
+    func,
+    insert,
+    select,
+    update,
+)
 from sqlalchemy.exc import IntegrityError, OperationalError
 
 from showme.schema.events import Event
@@ -34,6 +45,12 @@ from showme.service.store.projection import project
 from showme.service.store.tables import events, sessions, snapshots
 
 Clock = Callable[[], datetime]
+
+# Payloads are read as JSON text so pydantic parses them once, without json.loads first.
+_READ_COLUMNS = (
+    *(c for c in events.c if c.name != "payload"),
+    cast(events.c.payload, Text).label("payload_text"),
+)
 
 
 def utc_now() -> datetime:
@@ -163,7 +180,7 @@ class SqlAlchemyEventStore(EventStore):
         self, stream_id: str, *, after: int = 0, limit: int | None = None
     ) -> list[RecordedEvent]:
         query = (
-            select(events)
+            select(*_READ_COLUMNS)
             .where(events.c.stream_id == stream_id, events.c.stream_version > after)
             .order_by(events.c.stream_version)
             .limit(limit)
@@ -171,7 +188,7 @@ class SqlAlchemyEventStore(EventStore):
         return [self._decode_row(r) for r in self._rows(query)]
 
     def read_all(self, *, after: int = 0, limit: int | None = None) -> list[RecordedEvent]:
-        query = select(events).where(events.c.position > after).order_by(events.c.position)
+        query = select(*_READ_COLUMNS).where(events.c.position > after).order_by(events.c.position)
         return [self._decode_row(r) for r in self._rows(query.limit(limit))]
 
     def read_records(
@@ -185,7 +202,7 @@ class SqlAlchemyEventStore(EventStore):
         return [_stored(r) for r in self._rows(query)]
 
     def session_events(self, session_id: str) -> list[RecordedEvent]:
-        query = select(events).where(events.c.session_id == session_id)
+        query = select(*_READ_COLUMNS).where(events.c.session_id == session_id)
         return [self._decode_row(r) for r in self._rows(query.order_by(events.c.position))]
 
     def stream_version(self, stream_id: str) -> int:
@@ -226,8 +243,8 @@ class SqlAlchemyEventStore(EventStore):
 
     def _decode_row(self, row: Row[Any]) -> RecordedEvent:
         where = f"stream {row.stream_id!r} version {row.stream_version}"
-        event = mapper.decode(
-            row.type, row.schema_version, row.session_id, row.payload, where=where
+        event = mapper.decode_json(
+            row.type, row.schema_version, row.session_id, row.payload_text, where=where
         )
         return RecordedEvent(
             row.position, row.stream_id, row.stream_version, _utc(row.recorded_at), event

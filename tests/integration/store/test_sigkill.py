@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import random
+import select
 import signal
 import subprocess
 import sys
@@ -27,18 +28,25 @@ CHILD = Path(__file__).with_name("appender_child.py")
 KILLS = 12
 
 
-def _run_and_kill(url: str, delay: float) -> list[int]:
+def _run_and_kill(url: str, delay: float, *, wait_for_first_commit: bool) -> list[int]:
+    """Start the appender, SIGKILL it `delay` s later (after its first commit, if asked)."""
     child = subprocess.Popen(
         [sys.executable, str(CHILD), url],
         stdout=subprocess.PIPE,
         text=True,
         env={**os.environ, "PYTHONPATH": str(CHILD.parent)},
     )
+    assert child.stdout is not None
+    first: list[str] = []
+    if wait_for_first_commit:
+        ready, _, _ = select.select([child.stdout], [], [], 60)
+        assert ready, "the appender committed nothing within 60 s"
+        first.append(child.stdout.readline())
     time.sleep(delay)
     child.send_signal(signal.SIGKILL)
     out, _ = child.communicate(timeout=30)
     assert child.returncode == -signal.SIGKILL, "the child died before it was killed"
-    return [int(line) for line in out.split()]
+    return [int(line) for line in "".join([*first, out]).split()]
 
 
 def _check_whole_exchanges(recorded: list[RecordedEvent]) -> None:
@@ -62,10 +70,12 @@ def test_sigkill_at_random_points_loses_nothing_acknowledged(
     url: str = request.getfixturevalue(backend)
     rng = random.Random(20261213)
     acknowledged: list[int] = []
-    grew = 0
-    for _ in range(KILLS):
-        acks = _run_and_kill(url, rng.uniform(0.35, 1.0))
-        grew += bool(acks)
+    for run in range(KILLS):
+        # Most kills land among appends; every fourth may land in start-up or migrations.
+        during_start_up = run % 4 == 3
+        delay = rng.uniform(0.0, 0.8) if during_start_up else rng.uniform(0.0, 0.4)
+        acks = _run_and_kill(url, delay, wait_for_first_commit=not during_start_up)
+        assert during_start_up or len(acks) >= 1
         acknowledged += acks
         store = open_store(url)
         recorded = store.read(STREAM)
@@ -79,4 +89,3 @@ def test_sigkill_at_random_points_loses_nothing_acknowledged(
         turns = sum(s.turns for s in store.sessions(learner="killed"))
         assert turns == sum(isinstance(r.event, TurnExchanged) for r in recorded)
         store.close()
-    assert grew >= KILLS // 2, f"only {grew} of {KILLS} runs got to append before the kill"

@@ -28,7 +28,8 @@ from showme.service.store.port import (
     StoredRecord,
 )
 from showme.service.store.resume import Resumed, resume
-from showme.service.store.sql import Clock, SqlAlchemyEventStore, utc_now
+from showme.service.store.rows import utc_now
+from showme.service.store.sql import Clock, SqlAlchemyEventStore
 
 
 def open_store(
@@ -44,8 +45,7 @@ def open_store(
 
     engine = create_store_engine(url, synchronous=synchronous, busy_timeout_s=busy_timeout_s)
     store = SqlAlchemyEventStore(engine, policy=policy, clock=clock, busy_timeout_s=busy_timeout_s)
-    with store._translate_locks():
-        upgrade_to_head(engine)
+    store.migrate(upgrade_to_head)
     return store
 
 

@@ -33,6 +33,7 @@ def _run_and_kill(url: str, delay: float, *, wait_for_first_commit: bool) -> lis
     child = subprocess.Popen(
         [sys.executable, str(CHILD), url],
         stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "PYTHONPATH": str(CHILD.parent)},
     )
@@ -44,8 +45,8 @@ def _run_and_kill(url: str, delay: float, *, wait_for_first_commit: bool) -> lis
         first.append(child.stdout.readline())
     time.sleep(delay)
     child.send_signal(signal.SIGKILL)
-    out, _ = child.communicate(timeout=30)
-    assert child.returncode == -signal.SIGKILL, "the child died before it was killed"
+    out, err = child.communicate(timeout=30)
+    assert child.returncode == -signal.SIGKILL, f"the child died before it was killed: {err}"
     return [int(line) for line in "".join([*first, out]).split()]
 
 

@@ -138,6 +138,46 @@ class StoreContract:
         for s in stores:
             s.close()
 
+    def test_a_writer_that_raced_past_the_version_check_still_conflicts(
+        self, store: SqlAlchemyEventStore
+    ) -> None:
+        """Another transaction writes version 2 and commits while our append is under way.
+
+        SQLite: our BEGIN IMMEDIATE waits for it, then the version check sees 2.
+        PostgreSQL: our check sees 1, our insert waits on the unique index, then fails.
+        Either way: a ConcurrencyError, and version 2 is the other writer's.
+        """
+        store.append(LEARNER, 0, session_log("s1", 0))
+        other = store.engine.connect().execution_options(showme_writer=True)
+        other.begin()
+        other.execute(
+            insert(events_table).values(
+                stream_id=LEARNER,
+                stream_version=2,
+                session_id="other",
+                type="SessionFinished",
+                schema_version=1,
+                recorded_at=store._clock(),
+                payload={"reason": "other writer"},
+            )
+        )
+        failures: list[Exception] = []
+
+        def append() -> None:
+            try:
+                store.append(LEARNER, 1, [SessionFinished(session_id="s1", reason="ours")])
+            except Exception as exc:
+                failures.append(exc)
+
+        ours = threading.Thread(target=append)
+        ours.start()
+        time.sleep(0.5)
+        other.commit()
+        other.close()
+        ours.join()
+        assert len(failures) == 1 and isinstance(failures[0], ConcurrencyError), failures
+        assert [r.event.session_id for r in store.read(LEARNER)] == ["s1", "other"]
+
     # -- snapshots -------------------------------------------------------------------
 
     def test_snapshot_plus_later_events_equals_the_full_fold(

@@ -10,7 +10,7 @@ import pytest
 from store_contract import StoreContract
 from store_contract_io import IoContract
 
-from showme.service.store import open_store
+from showme.service.store import DatabaseLockedError, open_store
 from showme.service.store.engine import sqlite_path
 from showme.service.store.synthetic import session_started
 
@@ -51,3 +51,9 @@ class TestSqliteStore(StoreContract, IoContract):
         with self.hold_write_lock(url):
             assert store.stream_version("a") == 1 and len(store.read("a")) == 1
         store.close()
+
+    def test_opening_a_database_another_process_holds_locked_fails_clearly(
+        self, url: str
+    ) -> None:
+        with self.hold_write_lock(url), pytest.raises(DatabaseLockedError, match=r"0\.3 s"):
+            open_store(url, busy_timeout_s=0.3)

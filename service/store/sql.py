@@ -93,6 +93,9 @@ class SqlAlchemyEventStore(EventStore):
             for stream_id, group in groupby(decoded, key=lambda d: d[0].stream_id):
                 items = list(group)
                 first = items[0][0].stream_version - 1
+                versions = [r.stream_version for r, _ in items]
+                if versions != list(range(first + 1, first + 1 + len(items))):
+                    raise ValueError(f"stream {stream_id!r}: versions not contiguous")
                 self._check_version(conn, stream_id, first)
                 positions += self._insert(conn, stream_id, first, [r for r, _ in items])
                 self._project(conn, items)

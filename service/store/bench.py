@@ -74,7 +74,8 @@ def _append_rate(
     """Exchanges per second, one transaction each, snapshots on as in production."""
     store = open_store(f"sqlite:///{folder / f'append-{sync}.db'}", synchronous=sync)
     stream, rng, state = "bench/append", random.Random(1), learner.initial
-    version = store.append(stream, 0, [session_started("s")])[0] and 1
+    store.append(stream, 0, [session_started("s")])
+    version = 1
     batches = [make("s", turn, rng) for turn in range(1, count + 1)]
     started = time.perf_counter()
     for batch in batches:

@@ -27,8 +27,16 @@ def postgres_url_or_skip() -> str:
 
 
 def reset_postgres(url: str) -> None:
-    """Drop every table (alembic_version too) so each test starts from an empty database."""
+    """Drop every table (alembic_version too) so each test starts from an empty database.
+
+    Only in a database whose name says it is for tests: this wipes its public schema.
+    """
     engine = create_engine(url)
+    if "test" not in (engine.url.database or ""):
+        pytest.fail(
+            f"{PG_ENV} names database {engine.url.database!r}; the store tests wipe "
+            "it, so its name must contain 'test'"
+        )
     with engine.begin() as conn:
         conn.execute(text("DROP SCHEMA public CASCADE"))
         conn.execute(text("CREATE SCHEMA public"))

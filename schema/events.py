@@ -12,7 +12,6 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from showme.schema.acts import Claim, Demonstration, RobotAct, TeacherAct
-from showme.schema.board import Board
 
 
 class _Event(BaseModel):
@@ -44,11 +43,14 @@ class SpokenAct(BaseModel):
 
 
 class TurnExchanged(_Event):
+    """One question and its answer. `boards` are the boards the question showed, in the
+    game's one-line notation (`showme.schema.notation`): compact, so long logs read fast."""
+
     type: Literal["TurnExchanged"] = "TurnExchanged"
     turn: int
     agent: SpokenAct
     teacher: SpokenAct
-    boards: tuple[Board, ...] = ()
+    boards: tuple[str, ...] = ()
     claim: Claim = "all"
     images: tuple[str, ...] = ()
     timings: dict[str, float] = {}

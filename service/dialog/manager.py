@@ -27,6 +27,7 @@ from showme.schema.events import (
     SpokenAct,
     TurnExchanged,
 )
+from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
 from showme.service.dialog.nl import robot_says, teacher_says
 from showme.service.dialog.policies import policy_named
@@ -145,7 +146,7 @@ def decide_answer(
         teacher=SpokenAct(
             act=answer, formal=answer.formal(), nl=teacher_says(state.spec, act, answer)
         ),
-        boards=question.boards,
+        boards=tuple(format_board(state.spec, b) for b in question.boards),
         claim=question.claim,
         images=images,
         timings=dict(timings or {}),

@@ -22,6 +22,7 @@ from showme.schema.events import (
     RuleInitialized,
     TurnExchanged,
 )
+from showme.schema.notation import format_board, parse_board
 from showme.service.dialog.manager import decide_answer, decide_next_question
 from showme.service.knowledge.learner import LearnerState, evolve
 
@@ -51,7 +52,8 @@ def _check_question(state: LearnerState, exchange: TurnExchanged) -> Divergence 
     recorded: RobotAct = exchange.agent.act  # type: ignore[assignment]
     if asked.act != recorded:
         return Divergence(exchange.session_id, exchange.turn, recorded.formal(), asked.act.formal())
-    if asked.boards != exchange.boards or asked.claim != exchange.claim:
+    shown = tuple(format_board(state.spec, b) for b in asked.boards)
+    if shown != exchange.boards or asked.claim != exchange.claim:
         return Divergence(
             exchange.session_id,
             exchange.turn,
@@ -65,7 +67,8 @@ def _check_consequences(
     state: LearnerState, exchange: TurnExchanged, recorded: list[Event]
 ) -> Divergence | None:
     answer: TeacherAct = exchange.teacher.act  # type: ignore[assignment]
-    question = Question(act=exchange.agent.act, boards=exchange.boards, claim=exchange.claim)
+    boards = tuple(parse_board(state.spec, text) for text in exchange.boards)
+    question = Question(act=exchange.agent.act, boards=boards, claim=exchange.claim)
     derived = decide_answer(state, question, answer, exchange.timings, exchange.images)
     got = [_dump(e) for e in derived]
     expected = [_dump(e) for e in [exchange, *recorded]]

@@ -28,6 +28,7 @@ from showme.service.store.synthetic import exchange, fold_beliefs, initial_belie
 
 S = TypeVar("S")
 ExchangeMaker = Callable[[str, int, random.Random], list[Event]]
+StartMaker = Callable[[str], Event]
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,7 @@ def run_store_bench(
     *,
     learner: LearnerFold[Any] = SYNTHETIC,
     make_exchange: ExchangeMaker = exchange,
+    make_start: StartMaker = session_started,
     lengths: Sequence[int] = (1000, 10000, 100000),
     append_exchanges: int = 400,
     snapshot_every: int = 250,
@@ -57,24 +59,38 @@ def run_store_bench(
     """Measure the store on SQLite files in `workdir` (a temporary folder by default)."""
     with tempfile.TemporaryDirectory(prefix="showme-bench-") as scratch:
         folder = workdir or Path(scratch)
-        per_exchange = len(make_exchange("s", 1, random.Random(0)))
+        per_exchange = _events_per_exchange(make_exchange)
         result: dict[str, Any] = {"backend": "sqlite", "fold": learner.name}
         result["events_per_exchange"] = per_exchange
         for sync in ("FULL", "NORMAL"):
-            rate = _append_rate(folder, sync, learner, make_exchange, append_exchanges)
+            rate = _append_rate(folder, sync, learner, make_start, make_exchange, append_exchanges)
             result[f"exchanges_per_s_{sync.lower()}"] = round(rate, 1)
             result[f"events_per_s_{sync.lower()}"] = round(rate * per_exchange, 1)
-        result.update(_resume_and_replay(folder, learner, make_exchange, lengths, snapshot_every))
+        result.update(
+            _resume_and_replay(folder, learner, make_start, make_exchange, lengths, snapshot_every)
+        )
     return result
 
 
+def _events_per_exchange(make: ExchangeMaker, sample: int = 200) -> float:
+    rng = random.Random(0)
+    return round(statistics.mean(len(make("s", turn, rng)) for turn in range(1, sample + 1)), 2)
+
+
 def _append_rate(
-    folder: Path, sync: Synchronous, learner: LearnerFold[Any], make: ExchangeMaker, count: int
+    folder: Path,
+    sync: Synchronous,
+    learner: LearnerFold[Any],
+    start: StartMaker,
+    make: ExchangeMaker,
+    count: int,
 ) -> float:
     """Exchanges per second, one transaction each, snapshots on as in production."""
     store = open_store(f"sqlite:///{folder / f'append-{sync}.db'}", synchronous=sync)
     stream, rng, state = "bench/append", random.Random(1), learner.initial
-    store.append(stream, 0, [session_started("s")])
+    first = start("s")
+    store.append(stream, 0, [first])
+    state = learner.evolve(state, first)
     version = 1
     batches = [make("s", turn, rng) for turn in range(1, count + 1)]
     started = time.perf_counter()
@@ -89,12 +105,18 @@ def _append_rate(
 
 
 def _build_log(
-    url: str, stream: str, length: int, tail: int, learner: LearnerFold[Any], make: ExchangeMaker
+    url: str,
+    stream: str,
+    length: int,
+    tail: int,
+    learner: LearnerFold[Any],
+    start: StartMaker,
+    make: ExchangeMaker,
 ) -> int:
     """A stream of at least `length` events, with a snapshot `tail` events behind its head."""
     store = open_store(url, synchronous="NORMAL", policy=SnapshotPolicy(every=0))
     rng, state, turn = random.Random(length), learner.initial, 0
-    log: list[Event] = [session_started(stream)]
+    log: list[Event] = [start(stream)]
     while len(log) < length:
         turn += 1
         log += make(stream, turn, rng)
@@ -130,17 +152,17 @@ def _resume_ms(url: str, stream: str, learner: LearnerFold[Any], snapshot: bool)
 def _resume_and_replay(
     folder: Path,
     learner: LearnerFold[Any],
+    start: StartMaker,
     make: ExchangeMaker,
     lengths: Sequence[int],
     every: int,
 ) -> dict[str, Any]:
     url = f"sqlite:///{folder / 'resume.db'}"
-    per_exchange = len(make("s", 1, random.Random(0)))
-    tail = (every - 1) // per_exchange * per_exchange
+    tail = every - 5  # the most a snapshot can lag: just under one snapshot interval
     with_snapshot: dict[str, float] = {}
     without: dict[str, float] = {}
     for length in lengths:
-        _build_log(url, f"bench/{length}", length, tail, learner, make)
+        _build_log(url, f"bench/{length}", length, tail, learner, start, make)
         with_snapshot[str(length)] = _resume_ms(url, f"bench/{length}", learner, True)
         without[str(length)] = _resume_ms(url, f"bench/{length}", learner, False)
     store = open_store(url)

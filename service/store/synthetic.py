@@ -24,6 +24,7 @@ from showme.schema.events import (
 )
 from showme.schema.functions import Rotate, Translate
 from showme.schema.game import CONNECT4
+from showme.schema.notation import format_board
 
 COMPONENTS = ("P_Translate", "P_Rotate", "P_Permute", "P_OtherPlayer")
 BeliefState = dict[str, Any]
@@ -47,7 +48,7 @@ def exchange(session_id: str, turn: int, rng: random.Random, updates: int = 4) -
         turn=turn,
         agent=SpokenAct(act=act, formal=act.formal(), nl="Is this still a win if I move it?"),
         teacher=SpokenAct(act=answer, formal=answer.formal(), nl="yes" if yes else "no"),
-        boards=(board,),
+        boards=(format_board(CONNECT4, board),),
         timings={"question_s": 0.004, "answer_s": rng.uniform(0.5, 9.0)},
     )
     events: list[Event] = [exchanged]

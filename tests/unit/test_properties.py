@@ -9,6 +9,7 @@ from showme.clients.session import run_session
 from showme.schema.board import board_problems
 from showme.schema.events import DemonstrationObserved, TurnExchanged
 from showme.schema.game import game_spec
+from showme.schema.notation import parse_board
 from showme.service.knowledge.learner import LearnerState, evolve
 
 GAMES = st.sampled_from(["connect4", "tictactoe", "gobblet", "quarto"])
@@ -27,7 +28,8 @@ def test_perfect_teacher_keeps_precision_one_and_boards_valid(
     for event in result.events:
         state = evolve(state, event)
         if isinstance(event, TurnExchanged):
-            for board in event.boards:
+            for text in event.boards:
+                board = parse_board(spec, text)  # refuses an illegal board with its reason
                 assert board_problems(spec, board) == [], event.agent.formal
             if state.rules:
                 assert knowledge_report(state)["precision"] == 1.0, event.agent.formal

@@ -1,0 +1,58 @@
+"""`showme bench store`: the store's bench with the real learner plugged in.
+
+Exchanges are real turn exchanges of the learning core with their belief updates: a
+Connect Four learner taught by a noisy simulated teacher, with P_u so small that no belief
+ever settles, so the dialog goes on for as long as the log needs to be (a robot taught for
+a long time by someone it does not trust). The fold is the real `evolve`; snapshots are
+`state_to_json`.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Iterator
+from typing import Any
+
+from showme.clients.simteacher import SimulatedTeacher
+from showme.schema.events import Event, SessionStarted
+from showme.schema.game import CONNECT4
+from showme.service.dialog.runner import exchanges
+from showme.service.knowledge.learner import LearnerState, evolve
+from showme.service.knowledge.snapshot import SNAPSHOT_VERSION, state_from_json, state_to_json
+from showme.service.store.bench import LearnerFold, run_store_bench
+
+LEARNER: LearnerFold[LearnerState] = LearnerFold(
+    "learning core", LearnerState(), evolve, state_to_json, state_from_json, SNAPSHOT_VERSION
+)
+PARAMS = {"p_u": 1e-4, "max_turns": 10**7, "noise": 0.1}
+
+
+def start(session_id: str) -> Event:
+    return SessionStarted(
+        session_id=session_id, learner="bench", game="connect4", policy="semi-random",
+        seed=7, params=PARAMS, teacher="sim",
+    )
+
+
+class RealExchanges:
+    """Hands out the batches of one long real session, restarting it at turn 1."""
+
+    def __init__(self) -> None:
+        self._batches: Iterator[list[Event]] = iter(())
+
+    def _session(self, session_id: str) -> Iterator[list[Event]]:
+        state = evolve(LearnerState(), start(session_id))
+        teacher = SimulatedTeacher(CONNECT4, seed=7, noise=PARAMS["noise"])
+        for _, events in exchanges(state, teacher):
+            yield events
+
+    def __call__(self, session_id: str, turn: int, rng: random.Random) -> list[Event]:
+        if turn == 1:
+            self._batches = self._session(session_id)
+        return next(self._batches)
+
+
+def run(lengths: tuple[int, ...] = (1000, 10000, 100000)) -> dict[str, Any]:
+    return run_store_bench(
+        learner=LEARNER, make_exchange=RealExchanges(), make_start=start, lengths=lengths
+    )

@@ -123,8 +123,8 @@ def _build_log(
     snap_at = max(1, len(log) - tail)
     for event in log[:snap_at]:
         state = learner.evolve(state, event)
-    for start in range(0, len(log), 2000):
-        store.append(stream, start, log[start : start + 2000])
+    for offset in range(0, len(log), 2000):
+        store.append(stream, offset, log[offset : offset + 2000])
     store.save_snapshot(stream, snap_at, learner.dump(state))
     store.close()
     return len(log)

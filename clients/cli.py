@@ -14,8 +14,10 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
+from showme.clients import store_commands
 from showme.clients.display import belief_table, knowledge_summary, print_transcript
 from showme.clients.evaluate import evaluate
+from showme.clients.learners import teach_learner
 from showme.clients.pictures import tree_svg
 from showme.clients.session import PAPER_DEMONSTRATIONS, SessionResult, describe, run_session
 from showme.clients.simteacher import DemonstrationError
@@ -25,6 +27,8 @@ from showme.schema.jsonschema import json_schemas
 from showme.service.dialog.manager import AnswerError
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
 from showme.service.knowledge.tree import tree_text
+from showme.service.store import StoreError
+from showme.service.teaching import LearnerMismatchError
 
 EVAL_POLICIES = ("best", "semi-random", "visual")
 
@@ -62,9 +66,27 @@ def cmd_teach(args: argparse.Namespace) -> int:
         raise SystemExit(
             f"showme teach: teacher {args.teacher!r} is not available yet; use --teacher sim"
         )
-    result = run_session(
-        args.game, args.policy, args.seed, noise=args.noise, max_turns=args.max_turns, p_u=args.pu
-    )
+    if args.learner:
+        result = teach_learner(
+            args.learner,
+            args.game,
+            args.policy,
+            args.seed,
+            db=args.db,
+            noise=args.noise,
+            max_turns=args.max_turns,
+            p_u=args.pu,
+            pace=args.pace,
+        )
+    else:
+        result = run_session(
+            args.game,
+            args.policy,
+            args.seed,
+            noise=args.noise,
+            max_turns=args.max_turns,
+            p_u=args.pu,
+        )
     _print_session(result, args.json, args.svg)
     return 0
 
@@ -194,6 +216,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--policy", type=_choice(list(POLICIES), "policy"), default="best", help=", ".join(POLICIES)
     )
     teach.add_argument("--svg", type=Path, help="also draw the learned tree in this SVG file")
+    teach.add_argument(
+        "--learner", help="keep what is learned in the store under this name; resume it"
+    )
+    teach.add_argument("--db", help="database URL or SQLite path (with --learner)")
+    teach.add_argument("--pace", type=float, default=0.0, help="seconds to wait between turns")
     teach.set_defaults(run=cmd_teach)
     ev = sub.add_parser("eval", help="many sessions per policy, summarised in a table")
     _session_options(ev)
@@ -208,6 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     schema = sub.add_parser("schema", help="JSON Schema of boards, acts, questions and events")
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
+    store_commands.register(sub)
+    bench = sub.add_parser("bench", help="benchmarks that produce the README's figures")
+    store_commands.register_bench(bench.add_subparsers(dest="bench_command", required=True))
     return parser
 
 
@@ -215,7 +245,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.run(args))
-    except (UnknownGameError, UnknownPolicyError, DemonstrationError, AnswerError) as error:
+    except (
+        UnknownGameError,
+        UnknownPolicyError,
+        DemonstrationError,
+        AnswerError,
+        StoreError,
+        LearnerMismatchError,
+    ) as error:
         print(f"showme: {error}", file=sys.stderr)
         return 2
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
@@ -63,14 +64,29 @@ def print_transcript(
     for turn in description["turns"]:
         agent, teacher = turn["agent"], turn["teacher"]
         console.print(f"[bold]Turn exchange {turn['turn']}[/bold]")
-        console.print(f"  [green]Robot[/green]   [dim]{agent['formal']}[/dim]")
-        console.print(f"          {agent['nl']}")
+        console.print(f"  [green]Robot[/green]   [dim]{escape(agent['formal'])}[/dim]")
+        console.print(f"          {escape(agent['nl'])}")
         if turn["boards"]:
             console.print(f"          [dim](about {turn['boards']} board(s))[/dim]")
-        console.print(f"  [cyan]Teacher[/cyan] [dim]{teacher['formal']}[/dim]")
-        console.print(f"          {teacher['nl']}")
+        console.print(f"  [cyan]Teacher[/cyan] [dim]{escape(teacher['formal'])}[/dim]")
+        console.print(f"          {escape(teacher['nl'])}")
         if turn["turn"] in boards:
             console.print(board_text(spec, boards[turn["turn"]]))
+        if "beliefs" in turn:
+            console.print(
+                f"          [dim]beliefs: {escape(compact_beliefs(turn['beliefs']))}[/dim]"
+            )
+
+
+def compact_beliefs(rules: list[dict[str, Any]]) -> str:
+    """Every belief position but the coordinates, on one line: `r1 translate[All]=1.00`."""
+    parts = []
+    for rule in rules:
+        for component, vector in rule["vectors"].items():
+            for position, p in vector.items():
+                if component != "coordinate" and position != "None":
+                    parts.append(f"r{rule['rule']} {component}[{position}]={p:.2f}")
+    return ", ".join(parts) or "(nothing yet)"
 
 
 def belief_table(description: dict[str, Any]) -> Table:

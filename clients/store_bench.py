@@ -29,8 +29,13 @@ PARAMS = {"p_u": 1e-4, "max_turns": 10**7, "noise": 0.1}
 
 def start(session_id: str) -> Event:
     return SessionStarted(
-        session_id=session_id, learner="bench", game="connect4", policy="semi-random",
-        seed=7, params=PARAMS, teacher="sim",
+        session_id=session_id,
+        learner="bench",
+        game="connect4",
+        policy="semi-random",
+        seed=7,
+        params=PARAMS,
+        teacher="sim",
     )
 
 

@@ -88,8 +88,15 @@ def begin(
         return current
     previous = learner.state.session_id
     events = start_events(
-        learner.state, session_id=session_id, learner=name, game=game, policy=policy,
-        seed=seed, params=params, teacher=teacher, resumed_from=previous,
+        learner.state,
+        session_id=session_id,
+        learner=name,
+        game=game,
+        policy=policy,
+        seed=seed,
+        params=params,
+        teacher=teacher,
+        resumed_from=previous,
     )
     commit(store, learner, events)
     return session_id

@@ -50,6 +50,15 @@ def policy_rng(state: LearnerState) -> SeededDraws:
     return SeededDraws(state.seed, state.sessions, state.turn)
 
 
+def finish_reason(state: LearnerState) -> str:
+    """Why the robot said Finish(), in words for the sessions list."""
+    if state.turn > int(state.params.get("max_turns", DEFAULT_MAX_TURNS)):
+        return "turn limit reached"
+    if state.no_more_rules:
+        return "the teacher has no more ways to win to show"
+    return "no question left is worth another turn"
+
+
 def decide_next_question(state: LearnerState) -> Question:
     if state.turn == 0:
         return Question(act=Start())

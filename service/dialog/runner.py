@@ -12,7 +12,7 @@ from typing import Any, Protocol
 
 from showme.schema.acts import Finish, Question, TeacherAct
 from showme.schema.events import Event, SessionFinished, SessionStarted
-from showme.service.dialog.manager import decide_answer, decide_next_question
+from showme.service.dialog.manager import decide_answer, decide_next_question, finish_reason
 from showme.service.knowledge.learner import LearnerState, evolve
 
 
@@ -65,9 +65,8 @@ def exchanges(
         )
         events = decide_answer(state, question, answer, timings)
         if isinstance(question.act, Finish):
-            events.append(
-                SessionFinished(session_id=state.session_id or "", reason="the robot knows enough")
-            )
+            reason = finish_reason(state)
+            events.append(SessionFinished(session_id=state.session_id or "", reason=reason))
         for event in events:
             state = evolve(state, event)
         yield state, events

@@ -139,12 +139,13 @@ def replaced(spec: GameSpec, base: Pattern, feature: str) -> list[list[Placement
 
 
 def _boards(spec: GameSpec, candidates: list[list[Placement]]) -> list[Board]:
-    boards = []
+    """The distinct legal boards showing these candidates, in order."""
+    boards: dict[Board, None] = {}
     for pieces in candidates:
         board = realize(spec, pieces)
         if board is not None:
-            boards.append(board)
-    return boards
+            boards.setdefault(board)
+    return list(boards)
 
 
 def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:

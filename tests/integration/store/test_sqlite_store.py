@@ -52,8 +52,6 @@ class TestSqliteStore(StoreContract, IoContract):
             assert store.stream_version("a") == 1 and len(store.read("a")) == 1
         store.close()
 
-    def test_opening_a_database_another_process_holds_locked_fails_clearly(
-        self, url: str
-    ) -> None:
+    def test_opening_a_database_another_process_holds_locked_fails_clearly(self, url: str) -> None:
         with self.hold_write_lock(url), pytest.raises(DatabaseLockedError, match=r"0\.3 s"):
             open_store(url, busy_timeout_s=0.3)

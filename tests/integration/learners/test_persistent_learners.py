@@ -1,0 +1,77 @@
+"""Learners live in a real SQLite file across sessions and commands."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from showme.clients.cli import main
+from showme.clients.learners import teach_learner
+from showme.clients.measure import knowledge_report
+from showme.service.store import open_store
+from showme.service.teaching import load_learner
+
+
+def test_a_second_session_starts_from_everything_learned_before(tmp_path: Path) -> None:
+    db = f"sqlite:///{tmp_path / 'ada.db'}"
+    first = teach_learner("ada", "connect4", "semi-random", 3, db=db, max_turns=3)
+    assert knowledge_report(first.state)["coverage"] < 1.0
+    rules_before = len(first.state.rules)
+    second = teach_learner("ada", "connect4", "best", 3, db=db)
+    assert len(second.state.rules) >= rules_before
+    assert knowledge_report(second.state)["full_knowledge"]
+    assert second.state.sessions == 2
+    assert second.question_turns < 5  # it did not start over
+
+
+def test_snapshot_and_full_fold_agree_on_a_real_learner(tmp_path: Path) -> None:
+    db = f"sqlite:///{tmp_path / 'long.db'}"
+    teach_learner("bo", "connect4", "semi-random", 1, db=db, p_u=0.01, max_turns=400)
+    store = open_store(db)
+    with_snapshot = load_learner(store, "bo", "connect4")
+    without = load_learner(store, "bo", "connect4", use_snapshot=False)
+    assert store.latest_snapshot("bo:connect4") is not None
+    assert with_snapshot.state == without.state and with_snapshot.version == without.version
+    store.close()
+
+
+def test_export_import_replay_and_show_commands(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    db = str(tmp_path / "cli.db")
+    assert main(["teach", "--game", "tictactoe", "--learner", "cy", "--db", db, "--json"]) == 0
+    capsys.readouterr()
+    assert main(["sessions", "--db", db, "--json"]) == 0
+    sessions = json.loads(capsys.readouterr().out)
+    assert [s["learner"] for s in sessions] == ["cy"] and sessions[0]["status"] == "finished"
+    assert main(["show", sessions[0]["session_id"], "--db", db, "--json"]) == 0
+    shown = json.loads(capsys.readouterr().out)
+    assert shown["turns"][0]["agent"]["formal"] == "Start()" and "beliefs" in shown["turns"][-1]
+    log = tmp_path / "cy.jsonl"
+    assert main(["export", "--learner", "cy", "--db", db, "-o", str(log)]) == 0
+    capsys.readouterr()
+    assert main(["replay", str(log), "--json"]) == 0
+    (result,) = json.loads(capsys.readouterr().out)
+    assert result["stream"] == "cy:tictactoe" and result["divergence"] is None
+    other = str(tmp_path / "other.db")
+    assert main(["import", str(log), "--db", other]) == 0
+    assert main(["show", "no-such-session", "--db", other]) == 2
+    assert "no session 'no-such-session'" in capsys.readouterr().err
+
+
+def test_a_corrupt_log_is_refused_by_line_and_nothing_imported(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    db = str(tmp_path / "x.db")
+    teach_learner("di", "tictactoe", "best", 1, db=db)
+    log = tmp_path / "di.jsonl"
+    assert main(["export", "--learner", "di", "--db", db, "-o", str(log)]) == 0
+    lines = log.read_text().splitlines()
+    lines[3] = lines[3][:40]
+    log.write_text("\n".join(lines) + "\n")
+    fresh = str(tmp_path / "fresh.db")
+    assert main(["import", str(log), "--db", fresh]) == 2
+    assert "line 4" in capsys.readouterr().err
+    store = open_store(f"sqlite:///{fresh}")
+    assert store.sessions() == []
+    store.close()

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import sys
 import tempfile
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -65,13 +64,9 @@ def _run(store: Any, case: Case) -> str:
     stops = list(case.interruptions)
     while True:
         teacher = SimulatedTeacher(spec, seed=case.seed, noise=case.noise, script=case.script)
-        limit: Callable[[int], bool] = (
-            (lambda n, k=stops[0]: n >= k) if stops else (lambda n: False)
-        )
-        count = 0
-        for _ in teach(store, learner, teacher):
-            count += 1
-            if limit(count):
+        stop_after = stops[0] if stops else None
+        for count, _ in enumerate(teach(store, learner, teacher), start=1):
+            if count == stop_after:
                 break  # as if the process died right after this commit
         if not stops:
             return session

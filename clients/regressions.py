@@ -46,31 +46,13 @@ CASES = (
 )
 
 
-def _run(store: Any, case: Case) -> str:
+def _run(store: Any, case: Case) -> None:
+    """Teach the case's learner; at each interruption stop right after a commit (as if the
+    process died there) and resume from the store, as the next process would."""
     spec = game_spec(case.game)
     params = {"p_u": 1.0, "noise": case.noise}
-    learner = load_learner(store, case.name, case.game)
-    session = begin(
-        store,
-        learner,
-        name=case.name,
-        game=case.game,
-        policy=case.policy,
-        seed=case.seed,
-        params=params,
-        teacher="sim",
-        session_id=f"{case.name}-1",
-    )
-    stops = list(case.interruptions)
-    while True:
-        teacher = SimulatedTeacher(spec, seed=case.seed, noise=case.noise, script=case.script)
-        stop_after = stops[0] if stops else None
-        for count, _ in enumerate(teach(store, learner, teacher), start=1):
-            if count == stop_after:
-                break  # as if the process died right after this commit
-        if not stops:
-            return session
-        stops.pop(0)
+    stops = [*case.interruptions, None]
+    for stop_after in stops:
         learner = load_learner(store, case.name, case.game)
         begin(
             store,
@@ -81,8 +63,12 @@ def _run(store: Any, case: Case) -> str:
             seed=case.seed,
             params=params,
             teacher="sim",
-            session_id=session,
+            session_id=f"{case.name}-1",
         )
+        teacher = SimulatedTeacher(spec, seed=case.seed, noise=case.noise, script=case.script)
+        for count, _ in enumerate(teach(store, learner, teacher), start=1):
+            if count == stop_after:
+                break
 
 
 def record(folder: Path) -> list[Path]:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
+
 from showme.robotd import baxter
 from showme.robotd import geometry as g
 from showme.robotd.scene import Scene

@@ -1,10 +1,11 @@
 """The Connect Four board, table and robot placement in the world, in metres.
 
-Proportions follow the retail board: 7 x 6 holes on a 36.5 mm pitch, discs of 33 mm
-diameter and 6 mm thickness, two thin blue plates 7.5 mm apart that the discs slide
-between, separated per column by thin walls. Baxter stands at the origin facing +x; the
-board stands on a table in front of it, its front plate facing the robot. Column 0 is on
-the robot's left (+y), which is the left of the head camera's image; row 0 is the bottom.
+Proportions follow the retail board: 7 x 6 holes, 36.5 mm apart across and 33 mm apart
+upwards (discs of 33 mm diameter, 6 mm thick, stack directly on one another), two thin
+blue plates 7.5 mm apart that the discs slide between, separated per column by thin walls.
+Baxter stands at the origin facing +x; the board stands on a table in front of it, its
+front plate facing the robot. Column 0 is on the robot's left (+y), which is the left of
+the head camera's image; row 0 is the bottom.
 Everything here is a pure function of these numbers so that perception, rendering and the
 arm agree on where a cell is.
 """
@@ -16,9 +17,11 @@ from dataclasses import dataclass
 ROWS = 6
 COLS = 7
 
-PITCH = 0.0365
-HOLE_RADIUS = 0.0140
 DISC_RADIUS = 0.0165
+COL_PITCH = 0.0365
+ROW_PITCH = 2 * DISC_RADIUS
+"""Rows are one disc apart: a disc rests on the one below, so that is where the holes are."""
+HOLE_RADIUS = 0.0140
 DISC_THICKNESS = 0.0060
 PLATE_THICKNESS = 0.0030
 SLOT_GAP = 0.0075
@@ -27,8 +30,8 @@ SIDE_MARGIN = 0.0140
 BOTTOM_MARGIN = 0.0140
 TOP_MARGIN = 0.0100
 
-FRAME_WIDTH = COLS * PITCH + 2 * SIDE_MARGIN
-FRAME_HEIGHT = ROWS * PITCH + BOTTOM_MARGIN + TOP_MARGIN
+FRAME_WIDTH = COLS * COL_PITCH + 2 * SIDE_MARGIN
+FRAME_HEIGHT = ROWS * ROW_PITCH + BOTTOM_MARGIN + TOP_MARGIN
 FRAME_DEPTH = 2 * PLATE_THICKNESS + SLOT_GAP
 
 TABLE_TOP = 0.80
@@ -57,11 +60,11 @@ class Point:
 
 def column_y(col: int) -> float:
     """World y of a column's axis: column 0 is the robot's left."""
-    return (COLS / 2 - 0.5 - col) * PITCH
+    return (COLS / 2 - 0.5 - col) * COL_PITCH
 
 
 def row_z(row: int) -> float:
-    return FRAME_BOTTOM_Z + BOTTOM_MARGIN + (row + 0.5) * PITCH
+    return FRAME_BOTTOM_Z + BOTTOM_MARGIN + (row + 0.5) * ROW_PITCH
 
 
 def cell_centre(row: int, col: int) -> Point:
@@ -98,8 +101,8 @@ def hole_grid_in_frame() -> tuple[float, float, float, float]:
     top, row pitch), each as a fraction of the frame's width or height.
     """
     return (
-        (SIDE_MARGIN + PITCH / 2) / FRAME_WIDTH,
-        PITCH / FRAME_WIDTH,
-        (TOP_MARGIN + PITCH / 2) / FRAME_HEIGHT,
-        PITCH / FRAME_HEIGHT,
+        (SIDE_MARGIN + COL_PITCH / 2) / FRAME_WIDTH,
+        COL_PITCH / FRAME_WIDTH,
+        (TOP_MARGIN + ROW_PITCH / 2) / FRAME_HEIGHT,
+        ROW_PITCH / FRAME_HEIGHT,
     )

@@ -1,7 +1,7 @@
 """Triangles of a board plate with round holes, computed rather than loaded from a file.
 
 PyBullet's primitives have no holes, and the holes are what makes a Connect Four board look
-like one (and what the camera sees discs through). Each cell is a square ring between its
+like one (and what the camera sees discs through). Each cell is a rectangular ring between its
 round hole and the square around it; the margins are plain strips. Both faces are emitted,
 each with its own normal and in both windings, so the plate is lit and drawn correctly from
 either side.
@@ -15,23 +15,32 @@ from showme.robotd import geometry as g
 
 Vec3 = tuple[float, float, float]
 SEGMENTS = 32
-"""Hole segments; a multiple of 8 so the square ring meets the square's corners."""
+"""Hole segments; the cell's corners are added as spokes of their own."""
+
+
+def _ring_angles() -> list[float]:
+    """Angles of the ring's spokes: evenly spaced, plus the four corners of the cell."""
+    corner = math.atan2(g.ROW_PITCH, g.COL_PITCH)
+    corners = [corner, math.pi - corner, math.pi + corner, 2 * math.pi - corner]
+    even = [2 * math.pi * k / SEGMENTS for k in range(SEGMENTS)]
+    return sorted(even + corners)
 
 
 def _cell_ring(cu: float, cv: float) -> tuple[list[tuple[float, float]], list[int]]:
     """(u, v) points of one cell's ring and its triangles, indices local to the cell."""
-    half = g.PITCH / 2
+    half_u, half_v = g.COL_PITCH / 2, g.ROW_PITCH / 2
+    angles = _ring_angles()
     points: list[tuple[float, float]] = []
-    for k in range(SEGMENTS):
-        angle = 2 * math.pi * k / SEGMENTS
+    for angle in angles:
         cos, sin = math.cos(angle), math.sin(angle)
-        reach = half / max(abs(cos), abs(sin))
+        reach = min(half_u / max(abs(cos), 1e-12), half_v / max(abs(sin), 1e-12))
         points.append((cu + g.HOLE_RADIUS * cos, cv + g.HOLE_RADIUS * sin))
         points.append((cu + reach * cos, cv + reach * sin))
+    count = 2 * len(angles)
     triangles: list[int] = []
-    for k in range(SEGMENTS):
+    for k in range(len(angles)):
         inner, outer = 2 * k, 2 * k + 1
-        nxt_inner, nxt_outer = (2 * k + 2) % (2 * SEGMENTS), (2 * k + 3) % (2 * SEGMENTS)
+        nxt_inner, nxt_outer = (2 * k + 2) % count, (2 * k + 3) % count
         triangles += [inner, outer, nxt_outer, inner, nxt_outer, nxt_inner]
     return points, triangles
 
@@ -57,11 +66,11 @@ def plate_face_2d() -> tuple[list[tuple[float, float]], list[int]]:
     """
     points: list[tuple[float, float]] = []
     triangles: list[int] = []
-    u0 = -g.FRAME_WIDTH / 2 + g.SIDE_MARGIN + g.PITCH / 2
-    v0 = -g.FRAME_HEIGHT / 2 + g.BOTTOM_MARGIN + g.PITCH / 2
+    u0 = -g.FRAME_WIDTH / 2 + g.SIDE_MARGIN + g.COL_PITCH / 2
+    v0 = -g.FRAME_HEIGHT / 2 + g.BOTTOM_MARGIN + g.ROW_PITCH / 2
     for row in range(g.ROWS):
         for col in range(g.COLS):
-            ring, tris = _cell_ring(u0 + col * g.PITCH, v0 + row * g.PITCH)
+            ring, tris = _cell_ring(u0 + col * g.COL_PITCH, v0 + row * g.ROW_PITCH)
             triangles += [len(points) + i for i in tris]
             points += ring
     for a_u, a_v, b_u, b_v in _margin_quads():

@@ -10,8 +10,13 @@ what was asked of them.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import functools
+import os
+import sys
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -28,6 +33,8 @@ SKIN = (0.87, 0.68, 0.56, 1.0)
 PIECE_RGBA = {"Y": (0.98, 0.82, 0.06, 1.0), "R": (0.82, 0.06, 0.06, 1.0)}
 DISC_AXIS_ALONG_X = (0.0, 0.7071067811865476, 0.0, 0.7071067811865476)
 PARK_X = -1.5
+TIME_STEP = 1 / 480
+CCD_RADIUS = 0.002
 
 
 @dataclass
@@ -101,24 +108,27 @@ class Scene:
 
     def rest_arms(self) -> None:
         """Both arms raised aside, clear of the camera's view of the board."""
-        self.set_joints(baxter.ARM_JOINTS, baxter.ARM_READY)
-        self.set_joints(baxter.OTHER_ARM_JOINTS, baxter.OTHER_ARM_READY)
-        self.set_joints(baxter.FINGER_JOINTS, (0.02, -0.02))
+        for arm in baxter.ARMS:
+            self.set_joints(arm.joints, arm.ready)
+            self.set_joints(arm.fingers, arm.finger_open)
+
+    def cell_of(self, disc: Disc) -> tuple[int, int] | None:
+        """(row, column) of the cell a disc is in, or None when it is not in the board."""
+        (x, y, z), _ = self.pb.getBasePositionAndOrientation(disc.body,
+                                                             physicsClientId=self.client)
+        col = round(g.COLS / 2 - 0.5 - y / g.COL_PITCH)
+        row = round((z - g.FRAME_BOTTOM_Z - g.BOTTOM_MARGIN) / g.ROW_PITCH - 0.5)
+        inside = abs(x - g.BOARD_X) < g.FRAME_DEPTH / 2 and 0 <= col < g.COLS
+        return (row, col) if inside and 0 <= row < g.ROWS else None
 
     def true_board(self) -> Board:
         """The board as the simulation has it: each disc in play at the cell it rests in."""
         cells: list[tuple[str, ...]] = [()] * (g.ROWS * g.COLS)
         for disc in self.discs:
-            if disc.piece is None:
-                continue
-            (x, y, z), _ = self.pb.getBasePositionAndOrientation(
-                disc.body, physicsClientId=self.client
-            )
-            col = round(g.COLS / 2 - 0.5 - y / g.PITCH)
-            row = round((z - g.FRAME_BOTTOM_Z - g.BOTTOM_MARGIN) / g.PITCH - 0.5)
-            inside = abs(x - g.BOARD_X) < g.FRAME_DEPTH and 0 <= col < g.COLS
-            if inside and 0 <= row < g.ROWS:
-                cells[row * g.COLS + col] = (*cells[row * g.COLS + col], disc.piece)
+            where = self.cell_of(disc) if disc.piece is not None else None
+            if where is not None and disc.piece is not None:
+                cell = where[0] * g.COLS + where[1]
+                cells[cell] = (*cells[cell], disc.piece)
         return Board(rows=g.ROWS, cols=g.COLS, cells=tuple(cells))
 
 
@@ -151,10 +161,10 @@ def _build_board(pb: Any, client: int) -> list[int]:
         _box(pb, client, plate_half, (g.BOARD_X + offset, 0, mid_z), BLUE, plate_visual()),
     ]
     slot_half_depth = g.SLOT_GAP / 2
-    wall_height = g.ROWS * g.PITCH
+    wall_height = g.ROWS * g.ROW_PITCH
     wall_z = g.FRAME_BOTTOM_Z + g.BOTTOM_MARGIN + wall_height / 2
     for k in range(g.COLS + 1):
-        y = (g.COLS / 2 - k) * g.PITCH
+        y = (g.COLS / 2 - k) * g.COL_PITCH
         width = g.DIVIDER
         if k in (0, g.COLS):  # the frame's sides, outside the grid of holes
             width = g.SIDE_MARGIN
@@ -182,7 +192,9 @@ def _build_discs(pb: Any, client: int) -> list[Disc]:
     for _ in range(g.ROWS * g.COLS):
         body = pb.createMultiBody(0.005, collision, visual, (PARK_X, 0, 0.02), DISC_AXIS_ALONG_X,
                                   physicsClientId=client)
+        # Swept-sphere CCD: a disc falling 25 cm moves more than its thickness per step.
         pb.changeDynamics(body, -1, lateralFriction=0.3, restitution=0.05,
+                          ccdSweptSphereRadius=CCD_RADIUS,
                           physicsClientId=client)
         discs.append(Disc(body=int(body)))
     return discs
@@ -199,11 +211,32 @@ def _build_hand(pb: Any, client: int) -> int:
     return int(pb.createMultiBody(0, -1, visual, (-2.0, 0, 0.1), physicsClientId=client))
 
 
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence what Bullet's C++ prints on descriptors 1 and 2 (its build time, URDF
+    warnings), so a command's own output, JSON included, is all that reaches the terminal.
+    Failures still surface: PyBullet raises them as Python exceptions."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = {fd: os.dup(fd) for fd in (1, 2)}
+    try:
+        with open(os.devnull, "wb") as devnull:
+            for fd in saved:
+                os.dup2(devnull.fileno(), fd)
+        yield
+    finally:
+        ctypes.CDLL(None).fflush(None)  # C's buffered output goes to /dev/null, not later
+        for fd, copy in saved.items():
+            os.dup2(copy, fd)
+            os.close(copy)
+
+
 def _load_baxter(pb: Any, client: int) -> tuple[int, dict[str, int], dict[str, int]]:
     files = baxter.baxter_files()
     pb.setAdditionalSearchPath(str(files.search_path), physicsClientId=client)
-    robot = int(pb.loadURDF(str(files.urdf), (0, 0, g.BAXTER_BASE_Z), useFixedBase=True,
-                            physicsClientId=client))
+    with _quiet_stdout():
+        robot = int(pb.loadURDF(str(files.urdf), (0, 0, g.BAXTER_BASE_Z), useFixedBase=True,
+                                physicsClientId=client))
     joints, links = {}, {}
     for j in range(pb.getNumJoints(robot, physicsClientId=client)):
         info = pb.getJointInfo(robot, j, physicsClientId=client)
@@ -217,11 +250,13 @@ def _load_baxter(pb: Any, client: int) -> tuple[int, dict[str, int], dict[str, i
 
 def load_scene(gui: bool = False) -> Scene:
     """Build the world in a new PyBullet client (DIRECT unless a GUI is asked for)."""
-    import pybullet as pb
-
     started = time.perf_counter()
-    client = pb.connect(pb.GUI if gui else pb.DIRECT)
+    with _quiet_stdout():
+        import pybullet as pb
+
+        client = pb.connect(pb.GUI if gui else pb.DIRECT)
     pb.setGravity(0, 0, -9.81, physicsClientId=client)
+    pb.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, physicsClientId=client)
     floor = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
     floor_visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(4, 4, 0.001),
                                         rgbaColor=FLOOR_GREY, physicsClientId=client)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,6 +24,9 @@ from showme.robotd.scene import Scene
 
 WIDTH, HEIGHT = 640, 480
 FOV_DEGREES = 30.0
+NEAR, FAR = 0.3, 3.0
+CULL_PADDING = 0.05
+"""Metres added around a link's collision box: its meshes reach a little beyond it."""
 Vec = tuple[float, float, float]
 
 
@@ -93,6 +97,29 @@ def jittered_light(rng: np.random.Generator) -> Light:
     )
 
 
+def _links_out_of_view(scene: Scene, view: Any, projection: Any) -> list[int]:
+    """Robot links whose (padded) bounding box lies wholly outside the view frustum.
+
+    The CPU renderer rasterises every triangle it is given, visible or not, and most of
+    Baxter is behind its own head camera; leaving those links out of a render changes no
+    pixel and saves about a third of the time.
+    """
+    pb = scene.pb
+    clip_from_world = (np.array(projection).reshape(4, 4).T
+                       @ np.array(view).reshape(4, 4).T)
+    hidden = []
+    for link in scene.robot_colours:
+        low, high = pb.getAABB(scene.robot, link, physicsClientId=scene.client)
+        low, high = np.array(low) - CULL_PADDING, np.array(high) + CULL_PADDING
+        corners = np.array([[x, y, z, 1.0] for x in (low[0], high[0])
+                            for y in (low[1], high[1]) for z in (low[2], high[2])])
+        x, y, z, w = (clip_from_world @ corners.T)
+        if ((x > w).all() or (x < -w).all() or (y > w).all() or (y < -w).all()
+                or (z < -w).all() or (z > w).all()):
+            hidden.append(link)
+    return hidden
+
+
 def capture(
     scene: Scene,
     pose: CameraPose,
@@ -105,14 +132,23 @@ def capture(
     target = np.array(pose.eye) + np.array(pose.forward)
     view = pb.computeViewMatrix(pose.eye, _vec(target), pose.up, physicsClientId=scene.client)
     projection = pb.computeProjectionMatrixFOV(
-        pose.fov, width / height, 0.3, 3.0, physicsClientId=scene.client
+        pose.fov, width / height, NEAR, FAR, physicsClientId=scene.client
     )
-    _, _, rgba, _, _ = pb.getCameraImage(
-        width, height, view, projection,
-        lightDirection=light.direction, lightColor=light.colour,
-        lightAmbientCoeff=light.ambient, lightDiffuseCoeff=light.diffuse,
-        lightSpecularCoeff=light.specular, shadow=0,
-        renderer=pb.ER_TINY_RENDERER, physicsClientId=scene.client,
-    )
+    hidden = _links_out_of_view(scene, view, projection)
+    for link in hidden:
+        pb.changeVisualShape(scene.robot, link, rgbaColor=(0, 0, 0, 0),
+                             physicsClientId=scene.client)
+    try:
+        _, _, rgba, _, _ = pb.getCameraImage(
+            width, height, view, projection,
+            lightDirection=light.direction, lightColor=light.colour,
+            lightAmbientCoeff=light.ambient, lightDiffuseCoeff=light.diffuse,
+            lightSpecularCoeff=light.specular, shadow=0,
+            renderer=pb.ER_TINY_RENDERER, physicsClientId=scene.client,
+        )
+    finally:
+        for link in hidden:
+            pb.changeVisualShape(scene.robot, link, rgbaColor=scene.robot_colours[link],
+                                 physicsClientId=scene.client)
     pixels = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)
     return np.ascontiguousarray(pixels[:, :, 2::-1])

@@ -8,7 +8,9 @@ or changed, so it is tested on saved PNGs as well as on fresh renders. The steps
 2. its four corners: the region's convex outline reduced to four vertices, then each side
    re-fitted as a line through all the outline points near it, and the corners taken as the
    lines' intersections (sub-pixel, and robust to the odd notch in the outline);
-3. perspective rectification of the frame to a metric image, 1 px per mm;
+3. perspective rectification of the frame to a metric image, 1 px per mm, done twice: the
+   outline seen from above includes the back plate's top edge, so the top corners are
+   moved down to where the plate's solid web between the holes matches the image best;
 4. a check that what was rectified really is a board: blue between the holes and not blue
    in most of them; a blue box or a blue sky does not pass;
 5. every cell classified from the pixels near its hole's centre: red or yellow if most of
@@ -157,14 +159,68 @@ def _refit_sides(contour: NDArray[np.int32], quad: NDArray[np.float64]) -> NDArr
     return np.array(corners)
 
 
-def _rectify(image: Image, quad: NDArray[np.float64]) -> Image:
+def _homography(quad: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The map from image pixels to the rectified frame, for a quad TL, TR, BR, BL."""
     import cv2
 
     width, height = rectified_size()
     target = np.array([[0, 0], [width, 0], [width, height], [0, height]], dtype=np.float32)
-    homography = cv2.getPerspectiveTransform(quad.astype(np.float32), target)
-    return np.asarray(cv2.warpPerspective(image, homography, (width, height),
+    return np.asarray(cv2.getPerspectiveTransform(quad.astype(np.float32), target))
+
+
+def _rectify(image: Image, homography: NDArray[np.float64]) -> Image:
+    import cv2
+
+    return np.asarray(cv2.warpPerspective(image, homography, rectified_size(),
                                           flags=cv2.INTER_LINEAR), dtype=np.uint8)
+
+
+@functools.cache
+def _plate_pattern() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(x, y) of rectified pixels of the solid plate, and of the middles of the holes."""
+    width, height = rectified_size()
+    ys, xs = np.mgrid[2 : height - 2 : 2, 2 : width - 2 : 2]
+    solid = np.ones(xs.shape, dtype=bool)
+    middle = np.zeros(xs.shape, dtype=bool)
+    for cell in range(g.ROWS * g.COLS):
+        cx, cy = hole_centre_px(*divmod(cell, g.COLS))
+        distance = (xs - cx) ** 2 + (ys - cy) ** 2
+        solid &= distance > ((g.HOLE_RADIUS + 0.0005) * PX_PER_M) ** 2
+        middle |= distance <= (SAMPLE_RADIUS * PX_PER_M) ** 2
+    def points(mask: NDArray[np.bool_]) -> NDArray[np.float64]:
+        return np.stack([xs[mask], ys[mask]], axis=1).astype(np.float64)
+
+    return points(solid), points(middle)
+
+
+def _lower_top_edge(blue: NDArray[np.bool_], homography: NDArray[np.float64],
+                    quad: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Move the top corners down onto the front plate's top edge.
+
+    Seen from above, the back plate's top edge shows above the front plate's, so the blue
+    outline is taller than the front plate. The true top is where the plate pattern lines up
+    best with the image: solid plate blue, the middles of the holes not blue.
+    """
+    width, height = rectified_size()
+    solid, middle = _plate_pattern()
+
+    def share_blue(points: NDArray[np.float64], tops: NDArray[np.float64]) -> NDArray[Any]:
+        xs = np.clip(points[:, 0].round().astype(np.intp), 0, width - 1)
+        ys = tops[:, None] + points[None, :, 1] * (height - tops[:, None]) / height
+        ys = np.clip(ys.round().astype(np.intp), 0, height - 1)
+        return np.asarray(blue[ys, xs[None, :]].mean(axis=1))
+
+    best = 0.0
+    for step, span in ((2.0, 0.12 * height), (0.5, 2.0)):  # coarse, then fine around it
+        tops = np.arange(max(0.0, best - span), best + span + step, step)
+        scores = share_blue(solid, tops) - share_blue(middle, tops)
+        best = float(tops[int(np.argmax(scores))])
+    inverse = np.linalg.inv(homography)
+    refined = quad.copy()
+    for k, x in ((0, 0.0), (1, float(width))):
+        point = inverse @ np.array([x, best, 1.0])
+        refined[k] = point[:2] / point[2]
+    return refined
 
 
 def _hue_classes(hsv: Image) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
@@ -199,7 +255,11 @@ def detect_board(image: Image) -> BoardObservation:
     blue = cv2.morphologyEx(blue, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
     contour = _frame_contour(blue)
     quad = _refit_sides(contour, _four_corners(contour))
-    rectified = np.asarray(cv2.cvtColor(_rectify(image, quad), cv2.COLOR_BGR2HSV), np.uint8)
+    first = np.asarray(cv2.cvtColor(_rectify(image, _homography(quad)), cv2.COLOR_BGR2HSV),
+                       np.uint8)
+    quad = _lower_top_edge(_hue_classes(first)[2], _homography(quad), quad)
+    rectified = np.asarray(cv2.cvtColor(_rectify(image, _homography(quad)), cv2.COLOR_BGR2HSV),
+                           np.uint8)
     red, yellow, blue_px = _hue_classes(rectified)
     _check_board_pattern(blue_px)
     cells: list[tuple[str, ...]] = []

@@ -56,6 +56,8 @@ class Scene:
     hand: int
     load_seconds: float
     board_bodies: list[int] = field(default_factory=list)
+    robot_colours: dict[int, tuple[float, ...]] = field(default_factory=dict)
+    """Each robot link's own colour, to restore after a render that culled the link."""
 
     def park(self, disc: Disc) -> None:
         """Put a disc away, out of the board and out of sight."""
@@ -274,6 +276,10 @@ def load_scene(gui: bool = False) -> Scene:
     robot, joints, links = _load_baxter(pb, client)
     scene = Scene(pb=pb, client=client, robot=robot, joints=joints, links=links, discs=discs,
                   hand=hand, load_seconds=0.0, board_bodies=board_bodies)
+    scene.robot_colours = {
+        int(shape[1]): tuple(shape[7])
+        for shape in pb.getVisualShapeData(robot, physicsClientId=client)
+    }
     scene.reset()
     scene.rest_arms()
     scene.load_seconds = time.perf_counter() - started

@@ -34,6 +34,8 @@ examples:
   robotd play-demo -o demo/
 
 The camera is Baxter's head camera aimed at the board; images are 640x480 PNG.
+Exit codes: 0 done; 1 bench missed a figure (a board misread, a disc in the wrong column);
+2 bad input (malformed BOARD, unreadable image, no board in the image).
 """
 
 out = Console()
@@ -165,7 +167,8 @@ def build_parser() -> argparse.ArgumentParser:
                             description="Set a board up in the scene and save the head "
                             "camera's picture of it as PNG.")
     render.add_argument("--board", required=True, metavar="BOARD", help=BOARD_HELP)
-    render.add_argument("-o", "--output", required=True, type=Path, metavar="OUT.png")
+    render.add_argument("-o", "--output", required=True, type=Path, metavar="OUT.png",
+                        help="where to write the 640x480 picture")
     render.add_argument("--diagram", action="store_true",
                         help="also write a flat 2-D diagram as OUT-diagram.png and print it")
     render.add_argument("--json", action="store_true", help="print what was written as JSON")
@@ -174,7 +177,8 @@ def build_parser() -> argparse.ArgumentParser:
     perceive = sub.add_parser("perceive", help="read the board in a picture",
                               description="Find the board in an image, read every cell and "
                               "print the board in BOARD notation. Exit 2 if no board is found.")
-    perceive.add_argument("image", type=Path, metavar="IMAGE.png")
+    perceive.add_argument("image", type=Path, metavar="IMAGE.png",
+                          help="a colour picture of the board, e.g. from `robotd render`")
     perceive.add_argument("--json", action="store_true",
                           help='print {"board": ..., "confidence": [42 cells], "ms": ...}; '
                           "confidence is listed cell by cell, row 0 (bottom) first")
@@ -184,8 +188,10 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Render random legal boards, perceive them and compare; "
                            "print boards, cell_accuracy, board_accuracy, render_ms_median, "
                            "perceive_ms_median. Exit 1 if a board or a placement came out wrong.")
-    bench.add_argument("--boards", type=int, default=100, metavar="N")
-    bench.add_argument("--seed", type=int, default=1, metavar="S")
+    bench.add_argument("--boards", type=int, default=100, metavar="N",
+                       help="how many random boards to render and perceive (default 100)")
+    bench.add_argument("--seed", type=int, default=1, metavar="S",
+                       help="seed of the boards, poses and lights: same seed, same run")
     bench.add_argument("--jitter", action="store_true",
                        help="move the camera (2-4 cm, 3-5 degrees) and change the light per board")
     bench.add_argument("--placements", action="store_true",
@@ -197,9 +203,11 @@ def build_parser() -> argparse.ArgumentParser:
                           description="Baxter places a few discs with its arm; writes the "
                           "camera's pictures before and after, an overview, and the boards "
                           "it perceived.")
-    demo.add_argument("-o", "--output", required=True, type=Path, metavar="DIR")
-    demo.add_argument("--discs", type=int, default=4, metavar="N")
-    demo.add_argument("--seed", type=int, default=1, metavar="S")
+    demo.add_argument("-o", "--output", required=True, type=Path, metavar="DIR",
+                      help="folder for the pictures and boards.json (created if missing)")
+    demo.add_argument("--discs", type=int, default=4, metavar="N",
+                      help="how many discs Baxter places, alternating yellow and red")
+    demo.add_argument("--seed", type=int, default=1, metavar="S", help="seed of the columns")
     demo.set_defaults(run=cmd_play_demo)
     return parser
 

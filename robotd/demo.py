@@ -23,7 +23,8 @@ from showme.robotd.synthesis import diagram_image, encode_png
 from showme.schema.game import CONNECT4
 from showme.schema.notation import format_board
 
-OVERVIEW = CameraPose(eye=(2.0, 0.9, 1.6), forward=(-0.80, -0.38, -0.36), fov=50.0)
+OVERVIEW = CameraPose(eye=(1.75, 0.8, 1.55), forward=(-0.831, -0.458, -0.315), fov=50.0)
+"""From the teacher's side of the table, a little to Baxter's left: robot, arms and board."""
 
 
 def _snapshot(scene: Scene, folder: Path, name: str) -> str:

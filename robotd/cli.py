@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -47,10 +48,18 @@ def _fail(message: str, code: int = 2) -> int:
     return code
 
 
+class NoDisplayError(RuntimeError):
+    pass
+
+
 def _scene(args: argparse.Namespace) -> Any:
     from showme.robotd.scene import load_scene, shared_scene
 
-    return load_scene(gui=True) if args.gui else shared_scene()
+    if not args.gui:
+        return shared_scene()
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise NoDisplayError("--gui needs a display (DISPLAY is not set); leave it out")
+    return load_scene(gui=True)
 
 
 def cmd_render(args: argparse.Namespace) -> int:
@@ -214,7 +223,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    code: int = args.run(args)
+    try:
+        code: int = args.run(args)
+    except NoDisplayError as error:
+        return _fail(str(error))
     return code
 
 

@@ -107,6 +107,10 @@ def _frame_contour(blue: NDArray[Any]) -> NDArray[np.int32]:
     largest = max(contours, key=cv2.contourArea)
     if cv2.contourArea(largest) < MIN_FRAME_SHARE * blue.shape[0] * blue.shape[1]:
         raise NoBoardError("no board: the largest blue region is too small to be a frame")
+    x, y, w, h = cv2.boundingRect(largest)
+    if x <= 0 or y <= 0 or x + w >= blue.shape[1] or y + h >= blue.shape[0]:
+        # A frame cut by the image's edge would be read with invented corners.
+        raise NoBoardError("no board wholly in view: the blue region runs off the image")
     return np.asarray(largest, dtype=np.int32)
 
 

@@ -60,3 +60,12 @@ def test_an_image_without_a_board_is_refused(scene: Scene) -> None:
         with pytest.raises(NoBoardError, match="no board") as refused:
             detect_board(image)
         assert "\n" not in str(refused.value), name
+
+
+def test_a_board_cut_by_the_image_edge_is_refused(scene: Scene) -> None:
+    board = parse_board(CONNECT4, "YR...../......./......./......./......./.......")
+    image = render_board(scene, board)
+    observation = detect_board(image)
+    left = int(min(x for x, _ in observation.corners))
+    with pytest.raises(NoBoardError, match="wholly in view"):
+        detect_board(np.ascontiguousarray(image[:, left + 40 :]))

@@ -161,17 +161,10 @@ def cmd_play_demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="robotd",
-        description="The simulated Baxter of showme: a Connect Four board in PyBullet, "
-        "seen by a camera and read by OpenCV.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    parser.add_argument("--gui", action="store_true",
-                        help="open PyBullet's window (needs a display); default: no window")
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+Commands = Any  # argparse's subparsers action has no public type
 
+
+def _add_render(sub: Commands) -> None:
     render = sub.add_parser("render", help="picture a board in the scene, as the robot sees it",
                             description="Set a board up in the scene and save the head "
                             "camera's picture of it as PNG.")
@@ -183,6 +176,8 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("--json", action="store_true", help="print what was written as JSON")
     render.set_defaults(run=cmd_render)
 
+
+def _add_perceive(sub: Commands) -> None:
     perceive = sub.add_parser("perceive", help="read the board in a picture",
                               description="Find the board in an image, read every cell and "
                               "print the board in BOARD notation. Exit 2 if no board is found.")
@@ -193,6 +188,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "confidence is listed cell by cell, row 0 (bottom) first")
     perceive.set_defaults(run=cmd_perceive)
 
+
+def _add_bench(sub: Commands) -> None:
     bench = sub.add_parser("bench", help="measure perception (and placements) on random boards",
                            description="Render random legal boards, perceive them and compare; "
                            "print boards, cell_accuracy, board_accuracy, render_ms_median, "
@@ -208,6 +205,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     bench.set_defaults(run=cmd_bench)
 
+
+def _add_play_demo(sub: Commands) -> None:
     demo = sub.add_parser("play-demo", help="Baxter places discs; pictures before and after",
                           description="Baxter places a few discs with its arm; writes the "
                           "camera's pictures before and after, an overview, and the boards "
@@ -218,6 +217,20 @@ def build_parser() -> argparse.ArgumentParser:
                       help="how many discs Baxter places, alternating yellow and red")
     demo.add_argument("--seed", type=int, default=1, metavar="S", help="seed of the columns")
     demo.set_defaults(run=cmd_play_demo)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="robotd",
+        description="The simulated Baxter of showme: a Connect Four board in PyBullet, "
+        "seen by a camera and read by OpenCV.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--gui", action="store_true",
+                        help="open PyBullet's window (needs a display); default: no window")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for add in (_add_render, _add_perceive, _add_bench, _add_play_demo):
+        add(sub)
     return parser
 
 

@@ -11,10 +11,7 @@ what was asked of them.
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import functools
-import os
-import sys
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -23,6 +20,7 @@ from typing import Any
 from showme.robotd import baxter
 from showme.robotd import geometry as g
 from showme.robotd.plate_mesh import plate_mesh
+from showme.robotd.quiet import quiet_native_output
 from showme.schema.board import Board
 
 BLUE = (0.05, 0.25, 0.80, 1.0)
@@ -84,6 +82,30 @@ class Scene:
                 )
                 return disc
         raise RuntimeError("all 42 discs are on the board")
+
+    @contextlib.contextmanager
+    def hypothetical(self) -> Iterator[None]:
+        """Set up another board for a while; the game on the table is put back afterwards.
+
+        A visual question must not disturb the real game: every disc's pose, velocity and
+        piece is recorded and restored.
+        """
+        pb, client = self.pb, self.client
+        saved = [(disc, disc.piece, pb.getBasePositionAndOrientation(disc.body,
+                                                                     physicsClientId=client),
+                  pb.getBaseVelocity(disc.body, physicsClientId=client))
+                 for disc in self.discs]
+        try:
+            yield
+        finally:
+            for disc, piece, (position, orientation), (linear, angular) in saved:
+                pb.resetBasePositionAndOrientation(disc.body, position, orientation,
+                                                   physicsClientId=client)
+                pb.resetBaseVelocity(disc.body, linear, angular, physicsClientId=client)
+                disc.piece = piece
+                if piece is not None:
+                    pb.changeVisualShape(disc.body, -1, rgbaColor=PIECE_RGBA[piece],
+                                         physicsClientId=client)
 
     def show(self, board: Board) -> None:
         """Set the discs of a (legal) board directly in their cells, for rendering."""
@@ -213,30 +235,10 @@ def _build_hand(pb: Any, client: int) -> int:
     return int(pb.createMultiBody(0, -1, visual, (-2.0, 0, 0.1), physicsClientId=client))
 
 
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """Silence what Bullet's C++ prints on descriptors 1 and 2 (its build time, URDF
-    warnings), so a command's own output, JSON included, is all that reaches the terminal.
-    Failures still surface: PyBullet raises them as Python exceptions."""
-    sys.stdout.flush()
-    sys.stderr.flush()
-    saved = {fd: os.dup(fd) for fd in (1, 2)}
-    try:
-        with open(os.devnull, "wb") as devnull:
-            for fd in saved:
-                os.dup2(devnull.fileno(), fd)
-        yield
-    finally:
-        ctypes.CDLL(None).fflush(None)  # C's buffered output goes to /dev/null, not later
-        for fd, copy in saved.items():
-            os.dup2(copy, fd)
-            os.close(copy)
-
-
 def _load_baxter(pb: Any, client: int) -> tuple[int, dict[str, int], dict[str, int]]:
     files = baxter.baxter_files()
     pb.setAdditionalSearchPath(str(files.search_path), physicsClientId=client)
-    with _quiet_stdout():
+    with quiet_native_output():
         robot = int(pb.loadURDF(str(files.urdf), (0, 0, g.BAXTER_BASE_Z), useFixedBase=True,
                                 physicsClientId=client))
     joints, links = {}, {}
@@ -253,7 +255,7 @@ def _load_baxter(pb: Any, client: int) -> tuple[int, dict[str, int], dict[str, i
 def load_scene(gui: bool = False) -> Scene:
     """Build the world in a new PyBullet client (DIRECT unless a GUI is asked for)."""
     started = time.perf_counter()
-    with _quiet_stdout():
+    with quiet_native_output():
         import pybullet as pb
 
         client = pb.connect(pb.GUI if gui else pb.DIRECT)

@@ -27,10 +27,12 @@ TEXT_STYLE = {"Y": "bold yellow", "R": "bold red", None: "grey50"}
 def render_board(
     scene: Scene, board: Board, pose: CameraPose | None = None, light: Light | None = None
 ) -> Image:
-    """The board set up in the scene, as the head camera sees it (BGR)."""
+    """The board set up in the scene, as the head camera sees it (BGR); the game on the
+    table is left as it was."""
     require_valid(CONNECT4, board)
-    scene.show(board)
-    return capture(scene, pose or head_camera_pose(scene), light or Light())
+    with scene.hypothetical():
+        scene.show(board)
+        return capture(scene, pose or head_camera_pose(scene), light or Light())
 
 
 def encode_png(image: Image) -> bytes:

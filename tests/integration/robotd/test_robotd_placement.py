@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pytest
 
@@ -10,9 +11,11 @@ from showme.robotd.arm import ColumnFullError, drop_by_hand, joint_limits, place
 from showme.robotd.bench import bench_placements
 from showme.robotd.camera import capture, head_camera_pose
 from showme.robotd.perception import detect_board
+from showme.robotd.robot import Robot
 from showme.robotd.scene import Scene
 from showme.schema.board import Board
 from showme.schema.game import CONNECT4
+from showme.schema.notation import parse_board
 
 
 def test_42_arm_placements_fill_the_board_as_asked(scene: Scene) -> None:
@@ -46,3 +49,16 @@ def test_the_teachers_hand_drops_a_disc_and_reset_empties_the_board(scene: Scene
     scene.reset()
     assert scene.true_board() == Board.empty(CONNECT4)
     assert not np.any([d.piece for d in scene.discs])
+
+
+def test_a_hypothetical_render_leaves_the_game_on_the_table(scene: Scene) -> None:
+    robot = Robot(scene)
+    robot.reset()
+    robot.place(2, "Y")
+    robot.place(2, "R", by="hand")
+    game = robot.true_board()
+    question = parse_board(CONNECT4, "YYYY.../RRR..../......./......./......./.......")
+    assert detect_board(cv2.imdecode(np.frombuffer(robot.render(question), np.uint8),
+                                     cv2.IMREAD_COLOR)).board == question
+    assert robot.true_board() == game
+    assert robot.observe().seen.board == game

@@ -1,12 +1,13 @@
-"""Putting discs into the board: by Baxter's right arm, or by the teacher's hand.
+"""Putting discs into the board: by Baxter's arms, or by the teacher's hand.
 
-The arm is moved kinematically through poses solved by PyBullet's damped-least-squares
-inverse kinematics, with Baxter's joint limits from the URDF as bounds; every solution is
-clipped to the limits and checked by forward kinematics, and its position error is
-reported. The gripper points down with its fingers closing across the disc's thickness, so
-the disc hangs in the board's plane. Once the disc is let go only physics moves it: it
-falls between the plates, down its column, and the placement reports the cell where it
-came to rest (read back from the simulation, not assumed).
+The left arm serves columns 0-2 and the right arm columns 3-6, each on its own side. An
+arm moves kinematically, in joint space, through an approach pose to the release pose
+above the column; each pose is solved by PyBullet's inverse kinematics, clipped to the
+URDF's joint limits and checked by forward kinematics, and the position error of the
+release pose is reported. The gripper points down with its fingers closing across the
+disc's thickness, so the disc hangs in the board's plane. Once the disc is let go only
+physics moves it: it falls between the plates, down its column, and the placement reports
+the cell where it came to rest (read back from the simulation, not assumed).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 
 from showme.robotd import baxter
 from showme.robotd import geometry as g
-from showme.robotd.scene import DISC_AXIS_ALONG_X, Disc, Scene
+from showme.robotd.scene import DISC_AXIS_ALONG_X, HAND_PARK, Disc, Scene
 
 GRIPPER_DOWN = (0.7071067811865476, 0.7071067811865476, 0.0, 0.0)
 """Gripper z axis pointing down, fingers closing along world x (across the disc)."""
@@ -28,6 +29,8 @@ GRIP_DEPTH = g.DISC_RADIUS - 0.008
 APPROACH_HEIGHT = 0.10
 IK_ROUNDS = 30
 IK_TOLERANCE = 1e-4
+MOTION_FRAMES = 8
+"""Joint-space frames per motion: the disc is carried, not teleported (seen with --gui)."""
 SETTLE_CHECK_EVERY = 6
 MAX_SETTLE_STEPS = 720
 
@@ -105,6 +108,25 @@ def _hold(scene: Scene, disc: Disc, at: tuple[float, float, float]) -> None:
     scene.pb.resetBaseVelocity(disc.body, (0, 0, 0), (0, 0, 0), physicsClientId=scene.client)
 
 
+def _joint_pose(scene: Scene, arm: baxter.Arm) -> np.ndarray:
+    return np.array([scene.pb.getJointState(scene.robot, scene.joints[n],
+                                            physicsClientId=scene.client)[0]
+                     for n in arm.joints])
+
+
+def _move(scene: Scene, arm: baxter.Arm, disc: Disc, target: tuple[float, float, float]) -> float:
+    """Carry the held disc to a target along a straight line in joint space; the IK error."""
+    start = _joint_pose(scene, arm)
+    error = reach(scene, arm, target)
+    goal = _joint_pose(scene, arm)
+    for share in np.linspace(0.0, 1.0, MOTION_FRAMES + 1)[1:]:
+        pose = start + share * (goal - start)
+        scene.set_joints(arm.joints, tuple(float(q) for q in pose))
+        held = gripper_position(scene, arm) - np.array([0.0, 0.0, GRIP_DEPTH])
+        _hold(scene, disc, (float(held[0]), float(held[1]), float(held[2])))
+    return error
+
+
 def _settle(scene: Scene, disc: Disc) -> tuple[tuple[int, int] | None, int]:
     """Step until the disc stops moving; the cell it rests in and the steps it took."""
     pb = scene.pb
@@ -138,9 +160,7 @@ def place_by_arm(scene: Scene, column: int, piece: str) -> Placement:
     approach = (grip[0] - 0.08, grip[1], grip[2] + APPROACH_HEIGHT)
     scene.set_joints(arm.fingers, arm.finger_closed)
     for waypoint in (approach, grip):
-        error = reach(scene, arm, waypoint)
-        held = gripper_position(scene, arm) - np.array([0.0, 0.0, GRIP_DEPTH])
-        _hold(scene, disc, (float(held[0]), float(held[1]), float(held[2])))
+        error = _move(scene, arm, disc, waypoint)
     scene.set_joints(arm.fingers, arm.finger_open)
     landed, steps = _settle(scene, disc)
     reach(scene, arm, approach)
@@ -159,6 +179,6 @@ def drop_by_hand(scene: Scene, column: int, piece: str) -> Placement:
                                              physicsClientId=scene.client)
     _hold(scene, disc, release.as_tuple())
     landed, steps = _settle(scene, disc)
-    scene.pb.resetBasePositionAndOrientation(scene.hand, (-2.0, 0, 0.1), (0, 0, 0, 1),
+    scene.pb.resetBasePositionAndOrientation(scene.hand, HAND_PARK, (0, 0, 0, 1),
                                              physicsClientId=scene.client)
     return Placement("hand", column, piece, landed, 0.0, steps, time.perf_counter() - started)

@@ -31,6 +31,7 @@ SKIN = (0.87, 0.68, 0.56, 1.0)
 PIECE_RGBA = {"Y": (0.98, 0.82, 0.06, 1.0), "R": (0.82, 0.06, 0.06, 1.0)}
 DISC_AXIS_ALONG_X = (0.0, 0.7071067811865476, 0.0, 0.7071067811865476)
 PARK_X = -1.5
+HAND_PARK = (-2.0, 0.0, 0.1)
 TIME_STEP = 1 / 480
 CCD_RADIUS = 0.002
 
@@ -232,7 +233,7 @@ def _build_hand(pb: Any, client: int) -> int:
         visualFramePositions=[[0.0, 0.0, 0.0], [-0.03, 0.0, -0.05]],
         rgbaColors=[SKIN, SKIN], physicsClientId=client,
     )
-    return int(pb.createMultiBody(0, -1, visual, (-2.0, 0, 0.1), physicsClientId=client))
+    return int(pb.createMultiBody(0, -1, visual, HAND_PARK, physicsClientId=client))
 
 
 def _load_baxter(pb: Any, client: int) -> tuple[int, dict[str, int], dict[str, int]]:

@@ -131,7 +131,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
         task = progress.add_task("boards", total=args.boards)
         result = bench.bench_perception(scene, args.boards, args.seed, args.jitter,
                                         lambda: progress.advance(task))
-        figures.update(result.figures())
+        if args.boards:
+            figures.update(result.figures())
         if args.placements:
             task = progress.add_task("placements", total=42)
             placements, expected = bench.bench_placements(scene, args.seed,

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -149,8 +150,13 @@ def _check_column(scene: Scene, column: int) -> None:
         raise ColumnFullError(f"column {column} is full")
 
 
-def place_by_arm(scene: Scene, column: int, piece: str) -> Placement:
-    """Baxter holds a disc, moves it above the column, lets it go; physics does the rest."""
+def place_by_arm(scene: Scene, column: int, piece: str,
+                 before_release: Callable[[], None] | None = None) -> Placement:
+    """Baxter holds a disc, moves it above the column, lets it go; physics does the rest.
+
+    `before_release` is called while the disc is held above the column (the demo takes a
+    picture then).
+    """
     started = time.perf_counter()
     _check_column(scene, column)
     arm = baxter.arm_for_column(column)
@@ -161,6 +167,8 @@ def place_by_arm(scene: Scene, column: int, piece: str) -> Placement:
     scene.set_joints(arm.fingers, arm.finger_closed)
     for waypoint in (approach, grip):
         error = _move(scene, arm, disc, waypoint)
+    if before_release is not None:
+        before_release()
     scene.set_joints(arm.fingers, arm.finger_open)
     landed, steps = _settle(scene, disc)
     reach(scene, arm, approach)

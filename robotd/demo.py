@@ -1,7 +1,8 @@
 """A short scene of play: Baxter puts a few discs in, the camera reads the board.
 
 Writes to a folder: the head camera's picture before and after (`before.png`, `after.png`),
-an overview of Baxter at the table (`overview-before.png`, `overview-after.png`), the flat
+an overview of Baxter at the table (`overview-before.png`, `overview-after.png`, and
+`holding.png` with the first disc held above its column), the flat
 diagram of what was perceived (`after-diagram.png`), and `boards.json` with the true and
 perceived boards and every placement.
 """
@@ -41,9 +42,13 @@ def play_demo(scene: Scene, folder: Path, discs: int, seed: int) -> list[str]:
     before = _snapshot(scene, folder, "before")
     heights = [0] * g.COLS
     placements = []
+    def picture_holding() -> None:
+        (folder / "holding.png").write_bytes(encode_png(capture(scene, OVERVIEW)))
+
     for turn in range(min(discs, g.ROWS * g.COLS)):
         col = int(rng.choice([c for c in range(g.COLS) if heights[c] < g.ROWS]))
-        placements.append(place_by_arm(scene, col, "YR"[turn % 2]))
+        placements.append(place_by_arm(scene, col, "YR"[turn % 2],
+                                       picture_holding if turn == 0 else None))
         heights[col] += 1
     after = _snapshot(scene, folder, "after")
     perceived = detect_board(capture(scene, head_camera_pose(scene))).board

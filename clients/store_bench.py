@@ -24,7 +24,7 @@ from showme.service.store.bench import LearnerFold, run_store_bench
 LEARNER: LearnerFold[LearnerState] = LearnerFold(
     "learning core", LearnerState(), evolve, state_to_json, state_from_json, SNAPSHOT_VERSION
 )
-PARAMS = {"p_u": 1e-4, "max_turns": 10**7, "noise": 0.1}
+PARAMS = {"p_u": 5e-5, "max_turns": 10**7, "noise": 0.1}
 
 
 def start(session_id: str) -> Event:

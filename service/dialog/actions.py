@@ -102,9 +102,7 @@ def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) 
     act = RequestInfo(player=rule.player, rule=rule.id, functions=functions)
     if len(functions) > 1 and (rule.id, act.formal()) in state.asked:
         return None  # a compound is asked once; a single one until its belief is settled
-    boards = denote(state, act)[0]
-    shows_only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
-    if not boards or (shows_only_base and Permute() not in functions):
+    if not _shows_something_new(state, rule, functions):
         return None
     keys = [_component(f) for f in functions]
     if not all(is_open(state, rule, k) for k in keys):
@@ -112,6 +110,20 @@ def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) 
     effects = effects_of(state, act)
     category = "property" if functions[0].family == "property" else functions[0].family
     return Candidate(act, category, effects, compound=len(functions) > 1)
+
+
+def _shows_something_new(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> bool:
+    """The question's boards exist and are not just the demonstration itself (Permute is
+    about the order of placing the very same board). A compound with AddPiece shows
+    something when its shift does and the other player has somewhere to play, which spares
+    building every one of its boards just to ask whether there are any."""
+    shifts = tuple(f for f in functions if not isinstance(f, AddPiece))
+    if len(shifts) < len(functions) and shifts:
+        other = RequestOtherPlayer(player=rule.player, rule=rule.id)
+        return _shows_something_new(state, rule, shifts) and bool(denote(state, other)[0])
+    boards = denote(state, RequestInfo(player=rule.player, rule=rule.id, functions=functions))[0]
+    only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
+    return bool(boards) and (not only_base or Permute() in functions)
 
 
 def _generalising(state: LearnerState, rule: Rule) -> list[Function]:

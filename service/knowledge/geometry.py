@@ -12,6 +12,7 @@ the board.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 Placement = tuple[int, str]
 
@@ -79,6 +80,7 @@ def _ring_step(x: int, y: int, n: int) -> tuple[int, int]:
     return x + 1, y
 
 
+@cache
 def rotate_offset(d_row: int, d_col: int, angle: int) -> tuple[int, int]:
     steps = (angle // 45) % 8
     x, y = d_col, d_row

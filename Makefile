@@ -24,7 +24,7 @@ TYPECHECK := .typecheck
 lint: $(STAMP)
 	$(BIN)/ruff check .
 	rm -rf $(TYPECHECK) && mkdir -p $(TYPECHECK)/showme
-	cp showme/__init__.py showme/py.typed $(TYPECHECK)/showme/
+	cp showme/*.py showme/py.typed $(TYPECHECK)/showme/
 	for d in schema service clients robotd migrations; do [ -d $$d ] && ln -s ../../$$d $(TYPECHECK)/showme/$$d || true; done
 	cd $(TYPECHECK) && ../$(BIN)/mypy --config-file ../pyproject.toml -p showme
 

@@ -1,4 +1,5 @@
-"""The `showme` command: demo, teach, eval."""
+"""The `showme` command: demo, teach, eval, and the Zenoh clients (simteacher, teacher,
+router, bench)."""
 
 from __future__ import annotations
 
@@ -45,16 +46,22 @@ def _print_session(result: SessionResult, as_json: bool) -> None:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
-    _print_session(result, args.json)
-    return 0
+    if args.in_process:
+        result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
+        _print_session(result, args.json)
+        return 0
+    from showme.clients.stack import demo_through_stack
+
+    return demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
 
 
 def cmd_teach(args: argparse.Namespace) -> int:
+    if not args.in_process:
+        from showme.clients.stack import teach_through_stack
+
+        return teach_through_stack(args)
     if args.teacher != "sim":
-        raise SystemExit(
-            f"showme teach: teacher {args.teacher!r} is not available yet; use --teacher sim"
-        )
+        raise SystemExit("showme teach --in-process: only --teacher sim runs in one process")
     result = run_session(
         args.game, args.policy, args.seed, noise=args.noise, max_turns=args.max_turns, p_u=args.pu
     )
@@ -162,12 +169,24 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument("--json", action="store_true", help="print one JSON object")
     demo.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence in each answer")
+    demo.add_argument("--in-process", action="store_true",
+                      help="everything in this process, no daemons (the learning core alone)")
+    demo.add_argument("--symbolic", action="store_true",
+                      help="robotd without the simulation: a board in memory, flat pictures")
     demo.set_defaults(run=cmd_demo)
     teach = sub.add_parser("teach", help="one teaching session with a teacher")
     _session_options(teach)
     teach.add_argument(
-        "--teacher", default="sim", help="sim: the simulated teacher that knows the true rules"
+        "--teacher", default="sim", choices=("sim", "terminal"),
+        help="sim: the oracle that knows the true rules; terminal: you, at this keyboard",
     )
+    teach.add_argument("--in-process", action="store_true", help="no daemons (sim only)")
+    teach.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
+    teach.add_argument("--images", help="folder for the pictures of visual questions")
+    teach.add_argument("--script", choices=("paper",), help="the paper's demonstrations")
+    from showme.clients.wire_cli import teacher_options
+
+    teacher_options(teach)
     teach.add_argument(
         "--policy", type=_choice(list(POLICIES), "policy"), default="best", help=", ".join(POLICIES)
     )
@@ -182,6 +201,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument("--episodes", type=int, default=100)
     ev.set_defaults(run=cmd_eval)
+    from showme.clients.wire_cli import add_wire_commands
+
+    add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))
     return parser
 
 

@@ -1,0 +1,110 @@
+"""Start the daemons as separate processes on loopback, and stop them cleanly.
+
+`showme demo` and `showme teach` use this when nothing is running yet: dialogd listens on
+a free loopback port, the others connect to it, multicast scouting stays off.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import socket
+import subprocess
+import sys
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+STOP_TIMEOUT_S = 10.0
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def endpoint(port: int) -> str:
+    return f"tcp/127.0.0.1:{port}"
+
+
+def dialogd_cmd(port: int, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "showme.service.daemon.dialogd", "--listen", endpoint(port),
+            *extra]
+
+
+def robotd_cmd(port: int, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "showme.robotd.daemon", "--connect", endpoint(port), *extra]
+
+
+def showme_cmd(*args: str) -> list[str]:
+    return [sys.executable, "-m", "showme.clients.cli", *args]
+
+
+@dataclass
+class Stack:
+    port: int
+    procs: list[subprocess.Popen[bytes]] = field(default_factory=list)
+
+    @property
+    def endpoint(self) -> str:
+        return endpoint(self.port)
+
+    def spawn(self, cmd: Sequence[str], quiet: bool = True) -> subprocess.Popen[bytes]:
+        env = dict(os.environ, PYTHONUNBUFFERED="1")
+        proc = subprocess.Popen(list(cmd), env=env, stdin=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL if quiet else None)
+        self.procs.append(proc)
+        return proc
+
+    def stop(self, proc: subprocess.Popen[bytes], sig: int = signal.SIGTERM) -> int:
+        if proc.poll() is None:
+            proc.send_signal(sig)
+        try:
+            return proc.wait(timeout=STOP_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            return proc.wait()
+
+    def stop_all(self) -> None:
+        for proc in reversed(self.procs):
+            self.stop(proc)
+
+
+@contextlib.contextmanager
+def running_stack(*, robot: bool = True, dialogd_args: Sequence[str] = (),
+                  robotd_args: Sequence[str] = (), quiet: bool = True) -> Iterator[Stack]:
+    """dialogd (and robotd unless `robot` is False: then dialogd runs --no-robot)."""
+    stack = Stack(free_port())
+    try:
+        extra = list(dialogd_args) if robot else [*dialogd_args, "--no-robot"]
+        stack.spawn(dialogd_cmd(stack.port, *extra), quiet)
+        if robot:
+            stack.spawn(robotd_cmd(stack.port, *robotd_args), quiet)
+        yield stack
+    finally:
+        stack.stop_all()
+
+
+def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int:
+    """The paper's example across three processes: dialogd, robotd, the simulated teacher."""
+    with running_stack(robotd_args=["--symbolic"] if symbolic else ()) as stack:
+        teacher = stack.spawn(showme_cmd(
+            "simteacher", "--connect", stack.endpoint, "--learner", "demo", "--game",
+            "connect4", "--policy", "scripted", "--seed", "0", "--script", "paper", "--pu",
+            str(p_u), "--wait-robot", "60", *(["--json"] if as_json else [])), quiet=False)
+        return teacher.wait()
+
+
+def teach_through_stack(args: Any) -> int:
+    """`showme teach`: attach with --connect, or start dialogd and robotd first."""
+    from showme.clients.wire_cli import cmd_simteacher, cmd_teacher
+
+    command = cmd_teacher if args.teacher == "terminal" else cmd_simteacher
+    args.timings = None
+    if args.connect or args.config:
+        return command(args)
+    with running_stack(robotd_args=["--symbolic"] if args.symbolic else ()) as stack:
+        args.connect, args.wait_robot = [stack.endpoint], max(args.wait_robot, 60.0)
+        return command(args)

@@ -1,0 +1,169 @@
+"""The terminal teacher: a person answers dialogd's questions at a keyboard.
+
+Each question shows its board(s) in colour, its words and its formal form; the picture of
+a visual question is saved and its path printed. Answers: `yes`, `no`; asked for a new
+win, the teacher sets discs up (`Y 3`: a yellow disc into column 3; in games without
+gravity `X 4`: an X on cell 4), then `done` and the cells that win, or `none`. `help`
+explains, `quit` pauses the session (resume it later with --session). Nothing times out.
+"""
+
+from __future__ import annotations
+
+import base64
+import tempfile
+from pathlib import Path
+
+from rich.console import Console
+
+from showme.clients.display import board_text
+from showme.schema.acts import (
+    Affirm,
+    Demonstration,
+    Finish,
+    Inform,
+    Negate,
+    RequestNewWinCondition,
+    Start,
+    TeacherAct,
+    TeacherFinish,
+    TeacherStart,
+)
+from showme.schema.board import Board, board_problems
+from showme.schema.game import game_spec
+from showme.schema.wire import AskQuestion
+
+HELP = """answers:
+  yes | no            the robot's claim holds / does not hold
+  <piece> <column>    (asked for a win) drop a disc, e.g. Y 3  (no gravity: <piece> <cell>)
+  undo                take the last disc back
+  done <cells>        the board is set up; <cells> are the winning cells, e.g. done 1 2 3 4
+  none                there is no other way to win
+  help                this text
+  quit                pause the session; resume later with  showme teacher --session ID"""
+
+YES = {"yes", "y", "affirm", "true"}
+NO = {"no", "n", "negate", "false"}
+
+
+class Quit(Exception):
+    """The teacher wants to stop for now."""
+
+
+class TerminalTeacher:
+    kind = "terminal"
+
+    def __init__(self, game: str, images: str | None = None) -> None:
+        self.spec = game_spec(game)
+        self.console = Console(highlight=False)
+        self.images = Path(images or tempfile.mkdtemp(prefix="showme-images-"))
+
+    def notice(self, text: str) -> None:
+        self.console.print(f"[dim]·· {text}[/dim]")
+
+    def _read(self, prompt: str) -> str:
+        while True:
+            try:
+                line = input(prompt).strip()
+            except EOFError as error:
+                raise Quit from error
+            if line.lower() == "help":
+                self.console.print(HELP)
+            elif line.lower() in ("quit", "exit", "pause"):
+                raise Quit
+            elif line:
+                return line
+
+    def answer(self, ask: AskQuestion) -> TeacherAct | None:
+        self._show(ask)
+        try:
+            act = ask.question.act
+            if isinstance(act, Start):
+                self._read("(press a key and Enter to begin) > ")
+                return TeacherStart()
+            if isinstance(act, Finish):
+                return TeacherFinish()
+            if isinstance(act, RequestNewWinCondition):
+                return self._demonstrate()
+            return self._yes_no(getattr(act, "win_value", None) is not None)
+        except Quit:
+            self.console.print("[yellow]pausing the session[/yellow]")
+            return None
+
+    def _show(self, ask: AskQuestion) -> None:
+        self.console.rule(f"turn {ask.turn}")
+        self.console.print(f"[green]Robot:[/green] {ask.nl}")
+        self.console.print(f"[dim]{ask.formal}  claim: {ask.question.claim}[/dim]")
+        for board in ask.question.boards[:3]:
+            self.console.print(board_text(self.spec, board))
+        if len(ask.question.boards) > 3:
+            self.console.print(f"[dim](and {len(ask.question.boards) - 3} more boards)[/dim]")
+        if ask.image_png_b64:
+            self.images.mkdir(parents=True, exist_ok=True)
+            path = self.images / f"{ask.correlation_id}.png"
+            path.write_bytes(base64.b64decode(ask.image_png_b64))
+            self.console.print(f"image ({ask.image_source}): {path}")
+
+    def _yes_no(self, affirm_form: bool) -> TeacherAct:
+        while True:
+            word = self._read("yes/no > ").lower()
+            if word in YES or word in NO:
+                value = word in YES
+                if affirm_form:
+                    return Affirm() if value else Negate()
+                return Inform(value=value)
+            self.console.print("please answer yes or no (help: all answers)")
+
+    def _demonstrate(self) -> TeacherAct:
+        board = Board.empty(self.spec)
+        placed: list[Board] = []
+        self.console.print("set up a win: e.g. `Y 3`, then `done 1 2 3 4`; or `none`")
+        while True:
+            words = self._read("demo > ").split()
+            head = words[0].lower()
+            if head == "none":
+                return Negate()
+            if head == "undo" and placed:
+                board = placed.pop()
+            elif head == "done":
+                demo = self._finished(board, words[1:])
+                if demo is not None:
+                    return Inform(demonstration=demo)
+            elif len(words) == 2 and words[1].isdigit():
+                try:
+                    placed.append(board)
+                    board = self._drop(board, words[0].upper(), int(words[1]))
+                except ValueError as error:
+                    board = placed.pop()
+                    self.console.print(f"[red]{error}[/red]")
+            else:
+                self.console.print("not understood (help: all answers)")
+                continue
+            self.console.print(board_text(self.spec, board))
+
+    def _drop(self, board: Board, piece: str, where: int) -> Board:
+        spec = self.spec
+        if self.spec.supply_of(piece) == 0:
+            raise ValueError(f"{piece} is no {spec.title} piece")
+        if not spec.gravity:
+            if not 0 <= where < spec.cells:
+                raise ValueError(f"there is no cell {where}")
+            return board.place(where, piece)
+        if not 0 <= where < spec.cols:
+            raise ValueError(f"there is no column {where}")
+        for row in range(spec.rows):
+            if not board.cells[row * spec.cols + where]:
+                return board.place(row * spec.cols + where, piece)
+        raise ValueError(f"column {where} is full")
+
+    def _finished(self, board: Board, cells: list[str]) -> Demonstration | None:
+        if not cells:
+            cells = self._read("which cells win? (e.g. 1 2 3 4) > ").split()
+        if not all(c.isdigit() for c in cells):
+            self.console.print("[red]cells are numbers: row * columns + column[/red]")
+            return None
+        problems = board_problems(self.spec, board)
+        pattern = tuple(sorted(int(c) for c in cells))
+        if problems or any(not board.cells[c] for c in pattern if c < len(board.cells)):
+            self.console.print(f"[red]{'; '.join(problems) or 'those cells are empty'}[/red]")
+            return None
+        return Demonstration(board=board, pattern=pattern)

@@ -1,0 +1,163 @@
+"""The `showme` subcommands that speak over Zenoh: simteacher, teacher, router, and the
+stack behind demo and teach."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from typing import Any
+
+from showme.bus import Bus, BusError, add_bus_options, bus_from_args, wait_for_signal
+from showme.clients.remote import Outcome, TeacherLink, open_session, session_events, wait_alive
+from showme.clients.session import PAPER_DEMONSTRATIONS, SessionResult
+from showme.clients.simteacher import SimulatedTeacher
+from showme.schema.acts import TeacherAct
+from showme.schema.game import game_spec
+from showme.schema.wire import AskQuestion, StartSession
+from showme.service.knowledge.learner import replay
+
+DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
+
+
+class SimRemote:
+    """The oracle of the learning core, answering over the wire."""
+
+    kind = "sim"
+
+    def __init__(self, game: str, seed: int, noise: float, script: Any) -> None:
+        self.oracle = SimulatedTeacher(game_spec(game), seed=seed, noise=noise, script=script)
+
+    def answer(self, ask: AskQuestion) -> TeacherAct | None:
+        return self.oracle.answer(ask.question)
+
+    def notice(self, text: str) -> None:
+        print(f"simteacher: {text}", file=sys.stderr, flush=True)
+
+
+def teacher_options(p: argparse.ArgumentParser) -> None:
+    add_bus_options(p)
+    p.add_argument("--learner", default="learner", help="whose knowledge is being taught")
+    p.add_argument("--session", help="reattach to this session instead of starting one")
+    p.add_argument("--resume", action="store_true",
+                   help="go on with the learner's unfinished session")
+    p.add_argument("--wait", type=float, default=30.0,
+                   help="seconds to wait for dialogd to appear")
+    p.add_argument("--wait-robot", type=float, default=0.0,
+                   help="seconds to wait for robotd before starting")
+
+
+def start_request(args: argparse.Namespace, teacher: str) -> StartSession | None:
+    if args.session or args.resume:
+        return None
+    params: dict[str, Any] = {"p_u": args.pu}
+    if getattr(args, "max_turns", None) is not None:
+        params["max_turns"] = args.max_turns
+    if getattr(args, "noise", 0.0):
+        params["noise"] = args.noise
+    return StartSession(learner=args.learner, game=args.game, policy=args.policy,
+                        seed=args.seed, params=params, teacher=teacher)
+
+
+def run_remote(args: argparse.Namespace, make_teacher: Any, kind: str) -> tuple[Bus, Outcome]:
+    """Attach to dialogd, start or reattach the session, teach until it ends or pauses.
+    The caller closes the bus it gets back (after reading the outcome's events)."""
+    bus = bus_from_args(args, default_connect=DEFAULT_ENDPOINT)
+    if not wait_alive(bus, bus.keys.alive("dialogd"), args.wait):
+        bus.close()
+        raise SystemExit(f"showme: no dialogd answered within {args.wait:g} s "
+                         "(start dialogd, or run showme teach without --connect)")
+    if args.wait_robot and not wait_alive(bus, bus.keys.alive("robotd"), args.wait_robot):
+        print("showme: no robotd yet; dialogd will pause until it comes", file=sys.stderr)
+    try:
+        info = open_session(bus, start_request(args, kind), args.session, args.learner)
+        teacher = make_teacher(info.game)
+        link = TeacherLink(bus, teacher, info)
+        link.attach()
+        return bus, link.run()
+    except BusError as error:
+        bus.close()
+        raise SystemExit(f"showme: {error}") from error
+    except BaseException:
+        bus.close()
+        raise
+
+
+def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> int:
+    try:
+        if outcome.status != "finished":
+            print(f"session {outcome.session_id} paused: resume it with "
+                  f"--session {outcome.session_id}", file=sys.stderr)
+            return 0
+        events = session_events(bus, outcome.learner)
+    finally:
+        bus.close()
+    if timings:
+        with open(timings, "w") as out:
+            json.dump(outcome.round_trips, out)
+    from showme.clients.cli import _print_session
+
+    mine = [e for e in events if e.session_id == outcome.session_id]
+    _print_session(SessionResult(state=replay(events), events=mine), as_json)
+    return 0
+
+
+def cmd_simteacher(args: argparse.Namespace) -> int:
+    script = PAPER_DEMONSTRATIONS if args.script == "paper" else ()
+    bus, outcome = run_remote(
+        args, lambda game: SimRemote(game, args.seed, args.noise, script), "sim")
+    return finish(bus, outcome, args.json, args.timings)
+
+
+def cmd_teacher(args: argparse.Namespace) -> int:
+    from showme.clients.terminal import TerminalTeacher
+
+    bus, outcome = run_remote(args, lambda game: TerminalTeacher(game, args.images), "terminal")
+    return finish(bus, outcome, args.json, None)
+
+
+def cmd_router(args: argparse.Namespace) -> int:
+    """A Zenoh router in this process: the meeting point of a multi-host deployment."""
+    bus = bus_from_args(args, default_listen="tcp/0.0.0.0:7447", mode="router")
+    print(f"showme router {bus.zid} up", file=sys.stderr, flush=True)
+    try:
+        wait_for_signal()
+    finally:
+        bus.close()
+    return 0
+
+
+def now() -> float:
+    return time.perf_counter()
+
+
+def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> None:
+    sim = sub.add_parser("simteacher", help="the simulated teacher, over Zenoh")
+    session_options(sim)
+    teacher_options(sim)
+    sim.add_argument("--policy", type=policy_type, default="best")
+    sim.add_argument("--script", choices=("paper",), help="the paper's demonstrations")
+    sim.add_argument("--timings", help="write the turn round trips (ms) to this JSON file")
+    sim.set_defaults(run=cmd_simteacher)
+    person = sub.add_parser("teacher", help="teach in this terminal, over Zenoh")
+    session_options(person)
+    teacher_options(person)
+    person.add_argument("--policy", type=policy_type, default="best")
+    person.add_argument("--images", help="folder for the pictures of visual questions")
+    person.set_defaults(run=cmd_teacher)
+    router = sub.add_parser("router", help="a Zenoh router for a deployment on several hosts")
+    add_bus_options(router)
+    router.set_defaults(run=cmd_router)
+    bench = sub.add_parser("bench", help="figures: `showme bench turn`")
+    bench.add_argument("what", choices=("turn",))
+    bench.add_argument("--json", action="store_true")
+    bench.add_argument("--sessions", type=int, default=12, help="sessions per kind of turn")
+    bench.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
+    bench.set_defaults(run=cmd_bench)
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from showme.clients.bench import bench_turn
+
+    return int(bench_turn(args.json, args.sessions, args.symbolic))

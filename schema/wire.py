@@ -1,0 +1,244 @@
+"""Wire messages: what the processes say to each other over Zenoh, as JSON.
+
+Requests are named as orders (`StartSession`, `AnswerQuestion`, `Place`), replies and
+notices as what they report. Every message is a frozen pydantic model tagged with its
+`type` and `schema_version`, so a receiver validates before it acts: a payload that does
+not parse gets an `ErrorReply` and changes nothing.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter
+
+from showme.schema.acts import Question, TeacherAct
+from showme.schema.board import Board
+from showme.schema.events import Event
+
+WIRE_VERSION = 1
+SessionState = Literal["running", "paused", "finished", "new"]
+
+
+class _Wire(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    schema_version: int = WIRE_VERSION
+
+
+# --- session commands (queryables of dialogd) -------------------------------------------
+
+
+class StartSession(_Wire):
+    type: Literal["StartSession"] = "StartSession"
+    learner: str
+    game: str = "connect4"
+    policy: str = "best"
+    seed: int = 0
+    params: dict[str, Any] = {}
+    teacher: str = "sim"
+    session_id: str | None = None
+
+
+class ResumeSession(_Wire):
+    """Go on with a paused session, or (no id) with the learner's latest unfinished one."""
+
+    type: Literal["ResumeSession"] = "ResumeSession"
+    session_id: str | None = None
+    learner: str | None = None
+
+
+class ListSessions(_Wire):
+    type: Literal["ListSessions"] = "ListSessions"
+    learner: str | None = None
+
+
+class PauseSession(_Wire):
+    type: Literal["PauseSession"] = "PauseSession"
+    session_id: str
+    reason: str = "the teacher paused"
+
+
+class GetPending(_Wire):
+    """The question a session waits on: a teacher that (re)attaches asks for it."""
+
+    type: Literal["GetPending"] = "GetPending"
+    session_id: str
+
+
+class ReadStream(_Wire):
+    type: Literal["ReadStream"] = "ReadStream"
+    learner: str
+
+
+class SessionInfo(_Wire):
+    type: Literal["SessionInfo"] = "SessionInfo"
+    session_id: str
+    learner: str
+    game: str
+    policy: str
+    status: SessionState
+    turn: int = 0
+    reason: str | None = None
+
+
+class SessionList(_Wire):
+    type: Literal["SessionList"] = "SessionList"
+    sessions: tuple[SessionInfo, ...] = ()
+
+
+class StreamEvents(_Wire):
+    type: Literal["StreamEvents"] = "StreamEvents"
+    learner: str
+    events: tuple[Event, ...] = ()
+
+
+# --- the dialog itself ------------------------------------------------------------------
+
+
+class AskQuestion(_Wire):
+    """One question to the teacher. `robot_observes`: set the demonstration up on the
+    robot's board, then answer; the robot reads it with its camera."""
+
+    type: Literal["AskQuestion"] = "AskQuestion"
+    correlation_id: str
+    session_id: str
+    learner: str
+    game: str
+    turn: int
+    question: Question
+    formal: str
+    nl: str
+    image_png_b64: str | None = None
+    image_source: str | None = None
+    robot_observes: bool = False
+
+
+class AnswerQuestion(_Wire):
+    type: Literal["AnswerQuestion"] = "AnswerQuestion"
+    correlation_id: str
+    session_id: str
+    answer: TeacherAct
+
+
+class AnswerAccepted(_Wire):
+    type: Literal["AnswerAccepted"] = "AnswerAccepted"
+    correlation_id: str
+    duplicate: bool = False
+    status: SessionState = "running"
+
+
+class PendingQuestion(_Wire):
+    type: Literal["PendingQuestion"] = "PendingQuestion"
+    session: SessionInfo
+    question: AskQuestion | None = None
+
+
+class SessionStatus(_Wire):
+    """Published on a session's status key whenever it pauses, resumes or finishes."""
+
+    type: Literal["SessionStatus"] = "SessionStatus"
+    session_id: str
+    status: SessionState
+    reason: str
+
+
+class CommittedEvent(_Wire):
+    type: Literal["CommittedEvent"] = "CommittedEvent"
+    learner: str
+    session_id: str
+    stream_version: int
+    event: Event
+
+
+ErrorCode = Literal[
+    "malformed", "unknown_session", "unknown_correlation", "bad_answer", "paused",
+    "robot_unavailable", "robot_error", "finished", "internal",
+]
+
+
+class ErrorReply(_Wire):
+    type: Literal["ErrorReply"] = "ErrorReply"
+    code: ErrorCode
+    message: str
+
+
+# --- robot services (queryables of robotd) ----------------------------------------------
+
+
+class Observe(_Wire):
+    type: Literal["Observe"] = "Observe"
+
+
+class Place(_Wire):
+    """Drop one disc in a column: by the teacher's hand, or by Baxter's arm."""
+
+    type: Literal["Place"] = "Place"
+    column: int
+    piece: str
+    by: Literal["hand", "arm"] = "hand"
+
+
+class Render(_Wire):
+    type: Literal["Render"] = "Render"
+    board: Board
+
+
+class Reset(_Wire):
+    type: Literal["Reset"] = "Reset"
+
+
+class Observed(_Wire):
+    type: Literal["Observed"] = "Observed"
+    board: Board
+    source: str
+    min_confidence: float = 1.0
+
+
+class Placed(_Wire):
+    type: Literal["Placed"] = "Placed"
+    column: int
+    piece: str
+    row: int | None = None
+
+
+class Rendered(_Wire):
+    type: Literal["Rendered"] = "Rendered"
+    png_b64: str
+    source: str
+
+
+class ResetDone(_Wire):
+    type: Literal["ResetDone"] = "ResetDone"
+
+
+Message = Annotated[
+    StartSession | ResumeSession | ListSessions | PauseSession | GetPending | ReadStream
+    | SessionInfo | SessionList | StreamEvents | AskQuestion | AnswerQuestion | AnswerAccepted
+    | PendingQuestion | SessionStatus | CommittedEvent | ErrorReply
+    | Observe | Place | Render | Reset | Observed | Placed | Rendered | ResetDone,
+    Field(discriminator="type"),
+]
+MESSAGE: TypeAdapter[Message] = TypeAdapter(Message)
+
+
+class WireError(ValueError):
+    """A payload that is not a showme message, or not the one expected here."""
+
+
+def encode(message: BaseModel) -> bytes:
+    return message.model_dump_json().encode()
+
+
+def decode(payload: bytes) -> Message:
+    """The message in `payload`; `WireError` with pydantic's reason when it is none."""
+    try:
+        message = MESSAGE.validate_json(payload)
+    except ValueError as error:
+        raise WireError(f"not a showme message: {str(error)[:400]}") from error
+    if message.schema_version > WIRE_VERSION:
+        raise WireError(
+            f"{message.type} schema_version {message.schema_version} is newer than "
+            f"{WIRE_VERSION}: upgrade this process"
+        )
+    return message

@@ -1,0 +1,171 @@
+"""dialogd: the dialog service. `bootstrap` wires store, bus, robot and clock once.
+
+Zenoh delivers queries on its own threads; they only enqueue. One worker thread applies
+them in order, so the learner state has one writer and robot requests are never made
+from inside a Zenoh callback. A teacher may take as long as they like: dialogd never
+times out a question, it just keeps it pending.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+import queue
+import sys
+import threading
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from pydantic import BaseModel
+
+from showme.bus import Bus, add_bus_options, bus_from_args, wait_for_signal
+from showme.schema.acts import Question
+from showme.schema.game import UnknownGameError, game_spec
+from showme.schema.wire import (
+    AnswerQuestion,
+    ErrorReply,
+    GetPending,
+    ListSessions,
+    Message,
+    PauseSession,
+    ReadStream,
+    ResumeSession,
+    SessionInfo,
+    SessionList,
+    StartSession,
+    StreamEvents,
+    WireError,
+    decode,
+    encode,
+)
+from showme.service.daemon.robot_client import LocalRobot, RemoteRobot, RobotClient
+from showme.service.daemon.sessions import Sessions
+from showme.service.daemon.store_port import EventStore, open_event_store
+from showme.service.dialog.policies import UnknownPolicyError
+
+log = logging.getLogger("dialogd")
+DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
+
+
+def _render_local(game: str, question: Question) -> bytes:
+    from showme.robotd.wire_adapter import diagram_png
+
+    return diagram_png(game_spec(game), question.boards[0])
+
+
+class Dialogd:
+    """The commands of dialogd, applied one at a time by the worker thread."""
+
+    def __init__(self, bus: Bus, store: EventStore, robot: RobotClient) -> None:
+        self.bus, self.store = bus, store
+        k = bus.keys
+        self.sessions = Sessions(store, robot, bus.publish, k.question, k.status, k.events,
+                                 time.perf_counter, _render_local)
+        self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
+
+    def apply(self, message: Message) -> BaseModel:
+        s = self.sessions
+        handlers: dict[type[Any], Callable[[Any], BaseModel]] = {
+            StartSession: s.start, ResumeSession: s.resume, PauseSession: s.pause,
+            GetPending: s.pending, AnswerQuestion: s.answer, ListSessions: self.list,
+            ReadStream: self.read_stream,
+        }
+        handler = handlers.get(type(message))
+        if handler is None:
+            return ErrorReply(code="malformed", message=f"dialogd does not take {message.type}")
+        try:
+            return handler(message)
+        except (UnknownGameError, UnknownPolicyError) as error:
+            return ErrorReply(code="bad_answer", message=str(error))
+
+    def list(self, m: ListSessions) -> BaseModel:
+        rows = []
+        for row in self.store.sessions(learner=m.learner):
+            if row.session_id in self.sessions.live:
+                rows.append(self.sessions.info(row.session_id))
+            else:
+                status = "finished" if row.status == "finished" else "paused"
+                rows.append(SessionInfo(session_id=row.session_id, learner=row.stream_id,
+                                        game="", policy="", status=status))
+        return SessionList(sessions=tuple(rows))
+
+    def read_stream(self, m: ReadStream) -> BaseModel:
+        return StreamEvents(learner=m.learner,
+                            events=tuple(r.event for r in self.store.read(m.learner)))
+
+    def on_query(self, query: Any) -> None:
+        self.inbox.put(("query", query))
+
+    def run(self, stop: threading.Event) -> None:
+        while not stop.is_set():
+            try:
+                kind, item = self.inbox.get(timeout=0.5)
+            except queue.Empty:
+                continue
+            if kind == "robot":
+                self.sessions.robot_changed(bool(item))
+            elif kind == "query":
+                self._answer_query(item)
+
+    def _answer_query(self, query: Any) -> None:
+        payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
+        try:
+            reply = self.apply(decode(payload))
+        except WireError as error:
+            log.warning("malformed payload on %s: %s", query.key_expr, error)
+            reply = ErrorReply(code="malformed", message=str(error))
+        except Exception as error:  # a bug answers as an error and dialogd goes on
+            log.exception("command on %s failed", query.key_expr)
+            reply = ErrorReply(code="internal", message=f"{type(error).__name__}: {error}")
+        query.reply(query.key_expr, encode(reply))
+        query.drop()
+
+
+def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
+    """Wire everything, load unfinished sessions, then open for business (queryables and
+    the liveliness token last, so a teacher that sees dialogd finds its question ready)."""
+    robot: RobotClient = LocalRobot() if no_robot else RemoteRobot(bus)
+    daemon = Dialogd(bus, store, robot)
+    if not no_robot:
+        alive_key = bus.keys.alive("robotd")
+        daemon.sessions.robot_alive = bus.is_alive(alive_key, timeout=1.0)
+        if not daemon.sessions.robot_alive:
+            log.warning("no robot present on %s: sessions on the board wait for robotd; "
+                        "start robotd, or restart dialogd with --no-robot", alive_key)
+        bus.watch_alive(alive_key, lambda _k, up: daemon.inbox.put(("robot", up)))
+    daemon.sessions.load_unfinished()
+    for command in ("start", "resume", "list", "pause", "pending", "answer", "stream"):
+        bus.serve_raw(bus.keys.dialogd(command), daemon.on_query)
+    bus.declare_alive(bus.keys.alive("dialogd"))
+    return daemon
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="dialogd", description="the showme dialog service")
+    add_bus_options(parser)
+    parser.add_argument("--db", default=os.environ.get("SHOWME_DB", "memory:"),
+                        help="memory: | jsonl:PATH | a SQLAlchemy URL (default $SHOWME_DB)")
+    parser.add_argument("--no-robot", action="store_true",
+                        help="symbolic robot in this process: no robotd needed")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="dialogd: %(message)s", stream=sys.stderr)
+    store = open_event_store(args.db)
+    bus = bus_from_args(args, DEFAULT_LISTEN)
+    stop = threading.Event()
+    try:
+        daemon = bootstrap(bus, store, args.no_robot)
+        worker = threading.Thread(target=daemon.run, args=(stop,), daemon=True)
+        worker.start()
+        log.info("ready (store %s, %s)", args.db, "symbolic robot" if args.no_robot else "robotd")
+        wait_for_signal()
+        stop.set()
+        worker.join(timeout=5)
+    finally:
+        bus.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

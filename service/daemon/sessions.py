@@ -149,7 +149,7 @@ class Sessions:
         try:
             if self._needs_robot(live) and not self.robot_alive:
                 raise RobotUnavailable("robotd is away")
-            if isinstance(question.act, RequestNewWinCondition) and s.game == ROBOT_GAME:
+            if isinstance(question.act, RequestNewWinCondition) and self._needs_robot(live):
                 self.robot.reset()
                 observes = True
             if getattr(question.act, "visual", False) and question.boards:

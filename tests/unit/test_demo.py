@@ -68,7 +68,7 @@ def test_beliefs_start_on_none_and_tree_has_the_three_branches() -> None:
 
 
 def test_demo_command_prints_the_json_object(capsys) -> None:  # type: ignore[no-untyped-def]
-    assert main(["demo", "--json"]) == 0
+    assert main(["demo", "--in-process", "--json"]) == 0
     printed = json.loads(capsys.readouterr().out)
     assert {"turns", "beliefs", "knowledge"} <= printed.keys()
     assert {"rules", "win_lines", "coverage", "precision"} <= printed["knowledge"].keys()

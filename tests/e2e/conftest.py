@@ -1,0 +1,74 @@
+"""Real processes on loopback: dialogd, robotd and teachers as a user starts them.
+
+Every port is picked free, every wait is bounded, every process is stopped by its pid.
+Daemon logs go to files in the test's tmp_path, printed when a test fails.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any, TypeVar
+
+import pytest
+
+from showme.bus import Bus, zenoh_config
+from showme.clients.stack import Stack, dialogd_cmd, free_port, robotd_cmd
+
+T = TypeVar("T")
+WAIT_S = 20.0
+
+
+def until(check: Callable[[], T | None], timeout: float = WAIT_S, what: str = "") -> T:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = check()
+        if value:
+            return value
+        time.sleep(0.05)
+    raise AssertionError(f"timed out after {timeout:g} s waiting for {what or check}")
+
+
+class Processes(Stack):
+    def __init__(self, port: int, logs: Path) -> None:
+        super().__init__(port)
+        self.logs = logs
+
+    def start(self, name: str, cmd: list[str]) -> subprocess.Popen[bytes]:
+        log = (self.logs / f"{name}.log").open("ab")
+        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=log, stderr=log)
+        self.procs.append(proc)
+        return proc
+
+    def dialogd(self, *extra: str) -> subprocess.Popen[bytes]:
+        return self.start("dialogd", dialogd_cmd(self.port, *extra))
+
+    def robotd(self) -> subprocess.Popen[bytes]:
+        return self.start("robotd", robotd_cmd(self.port, "--symbolic"))
+
+
+@pytest.fixture
+def procs(tmp_path: Path, request: Any) -> Iterator[Processes]:
+    stack = Processes(free_port(), tmp_path)
+    yield stack
+    stack.stop_all()
+    if request.node.rep_call.failed if hasattr(request.node, "rep_call") else False:
+        for log in tmp_path.glob("*.log"):
+            print(f"--- {log.name}\n{log.read_text()}")
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_makereport(item: Any, call: Any) -> Any:
+    report = yield
+    if report.when == "call":
+        item.rep_call = report
+    return report
+
+
+@pytest.fixture
+def client(procs: Processes) -> Iterator[Bus]:
+    bus = Bus.open(zenoh_config(connect=[procs.endpoint]))
+    yield bus
+    bus.close()

@@ -1,0 +1,101 @@
+"""Processes dying mid-session: the others notice, the session pauses, and goes on."""
+
+from __future__ import annotations
+
+import queue
+import signal
+from pathlib import Path
+
+from conftest import Processes, until
+
+from showme.bus import Bus
+from showme.clients.remote import TeacherLink, wait_alive
+from showme.clients.wire_cli import SimRemote
+from showme.schema.wire import (
+    AnswerAccepted,
+    AnswerQuestion,
+    AskQuestion,
+    GetPending,
+    Message,
+    PendingQuestion,
+    ReadStream,
+    SessionInfo,
+    SessionStatus,
+    StartSession,
+    StreamEvents,
+)
+
+
+def _pending(bus: Bus, session_id: str) -> PendingQuestion:
+    return bus.expect(bus.keys.dialogd("pending"), GetPending(session_id=session_id),
+                      PendingQuestion)
+
+
+def _answer(bus: Bus, oracle: SimRemote, ask: AskQuestion) -> None:
+    act = oracle.answer(ask)
+    assert act is not None
+    bus.expect(bus.keys.dialogd("answer"), AnswerQuestion(
+        correlation_id=ask.correlation_id, session_id=ask.session_id, answer=act),
+        AnswerAccepted)
+
+
+def _finish(bus: Bus, info: SessionInfo) -> str:
+    link = TeacherLink(bus, SimRemote(info.game, 0, 0.0, ()), info)
+    link.attach()
+    return link.run().status
+
+
+def test_robotd_killed_pauses_the_session_and_it_goes_on_when_back(
+    procs: Processes, client: Bus
+) -> None:
+    procs.dialogd()
+    robotd = procs.robotd()
+    assert wait_alive(client, client.keys.alive("robotd"), 20)
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    info = client.expect(client.keys.dialogd("start"),
+                         StartSession(learner="R", policy="best"), SessionInfo)
+    statuses: queue.Queue[Message] = queue.Queue()
+    client.subscribe(client.keys.status(info.session_id), lambda _k, m: statuses.put(m))
+    oracle = SimRemote("connect4", 0, 0.0, ())
+    _answer(client, oracle, until(lambda: _pending(client, info.session_id).question))
+    asked = until(lambda: _pending(client, info.session_id).question)
+    procs.stop(robotd, signal.SIGKILL)
+    paused = statuses.get(timeout=20)
+    assert isinstance(paused, SessionStatus) and paused.status == "paused"
+    assert "robot" in paused.reason
+    assert _pending(client, info.session_id).question is None
+    procs.robotd()
+    running = statuses.get(timeout=20)
+    assert isinstance(running, SessionStatus) and running.status == "running"
+    again = until(lambda: _pending(client, info.session_id).question)
+    assert again.correlation_id == asked.correlation_id
+    assert _finish(client, info) == "finished"
+
+
+def test_dialogd_killed_then_restarted_resumes_from_the_store(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    db = f"jsonl:{tmp_path / 'events.jsonl'}"
+    dialogd = procs.dialogd("--no-robot", "--db", db)
+    alive: queue.Queue[bool] = queue.Queue()
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    client.watch_alive(client.keys.alive("dialogd"), lambda _k, up: alive.put(up))
+    assert alive.get(timeout=10) is True
+    info = client.expect(client.keys.dialogd("start"),
+                         StartSession(learner="D", policy="best", seed=3), SessionInfo)
+    oracle = SimRemote("connect4", 3, 0.0, ())
+    for _ in range(3):
+        _answer(client, oracle, until(lambda: _pending(client, info.session_id).question))
+    asked = until(lambda: _pending(client, info.session_id).question)
+    committed = client.expect(client.keys.dialogd("stream"), ReadStream(learner="D"),
+                              StreamEvents).events
+    procs.stop(dialogd, signal.SIGKILL)
+    assert alive.get(timeout=20) is False  # the client noticed
+    procs.dialogd("--no-robot", "--db", db)
+    assert alive.get(timeout=20) is True
+    again = until(lambda: _pending(client, info.session_id).question)
+    assert (again.correlation_id, again.question) == (asked.correlation_id, asked.question)
+    after = client.expect(client.keys.dialogd("stream"), ReadStream(learner="D"),
+                          StreamEvents).events
+    assert after == committed  # nothing committed was lost
+    assert _finish(client, info) == "finished"

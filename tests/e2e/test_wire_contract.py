@@ -1,0 +1,77 @@
+"""A repeated answer is applied once; a malformed payload gets an error and changes nothing."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+
+from conftest import Processes, until
+
+from showme.bus import Bus
+from showme.clients.remote import wait_alive
+from showme.clients.session import PAPER_DEMONSTRATIONS, describe, run_session
+from showme.clients.stack import showme_cmd
+from showme.schema.acts import TeacherStart
+from showme.schema.wire import (
+    AnswerAccepted,
+    AnswerQuestion,
+    ErrorReply,
+    GetPending,
+    PendingQuestion,
+    ReadStream,
+    SessionInfo,
+    StartSession,
+    StreamEvents,
+    decode,
+)
+
+
+def _events(bus: Bus, learner: str) -> tuple[object, ...]:
+    return bus.expect(bus.keys.dialogd("stream"), ReadStream(learner=learner), StreamEvents).events
+
+
+def _raw(bus: Bus, key: str, payload: bytes) -> object:
+    replies = list(bus.session.get(key, payload=payload, timeout=10))
+    return decode(bytes(replies[0].ok.payload.to_bytes()))
+
+
+def test_repeated_answer_is_applied_once(procs: Processes, client: Bus) -> None:
+    procs.dialogd("--no-robot")
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    info = client.expect(client.keys.dialogd("start"), StartSession(learner="L"), SessionInfo)
+    pending = until(lambda: client.expect(client.keys.dialogd("pending"),
+                                          GetPending(session_id=info.session_id),
+                                          PendingQuestion).question, what="the first question")
+    answer = AnswerQuestion(correlation_id=pending.correlation_id, session_id=info.session_id,
+                            answer=TeacherStart())
+    first = client.expect(client.keys.dialogd("answer"), answer, AnswerAccepted)
+    after_first = _events(client, "L")
+    again = client.expect(client.keys.dialogd("answer"), answer, AnswerAccepted)
+    assert (first.duplicate, again.duplicate) == (False, True)
+    assert _events(client, "L") == after_first
+
+
+def test_malformed_payloads_get_an_error_and_change_nothing(
+    procs: Processes, client: Bus
+) -> None:
+    procs.dialogd("--no-robot")
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    client.expect(client.keys.dialogd("start"), StartSession(learner="M"), SessionInfo)
+    before = _events(client, "M")
+    for payload in (b"not json", b'{"type": "Nope"}', b'{"type": "AnswerQuestion"}',
+                    json.dumps({"type": "StartSession", "learner": "M",
+                                "schema_version": 99}).encode()):
+        reply = _raw(client, client.keys.dialogd("answer"), payload)
+        assert isinstance(reply, ErrorReply) and reply.code == "malformed", payload
+    unknown = AnswerQuestion(correlation_id="nobody.3", session_id="nobody",
+                             answer=TeacherStart())
+    reply = _raw(client, client.keys.dialogd("answer"), unknown.model_dump_json().encode())
+    assert isinstance(reply, ErrorReply) and reply.code == "unknown_session"
+    assert _events(client, "M") == before
+
+
+def test_demo_through_the_stack_prints_the_in_process_output() -> None:
+    out = subprocess.run(showme_cmd("demo", "--json", "--symbolic"), capture_output=True,
+                         check=True, timeout=60).stdout
+    expected = describe(run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS))
+    assert json.loads(out) == json.loads(json.dumps(expected))

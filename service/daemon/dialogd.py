@@ -47,6 +47,7 @@ from showme.service.dialog.policies import UnknownPolicyError
 
 log = logging.getLogger("dialogd")
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
+RECHECK_ROBOT_S = 2.0
 
 
 def _render_local(game: str, question: Question) -> bytes:
@@ -99,15 +100,36 @@ class Dialogd:
         self.inbox.put(("query", query))
 
     def run(self, stop: threading.Event) -> None:
+        last_check = time.monotonic()
         while not stop.is_set():
             try:
                 kind, item = self.inbox.get(timeout=0.5)
             except queue.Empty:
+                if time.monotonic() - last_check > RECHECK_ROBOT_S:
+                    last_check = time.monotonic()
+                    self._recheck_robot()
                 continue
             if kind == "robot":
-                self.sessions.robot_changed(bool(item))
+                self._robot_changed(bool(item))
             elif kind == "query":
                 self._answer_query(item)
+
+    def _robot_changed(self, up: bool) -> None:
+        """Act on robotd's token coming or going, once it is confirmed: a router may
+        replay a token's removal when another client leaves, while robotd is still there."""
+        if not up and self.bus.is_alive(self.bus.keys.alive("robotd"), timeout=1.0):
+            log.info("robotd's token was withdrawn but robotd still answers: going on")
+            return
+        if up != self.sessions.robot_alive or not up:
+            self.sessions.robot_changed(up)
+
+    def _recheck_robot(self) -> None:
+        """While sessions wait for the robot, ask for its token now and then: a token's
+        return can go unnoticed (seen with a router between), a query cannot."""
+        waiting = any(v.paused_by == "robot" for v in self.sessions.live.values())
+        if waiting and self.bus.is_alive(self.bus.keys.alive("robotd"), timeout=0.5):
+            log.info("robotd answers again")
+            self.sessions.robot_changed(True)
 
     def _answer_query(self, query: Any) -> None:
         payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
@@ -134,7 +156,11 @@ def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
         if not daemon.sessions.robot_alive:
             log.warning("no robot present on %s: sessions on the board wait for robotd; "
                         "start robotd, or restart dialogd with --no-robot", alive_key)
-        bus.watch_alive(alive_key, lambda _k, up: daemon.inbox.put(("robot", up)))
+        def robot_token(key: str, up: bool) -> None:
+            log.info("liveliness: %s %s", key, "up" if up else "gone")
+            daemon.inbox.put(("robot", up))
+
+        bus.watch_alive(alive_key, robot_token)
     daemon.sessions.load_unfinished()
     for command in ("start", "resume", "list", "pause", "pending", "answer", "stream"):
         bus.serve_raw(bus.keys.dialogd(command), daemon.on_query)

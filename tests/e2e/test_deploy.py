@@ -81,17 +81,8 @@ def test_acl_refuses_a_teacher_the_robots_camera(procs: Processes, tmp_path: Pat
 
 
 @NEEDS_OPENSSL
-def test_a_session_through_the_tls_router(procs: Processes, tmp_path: Path) -> None:
-    config = _configs(tmp_path, procs.port, acl=False)
+@pytest.mark.parametrize("acl", [True, False], ids=["acl", "no-acl"])
+def test_a_session_through_the_tls_router(procs: Processes, tmp_path: Path, acl: bool) -> None:
+    config = _configs(tmp_path, procs.port, acl=acl)
     _start(procs, config)
     _session(config)
-
-
-@NEEDS_OPENSSL
-@pytest.mark.xfail(reason="with the router's ACL on, robotd's liveliness token is withdrawn "
-                   "for dialogd once a teacher starts a session (robotd stays up; ACL off "
-                   "passes): not solved yet", strict=False)
-def test_a_session_through_the_tls_router_with_acl(procs: Processes, tmp_path: Path) -> None:
-    config = _configs(tmp_path, procs.port)
-    _start(procs, config)
-    _session(config, timeout=12)

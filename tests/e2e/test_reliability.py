@@ -99,3 +99,13 @@ def test_dialogd_killed_then_restarted_resumes_from_the_store(
                           StreamEvents).events
     assert after == committed  # nothing committed was lost
     assert _finish(client, info) == "finished"
+
+
+def test_no_robot_yet_says_so_and_waits_for_it(procs: Processes, client: Bus) -> None:
+    procs.dialogd()
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    info = client.expect(client.keys.dialogd("start"), StartSession(learner="W"), SessionInfo)
+    waiting = until(lambda: _pending(client, info.session_id).session.reason)
+    assert "no robot present" in waiting and "--no-robot" in waiting
+    procs.robotd()
+    assert until(lambda: _pending(client, info.session_id).question).turn == 0

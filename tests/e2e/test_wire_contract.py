@@ -75,3 +75,24 @@ def test_demo_through_the_stack_prints_the_in_process_output() -> None:
                          check=True, timeout=60).stdout
     expected = describe(run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS))
     assert json.loads(out) == json.loads(json.dumps(expected))
+
+
+def test_each_committed_event_is_published_per_learner_and_session(
+    procs: Processes, client: Bus
+) -> None:
+    procs.dialogd("--no-robot")
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    heard: list[tuple[str, int]] = []
+    client.subscribe(client.keys.events_of("P"),
+                     lambda key, m: heard.append((key, getattr(m, "stream_version", -1))))
+    info = client.expect(client.keys.dialogd("start"), StartSession(learner="P"), SessionInfo)
+    ask = until(lambda: client.expect(client.keys.dialogd("pending"),
+                                      GetPending(session_id=info.session_id),
+                                      PendingQuestion).question)
+    client.expect(client.keys.dialogd("answer"), AnswerQuestion(
+        correlation_id=ask.correlation_id, session_id=info.session_id,
+        answer=TeacherStart()), AnswerAccepted)
+    stored = _events(client, "P")
+    until(lambda: len(heard) == len(stored), what="every event published")
+    assert heard == [(client.keys.events("P", info.session_id), v)
+                     for v in range(1, len(stored) + 1)]

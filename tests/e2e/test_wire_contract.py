@@ -71,7 +71,9 @@ def test_malformed_payloads_get_an_error_and_change_nothing(
 
 
 def test_demo_through_the_stack_prints_the_in_process_output() -> None:
-    out = subprocess.run(showme_cmd("demo", "--json", "--symbolic"), capture_output=True,
+    """With the robot library installed, robotd places the demonstrations in the
+    simulation and dialogd reads them back through the camera; symbolic otherwise."""
+    out = subprocess.run(showme_cmd("demo", "--json"), capture_output=True,
                          check=True, timeout=60).stdout
     expected = describe(run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS))
     assert json.loads(out) == json.loads(json.dumps(expected))

@@ -96,6 +96,13 @@ class TeacherLink:
         self.outcome = Outcome(info.session_id, info.learner, info.status)
 
     def _put(self, kind: str, item: Any) -> None:
+        """Queue for the loop; tell the teacher at once of dialogd or the robot going away
+        or coming back, even while they are thinking over a question."""
+        if kind == "dialogd":
+            self.teacher.notice("dialogd is here" if item else
+                                "dialogd went away: waiting for it to come back")
+        elif isinstance(item, SessionStatus):
+            self.teacher.notice(f"session {item.status}: {item.reason}")
         self.inbox.put((time.perf_counter(), kind, item))
 
     def attach(self) -> None:
@@ -127,8 +134,6 @@ class TeacherLink:
             if kind == "dialogd":
                 if item:
                     self._fetch_pending()
-                else:
-                    self.teacher.notice("dialogd went away: waiting for it to come back")
                 continue
             done = self._message(at, item)
             if done:
@@ -137,7 +142,6 @@ class TeacherLink:
 
     def _message(self, at: float, message: Message) -> str | None:
         if isinstance(message, SessionStatus):
-            self.teacher.notice(f"session {message.status}: {message.reason}")
             return "finished" if message.status == "finished" else None
         if not isinstance(message, AskQuestion) or message.correlation_id in self.answered:
             return None

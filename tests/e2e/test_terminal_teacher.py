@@ -4,7 +4,9 @@ pause in the middle and a resume from a second `showme teacher`."""
 from __future__ import annotations
 
 import re
+import signal
 import sys
+from pathlib import Path
 
 import pexpect
 from conftest import Processes
@@ -70,3 +72,20 @@ def test_terminal_teacher_through_a_session_with_a_pause(
     assert "full knowledge" in transcript
     second.close()
     assert second.exitstatus == 0
+
+
+def test_terminal_teacher_is_told_when_dialogd_goes_and_comes_back(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    db = f"jsonl:{tmp_path / 'events.jsonl'}"
+    dialogd = procs.dialogd("--no-robot", "--db", db)
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    child = _teacher(procs, "--learner", "p2", "--game", "tictactoe", "--max-turns", "3")
+    child.expect("press a key")
+    procs.stop(dialogd, signal.SIGKILL)
+    child.expect("dialogd went away")  # told while the question is still on the screen
+    procs.dialogd("--no-robot", "--db", db)
+    child.expect("dialogd is here")
+    child.sendline("go")  # the answer to the question still on the screen counts
+    assert _answer_until(child, quit_at_question=False) == "ended"
+    assert "full knowledge" in (child.before or "")

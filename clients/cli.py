@@ -1,4 +1,5 @@
-"""The `showme` command: demo, teach, eval."""
+"""The `showme` command: demo, teach, eval, and the Zenoh clients (simteacher, teacher,
+router, bench)."""
 
 from __future__ import annotations
 
@@ -56,19 +57,25 @@ def _print_session(result: SessionResult, as_json: bool, svg: Path | None = None
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
-    _print_session(result, args.json, args.svg)
-    return 0
+    if args.in_process:
+        result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
+        _print_session(result, args.json, args.svg)
+        return 0
+    from showme.clients.stack import demo_through_stack
+
+    return demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
 
 
 def cmd_teach(args: argparse.Namespace) -> int:
+    if not args.in_process:
+        from showme.clients.stack import teach_through_stack
+
+        return teach_through_stack(args)
     if args.teacher != "sim":
-        raise SystemExit(
-            f"showme teach: teacher {args.teacher!r} is not available yet; use --teacher sim"
-        )
-    if args.learner:
+        raise SystemExit("showme teach --in-process: only --teacher sim runs in one process")
+    if args.learner or args.db:
         result = teach_learner(
-            args.learner,
+            args.learner or "learner",
             args.game,
             args.policy,
             args.seed,
@@ -206,21 +213,42 @@ def build_parser() -> argparse.ArgumentParser:
         "--svg", type=Path, help="also draw the learned tree (Figure 4) in this SVG file"
     )
     demo.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence in each answer")
+    demo.add_argument(
+        "--in-process",
+        action="store_true",
+        help="everything in this process, no daemons (the learning core alone)",
+    )
+    demo.add_argument(
+        "--symbolic",
+        action="store_true",
+        help="robotd without the simulation: a board in memory, flat pictures",
+    )
     demo.set_defaults(run=cmd_demo)
     teach = sub.add_parser("teach", help="one teaching session with a teacher")
     _session_options(teach)
     teach.add_argument(
-        "--teacher", default="sim", help="sim: the simulated teacher that knows the true rules"
+        "--teacher",
+        default="sim",
+        choices=("sim", "terminal"),
+        help="sim: the oracle that knows the true rules; terminal: you, at this keyboard",
     )
+    teach.add_argument("--in-process", action="store_true", help="no daemons (sim only)")
+    teach.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
+    teach.add_argument("--images", help="folder for the pictures of visual questions")
+    teach.add_argument("--script", choices=("paper",), help="the paper's demonstrations")
+    from showme.clients.wire_cli import teacher_options
+
+    teacher_options(teach)
     teach.add_argument(
         "--policy", type=_choice(list(POLICIES), "policy"), default="best", help=", ".join(POLICIES)
     )
     teach.add_argument("--svg", type=Path, help="also draw the learned tree in this SVG file")
     teach.add_argument(
-        "--learner", help="keep what is learned in the store under this name; resume it"
+        "--db", help="where learners live (dialogd's store; --in-process: this process's)"
     )
-    teach.add_argument("--db", help="database URL or SQLite path (with --learner)")
-    teach.add_argument("--pace", type=float, default=0.0, help="seconds to wait between turns")
+    teach.add_argument(
+        "--pace", type=float, default=0.0, help="--in-process: seconds to wait between turns"
+    )
     teach.set_defaults(run=cmd_teach)
     ev = sub.add_parser("eval", help="many sessions per policy, summarised in a table")
     _session_options(ev)
@@ -236,8 +264,10 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
     store_commands.register(sub)
-    bench = sub.add_parser("bench", help="benchmarks that produce the README's figures")
-    store_commands.register_bench(bench.add_subparsers(dest="bench_command", required=True))
+    from showme.clients.wire_cli import add_wire_commands
+
+    bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))
+    store_commands.register_bench(bench)
     return parser
 
 

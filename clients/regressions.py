@@ -80,7 +80,7 @@ def record(folder: Path) -> list[Path]:
             _run(store, case)
             path = folder / f"{case.name}.jsonl"
             with path.open("w") as out:
-                export_jsonl(store, out, stream_id=f"{case.name}:{case.game}")
+                export_jsonl(store, out, stream_id=case.name)
             written.append(path)
         store.close()
     return written

@@ -59,8 +59,11 @@ def _movable(scene: Scene) -> list[int]:
     """Joint indices of every movable joint, in the order the IK solver returns them."""
     pb = scene.pb
     count = pb.getNumJoints(scene.robot, physicsClientId=scene.client)
-    return [j for j in range(count)
-            if pb.getJointInfo(scene.robot, j, physicsClientId=scene.client)[2] != pb.JOINT_FIXED]
+    return [
+        j
+        for j in range(count)
+        if pb.getJointInfo(scene.robot, j, physicsClientId=scene.client)[2] != pb.JOINT_FIXED
+    ]
 
 
 def joint_limits(scene: Scene, arm: baxter.Arm) -> list[tuple[float, float]]:
@@ -73,8 +76,12 @@ def joint_limits(scene: Scene, arm: baxter.Arm) -> list[tuple[float, float]]:
 
 
 def gripper_position(scene: Scene, arm: baxter.Arm) -> np.ndarray:
-    state = scene.pb.getLinkState(scene.robot, scene.links[arm.gripper_link],
-                                  computeForwardKinematics=True, physicsClientId=scene.client)
+    state = scene.pb.getLinkState(
+        scene.robot,
+        scene.links[arm.gripper_link],
+        computeForwardKinematics=True,
+        physicsClientId=scene.client,
+    )
     return np.array(state[4])
 
 
@@ -91,11 +98,17 @@ def reach(scene: Scene, arm: baxter.Arm, target: tuple[float, float, float]) -> 
     error = math.inf
     for _ in range(IK_ROUNDS):
         solution = scene.pb.calculateInverseKinematics(
-            scene.robot, scene.links[arm.gripper_link], target, GRIPPER_DOWN,
-            maxNumIterations=200, residualThreshold=1e-7, physicsClientId=scene.client,
+            scene.robot,
+            scene.links[arm.gripper_link],
+            target,
+            GRIPPER_DOWN,
+            maxNumIterations=200,
+            residualThreshold=1e-7,
+            physicsClientId=scene.client,
         )
-        pose = tuple(float(np.clip(solution[d], lo, hi))
-                     for d, (lo, hi) in zip(dofs, limits, strict=True))
+        pose = tuple(
+            float(np.clip(solution[d], lo, hi)) for d, (lo, hi) in zip(dofs, limits, strict=True)
+        )
         scene.set_joints(arm.joints, pose)
         error = float(np.linalg.norm(gripper_position(scene, arm) - np.array(target)))
         if error < IK_TOLERANCE:
@@ -104,15 +117,19 @@ def reach(scene: Scene, arm: baxter.Arm, target: tuple[float, float, float]) -> 
 
 
 def _hold(scene: Scene, disc: Disc, at: tuple[float, float, float]) -> None:
-    scene.pb.resetBasePositionAndOrientation(disc.body, at, DISC_AXIS_ALONG_X,
-                                             physicsClientId=scene.client)
+    scene.pb.resetBasePositionAndOrientation(
+        disc.body, at, DISC_AXIS_ALONG_X, physicsClientId=scene.client
+    )
     scene.pb.resetBaseVelocity(disc.body, (0, 0, 0), (0, 0, 0), physicsClientId=scene.client)
 
 
 def _joint_pose(scene: Scene, arm: baxter.Arm) -> np.ndarray:
-    return np.array([scene.pb.getJointState(scene.robot, scene.joints[n],
-                                            physicsClientId=scene.client)[0]
-                     for n in arm.joints])
+    return np.array(
+        [
+            scene.pb.getJointState(scene.robot, scene.joints[n], physicsClientId=scene.client)[0]
+            for n in arm.joints
+        ]
+    )
 
 
 def _move(scene: Scene, arm: baxter.Arm, disc: Disc, target: tuple[float, float, float]) -> float:
@@ -150,8 +167,9 @@ def _check_column(scene: Scene, column: int) -> None:
         raise ColumnFullError(f"column {column} is full")
 
 
-def place_by_arm(scene: Scene, column: int, piece: str,
-                 before_release: Callable[[], None] | None = None) -> Placement:
+def place_by_arm(
+    scene: Scene, column: int, piece: str, before_release: Callable[[], None] | None = None
+) -> Placement:
     """Baxter holds a disc, moves it above the column, lets it go; physics does the rest.
 
     `before_release` is called while the disc is held above the column (the demo takes a
@@ -183,10 +201,12 @@ def drop_by_hand(scene: Scene, column: int, piece: str) -> Placement:
     disc = scene.take(piece)
     release = g.above_column(column)
     palm = (release.x + 0.035, release.y, release.z + 0.02)
-    scene.pb.resetBasePositionAndOrientation(scene.hand, palm, (0, 0, 0, 1),
-                                             physicsClientId=scene.client)
+    scene.pb.resetBasePositionAndOrientation(
+        scene.hand, palm, (0, 0, 0, 1), physicsClientId=scene.client
+    )
     _hold(scene, disc, release.as_tuple())
     landed, steps = _settle(scene, disc)
-    scene.pb.resetBasePositionAndOrientation(scene.hand, HAND_PARK, (0, 0, 0, 1),
-                                             physicsClientId=scene.client)
+    scene.pb.resetBasePositionAndOrientation(
+        scene.hand, HAND_PARK, (0, 0, 0, 1), physicsClientId=scene.client
+    )
     return Placement("hand", column, piece, landed, 0.0, steps, time.perf_counter() - started)

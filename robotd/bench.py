@@ -127,8 +127,9 @@ def bench_placements(
     return placements, expected
 
 
-def placement_figures(placements: list[Placement], expected: Board, true: Board,
-                      perceived: Board | None) -> dict[str, float | int | bool]:
+def placement_figures(
+    placements: list[Placement], expected: Board, true: Board, perceived: Board | None
+) -> dict[str, float | int | bool]:
     return {
         "placements": len(placements),
         "landed_in_asked_column": sum(p.in_asked_column for p in placements),

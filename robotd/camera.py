@@ -105,17 +105,28 @@ def _links_out_of_view(scene: Scene, view: Any, projection: Any) -> list[int]:
     pixel and saves about a third of the time.
     """
     pb = scene.pb
-    clip_from_world = (np.array(projection).reshape(4, 4).T
-                       @ np.array(view).reshape(4, 4).T)
+    clip_from_world = np.array(projection).reshape(4, 4).T @ np.array(view).reshape(4, 4).T
     hidden = []
     for link in scene.robot_colours:
         low, high = pb.getAABB(scene.robot, link, physicsClientId=scene.client)
         low, high = np.array(low) - CULL_PADDING, np.array(high) + CULL_PADDING
-        corners = np.array([[x, y, z, 1.0] for x in (low[0], high[0])
-                            for y in (low[1], high[1]) for z in (low[2], high[2])])
-        x, y, z, w = (clip_from_world @ corners.T)
-        if ((x > w).all() or (x < -w).all() or (y > w).all() or (y < -w).all()
-                or (z < -w).all() or (z > w).all()):
+        corners = np.array(
+            [
+                [x, y, z, 1.0]
+                for x in (low[0], high[0])
+                for y in (low[1], high[1])
+                for z in (low[2], high[2])
+            ]
+        )
+        x, y, z, w = clip_from_world @ corners.T
+        if (
+            (x > w).all()
+            or (x < -w).all()
+            or (y > w).all()
+            or (y < -w).all()
+            or (z < -w).all()
+            or (z > w).all()
+        ):
             hidden.append(link)
     return hidden
 
@@ -136,19 +147,28 @@ def capture(
     )
     hidden = _links_out_of_view(scene, view, projection)
     for link in hidden:
-        pb.changeVisualShape(scene.robot, link, rgbaColor=(0, 0, 0, 0),
-                             physicsClientId=scene.client)
+        pb.changeVisualShape(
+            scene.robot, link, rgbaColor=(0, 0, 0, 0), physicsClientId=scene.client
+        )
     try:
         _, _, rgba, _, _ = pb.getCameraImage(
-            width, height, view, projection,
-            lightDirection=light.direction, lightColor=light.colour,
-            lightAmbientCoeff=light.ambient, lightDiffuseCoeff=light.diffuse,
-            lightSpecularCoeff=light.specular, shadow=0,
-            renderer=pb.ER_TINY_RENDERER, physicsClientId=scene.client,
+            width,
+            height,
+            view,
+            projection,
+            lightDirection=light.direction,
+            lightColor=light.colour,
+            lightAmbientCoeff=light.ambient,
+            lightDiffuseCoeff=light.diffuse,
+            lightSpecularCoeff=light.specular,
+            shadow=0,
+            renderer=pb.ER_TINY_RENDERER,
+            physicsClientId=scene.client,
         )
     finally:
         for link in hidden:
-            pb.changeVisualShape(scene.robot, link, rgbaColor=scene.robot_colours[link],
-                                 physicsClientId=scene.client)
+            pb.changeVisualShape(
+                scene.robot, link, rgbaColor=scene.robot_colours[link], physicsClientId=scene.client
+            )
     pixels = np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)
     return np.ascontiguousarray(pixels[:, :, 2::-1])

@@ -33,6 +33,7 @@ examples:
   robotd bench --boards 500 --seed 1 --jitter
   robotd bench --boards 0 --placements --seed 1
   robotd play-demo -o demo/
+  robotd --connect tcp/127.0.0.1:7447      # the daemon: the robot behind Zenoh (also: robotd serve)
 
 The camera is Baxter's head camera aimed at the board; images are 640x480 PNG.
 Exit codes: 0 done; 1 bench missed a figure (a board misread, a disc in the wrong column);
@@ -115,8 +116,12 @@ def cmd_perceive(args: argparse.Namespace) -> int:
 
 def _progress() -> Progress:
     return Progress(
-        "[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(),
-        TimeElapsedColumn(), console=err, transient=True,
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
     )
 
 
@@ -129,14 +134,16 @@ def cmd_bench(args: argparse.Namespace) -> int:
     figures: dict[str, Any] = {"scene_load_s": round(scene.load_seconds, 3)}
     with _progress() as progress:
         task = progress.add_task("boards", total=args.boards)
-        result = bench.bench_perception(scene, args.boards, args.seed, args.jitter,
-                                        lambda: progress.advance(task))
+        result = bench.bench_perception(
+            scene, args.boards, args.seed, args.jitter, lambda: progress.advance(task)
+        )
         if args.boards:
             figures.update(result.figures())
         if args.placements:
             task = progress.add_task("placements", total=42)
-            placements, expected = bench.bench_placements(scene, args.seed,
-                                                          lambda: progress.advance(task))
+            placements, expected = bench.bench_placements(
+                scene, args.seed, lambda: progress.advance(task)
+            )
             true = scene.true_board()
             perceived = detect_board(capture(scene, head_camera_pose(scene))).board
             figures.update(bench.placement_figures(placements, expected, true, perceived))
@@ -166,56 +173,110 @@ Commands = Any  # argparse's subparsers action has no public type
 
 
 def _add_render(sub: Commands) -> None:
-    render = sub.add_parser("render", help="picture a board in the scene, as the robot sees it",
-                            description="Set a board up in the scene and save the head "
-                            "camera's picture of it as PNG.")
+    render = sub.add_parser(
+        "render",
+        help="picture a board in the scene, as the robot sees it",
+        description="Set a board up in the scene and save the head camera's picture of it as PNG.",
+    )
     render.add_argument("--board", required=True, metavar="BOARD", help=BOARD_HELP)
-    render.add_argument("-o", "--output", required=True, type=Path, metavar="OUT.png",
-                        help="where to write the 640x480 picture")
-    render.add_argument("--diagram", action="store_true",
-                        help="also write a flat 2-D diagram as OUT-diagram.png and print it")
+    render.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        type=Path,
+        metavar="OUT.png",
+        help="where to write the 640x480 picture",
+    )
+    render.add_argument(
+        "--diagram",
+        action="store_true",
+        help="also write a flat 2-D diagram as OUT-diagram.png and print it",
+    )
     render.add_argument("--json", action="store_true", help="print what was written as JSON")
     render.set_defaults(run=cmd_render)
 
 
 def _add_perceive(sub: Commands) -> None:
-    perceive = sub.add_parser("perceive", help="read the board in a picture",
-                              description="Find the board in an image, read every cell and "
-                              "print the board in BOARD notation. Exit 2 if no board is found.")
-    perceive.add_argument("image", type=Path, metavar="IMAGE.png",
-                          help="a colour picture of the board, e.g. from `robotd render`")
-    perceive.add_argument("--json", action="store_true",
-                          help='print {"board": ..., "confidence": [42 cells], "ms": ...}; '
-                          "confidence is listed cell by cell, row 0 (bottom) first")
+    perceive = sub.add_parser(
+        "perceive",
+        help="read the board in a picture",
+        description="Find the board in an image, read every cell and "
+        "print the board in BOARD notation. Exit 2 if no board is found.",
+    )
+    perceive.add_argument(
+        "image",
+        type=Path,
+        metavar="IMAGE.png",
+        help="a colour picture of the board, e.g. from `robotd render`",
+    )
+    perceive.add_argument(
+        "--json",
+        action="store_true",
+        help='print {"board": ..., "confidence": [42 cells], "ms": ...}; '
+        "confidence is listed cell by cell, row 0 (bottom) first",
+    )
     perceive.set_defaults(run=cmd_perceive)
 
 
 def _add_bench(sub: Commands) -> None:
-    bench = sub.add_parser("bench", help="measure perception (and placements) on random boards",
-                           description="Render random legal boards, perceive them and compare; "
-                           "print boards, cell_accuracy, board_accuracy, render_ms_median, "
-                           "perceive_ms_median. Exit 1 if a board or a placement came out wrong.")
-    bench.add_argument("--boards", type=int, default=100, metavar="N",
-                       help="how many random boards to render and perceive (default 100)")
-    bench.add_argument("--seed", type=int, default=1, metavar="S",
-                       help="seed of the boards, poses and lights: same seed, same run")
-    bench.add_argument("--jitter", action="store_true",
-                       help="move the camera (2-4 cm, 3-5 degrees) and change the light per board")
-    bench.add_argument("--placements", action="store_true",
-                       help="also fill a board with 42 arm placements and report them")
+    bench = sub.add_parser(
+        "bench",
+        help="measure perception (and placements) on random boards",
+        description="Render random legal boards, perceive them and compare; "
+        "print boards, cell_accuracy, board_accuracy, render_ms_median, "
+        "perceive_ms_median. Exit 1 if a board or a placement came out wrong.",
+    )
+    bench.add_argument(
+        "--boards",
+        type=int,
+        default=100,
+        metavar="N",
+        help="how many random boards to render and perceive (default 100)",
+    )
+    bench.add_argument(
+        "--seed",
+        type=int,
+        default=1,
+        metavar="S",
+        help="seed of the boards, poses and lights: same seed, same run",
+    )
+    bench.add_argument(
+        "--jitter",
+        action="store_true",
+        help="move the camera (2-4 cm, 3-5 degrees) and change the light per board",
+    )
+    bench.add_argument(
+        "--placements",
+        action="store_true",
+        help="also fill a board with 42 arm placements and report them",
+    )
     bench.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     bench.set_defaults(run=cmd_bench)
 
 
 def _add_play_demo(sub: Commands) -> None:
-    demo = sub.add_parser("play-demo", help="Baxter places discs; pictures before and after",
-                          description="Baxter places a few discs with its arm; writes the "
-                          "camera's pictures before and after, an overview, and the boards "
-                          "it perceived.")
-    demo.add_argument("-o", "--output", required=True, type=Path, metavar="DIR",
-                      help="folder for the pictures and boards.json (created if missing)")
-    demo.add_argument("--discs", type=int, default=4, metavar="N",
-                      help="how many discs Baxter places, alternating yellow and red")
+    demo = sub.add_parser(
+        "play-demo",
+        help="Baxter places discs; pictures before and after",
+        description="Baxter places a few discs with its arm; writes the "
+        "camera's pictures before and after, an overview, and the boards "
+        "it perceived.",
+    )
+    demo.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        type=Path,
+        metavar="DIR",
+        help="folder for the pictures and boards.json (created if missing)",
+    )
+    demo.add_argument(
+        "--discs",
+        type=int,
+        default=4,
+        metavar="N",
+        help="how many discs Baxter places, alternating yellow and red",
+    )
     demo.add_argument("--seed", type=int, default=1, metavar="S", help="seed of the columns")
     demo.set_defaults(run=cmd_play_demo)
 
@@ -225,18 +286,32 @@ def build_parser() -> argparse.ArgumentParser:
         prog="robotd",
         description="The simulated Baxter of showme: a Connect Four board in PyBullet, "
         "seen by a camera and read by OpenCV.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--gui", action="store_true",
-                        help="open PyBullet's window (needs a display); default: no window")
+    parser.add_argument(
+        "--gui",
+        action="store_true",
+        help="open PyBullet's window (needs a display); default: no window",
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for add in (_add_render, _add_perceive, _add_bench, _add_play_demo):
         add(sub)
     return parser
 
 
+TOOLS = {"render", "perceive", "bench", "play-demo"}
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    """`robotd COMMAND ...` runs one of the tools; `robotd [serve] [--listen/--connect ...]`
+    runs the daemon: the robot behind Zenoh queryables."""
+    words = list(sys.argv[1:] if argv is None else argv)
+    if words[:1] == ["serve"] or not (TOOLS | {"-h", "--help"}) & set(words):
+        from showme.robotd.daemon import main as serve
+
+        return serve(words[1:] if words[:1] == ["serve"] else words)
+    args = build_parser().parse_args(words)
     try:
         code: int = args.run(args)
     except NoDisplayError as error:

@@ -42,13 +42,15 @@ def play_demo(scene: Scene, folder: Path, discs: int, seed: int) -> list[str]:
     before = _snapshot(scene, folder, "before")
     heights = [0] * g.COLS
     placements = []
+
     def picture_holding() -> None:
         (folder / "holding.png").write_bytes(encode_png(capture(scene, OVERVIEW)))
 
     for turn in range(min(discs, g.ROWS * g.COLS)):
         col = int(rng.choice([c for c in range(g.COLS) if heights[c] < g.ROWS]))
-        placements.append(place_by_arm(scene, col, "YR"[turn % 2],
-                                       picture_holding if turn == 0 else None))
+        placements.append(
+            place_by_arm(scene, col, "YR"[turn % 2], picture_holding if turn == 0 else None)
+        )
         heights[col] += 1
     after = _snapshot(scene, folder, "after")
     perceived = detect_board(capture(scene, head_camera_pose(scene))).board

@@ -149,8 +149,9 @@ def _refit_sides(contour: NDArray[np.int32], quad: NDArray[np.float64]) -> NDArr
         near = (np.abs((points - a) @ normal) < 3.0) & (along > 0.1) & (along < 0.9)
         if near.sum() < 10:
             return quad
-        vx, vy, x0, y0 = cv2.fitLine(points[near].astype(np.float32), cv2.DIST_HUBER, 0, 0.01,
-                                     0.01).ravel()
+        vx, vy, x0, y0 = cv2.fitLine(
+            points[near].astype(np.float32), cv2.DIST_HUBER, 0, 0.01, 0.01
+        ).ravel()
         lines.append((np.array([x0, y0]), np.array([vx, vy])))
     corners = []
     for k in range(4):
@@ -175,8 +176,10 @@ def _homography(quad: NDArray[np.float64]) -> NDArray[np.float64]:
 def _rectify(image: Image, homography: NDArray[np.float64]) -> Image:
     import cv2
 
-    return np.asarray(cv2.warpPerspective(image, homography, rectified_size(),
-                                          flags=cv2.INTER_LINEAR), dtype=np.uint8)
+    return np.asarray(
+        cv2.warpPerspective(image, homography, rectified_size(), flags=cv2.INTER_LINEAR),
+        dtype=np.uint8,
+    )
 
 
 @functools.cache
@@ -191,14 +194,16 @@ def _plate_pattern() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         distance = (xs - cx) ** 2 + (ys - cy) ** 2
         solid &= distance > ((g.HOLE_RADIUS + 0.0005) * PX_PER_M) ** 2
         middle |= distance <= (SAMPLE_RADIUS * PX_PER_M) ** 2
+
     def points(mask: NDArray[np.bool_]) -> NDArray[np.float64]:
         return np.stack([xs[mask], ys[mask]], axis=1).astype(np.float64)
 
     return points(solid), points(middle)
 
 
-def _lower_top_edge(blue: NDArray[np.bool_], homography: NDArray[np.float64],
-                    quad: NDArray[np.float64]) -> NDArray[np.float64]:
+def _lower_top_edge(
+    blue: NDArray[np.bool_], homography: NDArray[np.float64], quad: NDArray[np.float64]
+) -> NDArray[np.float64]:
     """Move the top corners down onto the front plate's top edge.
 
     Seen from above, the back plate's top edge shows above the front plate's, so the blue
@@ -259,11 +264,13 @@ def detect_board(image: Image) -> BoardObservation:
     blue = cv2.morphologyEx(blue, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
     contour = _frame_contour(blue)
     quad = _refit_sides(contour, _four_corners(contour))
-    first = np.asarray(cv2.cvtColor(_rectify(image, _homography(quad)), cv2.COLOR_BGR2HSV),
-                       np.uint8)
+    first = np.asarray(
+        cv2.cvtColor(_rectify(image, _homography(quad)), cv2.COLOR_BGR2HSV), np.uint8
+    )
     quad = _lower_top_edge(_hue_classes(first)[2], _homography(quad), quad)
-    rectified = np.asarray(cv2.cvtColor(_rectify(image, _homography(quad)), cv2.COLOR_BGR2HSV),
-                           np.uint8)
+    rectified = np.asarray(
+        cv2.cvtColor(_rectify(image, _homography(quad)), cv2.COLOR_BGR2HSV), np.uint8
+    )
     red, yellow, blue_px = _hue_classes(rectified)
     _check_board_pattern(blue_px)
     cells: list[tuple[str, ...]] = []

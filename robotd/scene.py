@@ -92,21 +92,28 @@ class Scene:
         piece is recorded and restored.
         """
         pb, client = self.pb, self.client
-        saved = [(disc, disc.piece, pb.getBasePositionAndOrientation(disc.body,
-                                                                     physicsClientId=client),
-                  pb.getBaseVelocity(disc.body, physicsClientId=client))
-                 for disc in self.discs]
+        saved = [
+            (
+                disc,
+                disc.piece,
+                pb.getBasePositionAndOrientation(disc.body, physicsClientId=client),
+                pb.getBaseVelocity(disc.body, physicsClientId=client),
+            )
+            for disc in self.discs
+        ]
         try:
             yield
         finally:
             for disc, piece, (position, orientation), (linear, angular) in saved:
-                pb.resetBasePositionAndOrientation(disc.body, position, orientation,
-                                                   physicsClientId=client)
+                pb.resetBasePositionAndOrientation(
+                    disc.body, position, orientation, physicsClientId=client
+                )
                 pb.resetBaseVelocity(disc.body, linear, angular, physicsClientId=client)
                 disc.piece = piece
                 if piece is not None:
-                    pb.changeVisualShape(disc.body, -1, rgbaColor=PIECE_RGBA[piece],
-                                         physicsClientId=client)
+                    pb.changeVisualShape(
+                        disc.body, -1, rgbaColor=PIECE_RGBA[piece], physicsClientId=client
+                    )
 
     def show(self, board: Board) -> None:
         """Set the discs of a (legal) board directly in their cells, for rendering."""
@@ -127,8 +134,12 @@ class Scene:
         for index, value in zip(indices, values, strict=True):
             self.pb.resetJointState(self.robot, index, value, physicsClientId=self.client)
         self.pb.setJointMotorControlArray(
-            self.robot, indices, self.pb.POSITION_CONTROL, targetPositions=list(values),
-            forces=[500.0] * len(indices), physicsClientId=self.client,
+            self.robot,
+            indices,
+            self.pb.POSITION_CONTROL,
+            targetPositions=list(values),
+            forces=[500.0] * len(indices),
+            physicsClientId=self.client,
         )
 
     def rest_arms(self) -> None:
@@ -139,8 +150,7 @@ class Scene:
 
     def cell_of(self, disc: Disc) -> tuple[int, int] | None:
         """(row, column) of the cell a disc is in, or None when it is not in the board."""
-        (x, y, z), _ = self.pb.getBasePositionAndOrientation(disc.body,
-                                                             physicsClientId=self.client)
+        (x, y, z), _ = self.pb.getBasePositionAndOrientation(disc.body, physicsClientId=self.client)
         col = round(g.COLS / 2 - 0.5 - y / g.COL_PITCH)
         row = round((z - g.FRAME_BOTTOM_Z - g.BOTTOM_MARGIN) / g.ROW_PITCH - 0.5)
         inside = abs(x - g.BOARD_X) < g.FRAME_DEPTH / 2 and 0 <= col < g.COLS
@@ -157,8 +167,14 @@ class Scene:
         return Board(rows=g.ROWS, cols=g.COLS, cells=tuple(cells))
 
 
-def _box(pb: Any, client: int, half: tuple[float, float, float], at: tuple[float, ...],
-         rgba: tuple[float, ...], visual: int | None = None) -> int:
+def _box(
+    pb: Any,
+    client: int,
+    half: tuple[float, float, float],
+    at: tuple[float, ...],
+    rgba: tuple[float, ...],
+    visual: int | None = None,
+) -> int:
     collision = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=client)
     if visual is None:
         visual = pb.createVisualShape(
@@ -173,10 +189,16 @@ def _build_board(pb: Any, client: int) -> list[int]:
 
     def plate_visual() -> int:
         # One visual per plate: the CPU renderer draws a shared mesh only once.
-        return int(pb.createVisualShape(
-            pb.GEOM_MESH, vertices=vertices, indices=indices, normals=normals,
-            rgbaColor=BLUE, physicsClientId=client,
-        ))
+        return int(
+            pb.createVisualShape(
+                pb.GEOM_MESH,
+                vertices=vertices,
+                indices=indices,
+                normals=normals,
+                rgbaColor=BLUE,
+                physicsClientId=client,
+            )
+        )
 
     mid_z = g.FRAME_BOTTOM_Z + g.FRAME_HEIGHT / 2
     plate_half = (g.PLATE_THICKNESS / 2, g.FRAME_WIDTH / 2, g.FRAME_HEIGHT / 2)
@@ -194,14 +216,35 @@ def _build_board(pb: Any, client: int) -> list[int]:
         if k in (0, g.COLS):  # the frame's sides, outside the grid of holes
             width = g.SIDE_MARGIN
             y += g.SIDE_MARGIN / 2 if k == 0 else -g.SIDE_MARGIN / 2
-        bodies.append(_box(pb, client, (slot_half_depth, width / 2, wall_height / 2),
-                           (g.BOARD_X, y, wall_z), BLUE))
-    bodies.append(_box(pb, client, (slot_half_depth, g.FRAME_WIDTH / 2, g.BOTTOM_MARGIN / 2),
-                       (g.BOARD_X, 0, g.FRAME_BOTTOM_Z + g.BOTTOM_MARGIN / 2), BLUE))
+        bodies.append(
+            _box(
+                pb,
+                client,
+                (slot_half_depth, width / 2, wall_height / 2),
+                (g.BOARD_X, y, wall_z),
+                BLUE,
+            )
+        )
+    bodies.append(
+        _box(
+            pb,
+            client,
+            (slot_half_depth, g.FRAME_WIDTH / 2, g.BOTTOM_MARGIN / 2),
+            (g.BOARD_X, 0, g.FRAME_BOTTOM_Z + g.BOTTOM_MARGIN / 2),
+            BLUE,
+        )
+    )
     for side in (-1, 1):
         y = side * (g.FRAME_WIDTH / 2 - 0.01)
-        bodies.append(_box(pb, client, (0.06, 0.012, g.FOOT_HEIGHT / 2),
-                           (g.BOARD_X, y, g.TABLE_TOP + g.FOOT_HEIGHT / 2), GREY))
+        bodies.append(
+            _box(
+                pb,
+                client,
+                (0.06, 0.012, g.FOOT_HEIGHT / 2),
+                (g.BOARD_X, y, g.TABLE_TOP + g.FOOT_HEIGHT / 2),
+                GREY,
+            )
+        )
     return bodies
 
 
@@ -210,17 +253,26 @@ def _build_discs(pb: Any, client: int) -> list[Disc]:
         pb.GEOM_CYLINDER, radius=g.DISC_RADIUS, height=g.DISC_THICKNESS, physicsClientId=client
     )
     visual = pb.createVisualShape(
-        pb.GEOM_CYLINDER, radius=g.DISC_RADIUS, length=g.DISC_THICKNESS,
-        rgbaColor=PIECE_RGBA["Y"], physicsClientId=client,
+        pb.GEOM_CYLINDER,
+        radius=g.DISC_RADIUS,
+        length=g.DISC_THICKNESS,
+        rgbaColor=PIECE_RGBA["Y"],
+        physicsClientId=client,
     )
     discs = []
     for _ in range(g.ROWS * g.COLS):
-        body = pb.createMultiBody(0.005, collision, visual, (PARK_X, 0, 0.02), DISC_AXIS_ALONG_X,
-                                  physicsClientId=client)
+        body = pb.createMultiBody(
+            0.005, collision, visual, (PARK_X, 0, 0.02), DISC_AXIS_ALONG_X, physicsClientId=client
+        )
         # Swept-sphere CCD: a disc falling 25 cm moves more than its thickness per step.
-        pb.changeDynamics(body, -1, lateralFriction=0.3, restitution=0.05,
-                          ccdSweptSphereRadius=CCD_RADIUS,
-                          physicsClientId=client)
+        pb.changeDynamics(
+            body,
+            -1,
+            lateralFriction=0.3,
+            restitution=0.05,
+            ccdSweptSphereRadius=CCD_RADIUS,
+            physicsClientId=client,
+        )
         discs.append(Disc(body=int(body)))
     return discs
 
@@ -231,7 +283,8 @@ def _build_hand(pb: Any, client: int) -> int:
         shapeTypes=[pb.GEOM_BOX, pb.GEOM_BOX],
         halfExtents=[[0.045, 0.012, 0.05], [0.012, 0.01, 0.03]],
         visualFramePositions=[[0.0, 0.0, 0.0], [-0.03, 0.0, -0.05]],
-        rgbaColors=[SKIN, SKIN], physicsClientId=client,
+        rgbaColors=[SKIN, SKIN],
+        physicsClientId=client,
     )
     return int(pb.createMultiBody(0, -1, visual, HAND_PARK, physicsClientId=client))
 
@@ -240,8 +293,11 @@ def _load_baxter(pb: Any, client: int) -> tuple[int, dict[str, int], dict[str, i
     files = baxter.baxter_files()
     pb.setAdditionalSearchPath(str(files.search_path), physicsClientId=client)
     with quiet_native_output():
-        robot = int(pb.loadURDF(str(files.urdf), (0, 0, g.BAXTER_BASE_Z), useFixedBase=True,
-                                physicsClientId=client))
+        robot = int(
+            pb.loadURDF(
+                str(files.urdf), (0, 0, g.BAXTER_BASE_Z), useFixedBase=True, physicsClientId=client
+            )
+        )
     joints, links = {}, {}
     for j in range(pb.getNumJoints(robot, physicsClientId=client)):
         info = pb.getJointInfo(robot, j, physicsClientId=client)
@@ -263,22 +319,42 @@ def load_scene(gui: bool = False) -> Scene:
     pb.setGravity(0, 0, -9.81, physicsClientId=client)
     pb.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, physicsClientId=client)
     floor = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
-    floor_visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=(4, 4, 0.001),
-                                        rgbaColor=FLOOR_GREY, physicsClientId=client)
+    floor_visual = pb.createVisualShape(
+        pb.GEOM_BOX, halfExtents=(4, 4, 0.001), rgbaColor=FLOOR_GREY, physicsClientId=client
+    )
     pb.createMultiBody(0, floor, floor_visual, (0, 0, 0), physicsClientId=client)
     tx, ty, tz = g.TABLE_SIZE
-    _box(pb, client, (tx / 2, ty / 2, tz / 2), (g.BOARD_X + 0.05, 0, g.TABLE_TOP - tz / 2),
-         TABLE_WHITE)
+    _box(
+        pb,
+        client,
+        (tx / 2, ty / 2, tz / 2),
+        (g.BOARD_X + 0.05, 0, g.TABLE_TOP - tz / 2),
+        TABLE_WHITE,
+    )
     for leg_x in (g.BOARD_X - 0.25, g.BOARD_X + 0.35):
         for leg_y in (-0.55, 0.55):
-            _box(pb, client, (0.025, 0.025, (g.TABLE_TOP - tz) / 2),
-                 (leg_x, leg_y, (g.TABLE_TOP - tz) / 2), GREY)
+            _box(
+                pb,
+                client,
+                (0.025, 0.025, (g.TABLE_TOP - tz) / 2),
+                (leg_x, leg_y, (g.TABLE_TOP - tz) / 2),
+                GREY,
+            )
     board_bodies = _build_board(pb, client)
     discs = _build_discs(pb, client)
     hand = _build_hand(pb, client)
     robot, joints, links = _load_baxter(pb, client)
-    scene = Scene(pb=pb, client=client, robot=robot, joints=joints, links=links, discs=discs,
-                  hand=hand, load_seconds=0.0, board_bodies=board_bodies)
+    scene = Scene(
+        pb=pb,
+        client=client,
+        robot=robot,
+        joints=joints,
+        links=links,
+        discs=discs,
+        hand=hand,
+        load_seconds=0.0,
+        board_bodies=board_bodies,
+    )
     scene.robot_colours = {
         int(shape[1]): tuple(shape[7])
         for shape in pb.getVisualShapeData(robot, physicsClientId=client)

@@ -55,8 +55,10 @@ def diagram_image(board: Board, cell_px: int = 60) -> Image:
     radius = int(cell_px * g.HOLE_RADIUS / g.COL_PITCH)
     for cell in range(board.rows * board.cols):
         row, col = board.row_col(cell)
-        centre = (margin + col * cell_px + cell_px // 2,
-                  margin + (g.ROWS - 1 - row) * cell_px + cell_px // 2)
+        centre = (
+            margin + col * cell_px + cell_px // 2,
+            margin + (g.ROWS - 1 - row) * cell_px + cell_px // 2,
+        )
         cv2.circle(image, centre, radius, DIAGRAM_BGR[board.top(cell)], -1, cv2.LINE_AA)
     return image
 

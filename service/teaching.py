@@ -1,6 +1,6 @@
 """Persistent teaching sessions: the learner lives in the event store between sessions.
 
-A learner is one stream (a robot's knowledge of one game, `learner:game`), and a session is
+A learner is one stream (a robot's knowledge of one game, named by the learner), and a session is
 an interval inside it. A new session starts from everything learned before; a session that
 was interrupted (started, never paused or finished) is resumed: its last committed exchange
 is where it stands, and the question that was in flight is asked again, because the next
@@ -25,8 +25,9 @@ class LearnerMismatchError(ValueError):
     """The learner exists but is not what the command asked for."""
 
 
-def stream_id(learner: str, game: str) -> str:
-    return f"{learner}:{game}"
+def stream_id(learner: str) -> str:
+    """The learner's stream: the same name dialogd uses, so both reach the same knowledge."""
+    return learner
 
 
 @dataclass
@@ -45,7 +46,7 @@ class Learner:
 def load_learner(
     store: EventStore, learner: str, game: str, *, use_snapshot: bool = True
 ) -> Learner:
-    stream = stream_id(learner, game)
+    stream = stream_id(learner)
     resumed = resume(
         store,
         stream,
@@ -55,6 +56,10 @@ def load_learner(
         state_version=SNAPSHOT_VERSION,
         use_snapshot=use_snapshot,
     )
+    if resumed.state.game and resumed.state.game != game:
+        raise LearnerMismatchError(
+            f"learner {learner!r} learns {resumed.state.game}, not {game}: pick another name"
+        )
     return Learner(stream=stream, state=resumed.state, version=resumed.version)
 
 

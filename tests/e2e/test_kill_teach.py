@@ -18,6 +18,7 @@ TEACH = [
     "-m",
     "showme.clients.cli",
     "teach",
+    "--in-process",
     "--game",
     "connect4",
     "--policy",
@@ -38,7 +39,7 @@ TEACH = [
 
 def _stream(db: Path) -> list:  # type: ignore[type-arg]
     store = open_store(f"sqlite:///{db}")
-    recorded = store.read("kim:connect4")
+    recorded = store.read("kim")
     store.close()
     assert [r.stream_version for r in recorded] == list(range(1, len(recorded) + 1))
     return [r.event for r in recorded]
@@ -80,5 +81,5 @@ def test_two_teachers_on_one_learner_one_gets_a_clear_conflict(tmp_path: Path) -
     codes = sorted(p.returncode for p in (first, second))
     assert codes == [0, 2], errors
     message = next(e for e in errors if e.strip())
-    assert "kim:connect4" in message and len(message.strip().splitlines()) == 1
+    assert "kim" in message and len(message.strip().splitlines()) == 1
     assert check_log(_stream(db)) is None  # _stream checks the versions are contiguous

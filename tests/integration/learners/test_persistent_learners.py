@@ -30,7 +30,7 @@ def test_snapshot_and_full_fold_agree_on_a_real_learner(tmp_path: Path) -> None:
     store = open_store(db)
     with_snapshot = load_learner(store, "bo", "connect4")
     without = load_learner(store, "bo", "connect4", use_snapshot=False)
-    assert store.latest_snapshot("bo:connect4") is not None
+    assert store.latest_snapshot("bo") is not None
     assert with_snapshot.state == without.state and with_snapshot.version == without.version
     store.close()
 
@@ -39,7 +39,22 @@ def test_export_import_replay_and_show_commands(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     db = str(tmp_path / "cli.db")
-    assert main(["teach", "--game", "tictactoe", "--learner", "cy", "--db", db, "--json"]) == 0
+    assert (
+        main(
+            [
+                "teach",
+                "--in-process",
+                "--game",
+                "tictactoe",
+                "--learner",
+                "cy",
+                "--db",
+                db,
+                "--json",
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     assert main(["sessions", "--db", db, "--json"]) == 0
     sessions = json.loads(capsys.readouterr().out)
@@ -52,7 +67,7 @@ def test_export_import_replay_and_show_commands(
     capsys.readouterr()
     assert main(["replay", str(log), "--json"]) == 0
     (result,) = json.loads(capsys.readouterr().out)
-    assert result["stream"] == "cy:tictactoe" and result["divergence"] is None
+    assert result["stream"] == "cy" and result["divergence"] is None
     other = str(tmp_path / "other.db")
     assert main(["import", str(log), "--db", other]) == 0
     assert main(["show", "no-such-session", "--db", other]) == 2

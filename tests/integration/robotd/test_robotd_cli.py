@@ -39,8 +39,18 @@ def test_perceive_refuses_an_image_without_a_board(
 def test_a_malformed_board_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["render", "--board", "YYYY.../.......", "-o", str(tmp_path / "x.png")]) == 2
     assert "needs 6 rows" in capsys.readouterr().err
-    assert main(["render", "--board", "......./Y....../......./......./......./.......",
-                 "-o", str(tmp_path / "x.png")]) == 2
+    assert (
+        main(
+            [
+                "render",
+                "--board",
+                "......./Y....../......./......./......./.......",
+                "-o",
+                str(tmp_path / "x.png"),
+            ]
+        )
+        == 2
+    )
     assert "floats" in capsys.readouterr().err
 
 

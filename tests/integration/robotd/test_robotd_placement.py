@@ -35,8 +35,9 @@ def test_the_arm_stays_within_joint_limits(scene: Scene) -> None:
     place_by_arm(scene, 0, "Y")
     for arm in baxter.ARMS:
         for name, (lower, upper) in zip(arm.joints, joint_limits(scene, arm), strict=True):
-            state = scene.pb.getJointState(scene.robot, scene.joints[name],
-                                           physicsClientId=scene.client)
+            state = scene.pb.getJointState(
+                scene.robot, scene.joints[name], physicsClientId=scene.client
+            )
             assert lower - 1e-9 <= state[0] <= upper + 1e-9, name
 
 
@@ -58,7 +59,11 @@ def test_a_hypothetical_render_leaves_the_game_on_the_table(scene: Scene) -> Non
     robot.place(2, "R", by="hand")
     game = robot.true_board()
     question = parse_board(CONNECT4, "YYYY.../RRR..../......./......./......./.......")
-    assert detect_board(cv2.imdecode(np.frombuffer(robot.render(question), np.uint8),
-                                     cv2.IMREAD_COLOR)).board == question
+    assert (
+        detect_board(
+            cv2.imdecode(np.frombuffer(robot.render(question), np.uint8), cv2.IMREAD_COLOR)
+        ).board
+        == question
+    )
     assert robot.true_board() == game
     assert robot.observe().seen.board == game

@@ -44,7 +44,12 @@ from showme.schema.wire import (
 )
 from showme.service.daemon.robot_client import RobotClient, RobotUnavailable
 from showme.service.daemon.store_port import EventStore
-from showme.service.dialog.manager import AnswerError, decide_answer, decide_next_question
+from showme.service.dialog.manager import (
+    AnswerError,
+    decide_answer,
+    decide_next_question,
+    finish_reason,
+)
 from showme.service.dialog.nl import robot_says
 from showme.service.dialog.policies import policy_named
 from showme.service.dialog.runner import start_events
@@ -300,15 +305,16 @@ class Sessions:
         if ask.robot_observes:
             events = [replace_source(e) for e in events]
         finished = isinstance(ask.question.act, Finish)
+        reason = finish_reason(live.state)
         if finished:
-            events.append(SessionFinished(session_id=m.session_id, reason="the robot knows enough"))
+            events.append(SessionFinished(session_id=m.session_id, reason=reason))
         live.ask = None
         self._commit(m.session_id, events)
         if finished:
             self.publish(
                 self.k_status(m.session_id),
                 SessionStatus(
-                    session_id=m.session_id, status="finished", reason="the robot knows enough"
+                    session_id=m.session_id, status="finished", reason=reason
                 ),
             )
         else:

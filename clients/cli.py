@@ -61,6 +61,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
         result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
         _print_session(result, args.json, args.svg)
         return 0
+    if args.svg:
+        raise SystemExit("showme demo: --svg draws the tree in this process: add --in-process")
     from showme.clients.stack import demo_through_stack
 
     return demo_through_stack(args.json, args.pu, symbolic=args.symbolic)

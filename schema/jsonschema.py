@@ -11,6 +11,7 @@ from showme.schema.acts import Question, RobotAct, TeacherAct
 from showme.schema.board import Board
 from showme.schema.events import Event
 from showme.schema.game import GameSpec
+from showme.schema.wire import Message
 
 DOCUMENTS: dict[str, Any] = {
     "board": Board,
@@ -19,6 +20,7 @@ DOCUMENTS: dict[str, Any] = {
     "robot-act": RobotAct,
     "teacher-act": TeacherAct,
     "event": Event,
+    "wire-message": Message,
 }
 
 

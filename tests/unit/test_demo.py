@@ -82,6 +82,6 @@ def test_demo_command_prints_the_json_object(capsys) -> None:  # type: ignore[no
 def test_schema_command_exports_every_document(tmp_path) -> None:  # type: ignore[no-untyped-def]
     assert main(["schema", "--out", str(tmp_path)]) == 0
     names = sorted(p.name for p in tmp_path.iterdir())
-    assert "event.schema.json" in names and "question.schema.json" in names
+    assert {"event.schema.json", "question.schema.json", "wire-message.schema.json"} <= set(names)
     event = json.loads((tmp_path / "event.schema.json").read_text())
     assert "TurnExchanged" in json.dumps(event)

@@ -12,6 +12,7 @@ import argparse
 import logging
 import queue
 import sys
+import tempfile
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -41,9 +42,8 @@ from showme.schema.wire import (
 )
 from showme.service.daemon.robot_client import LocalRobot, RemoteRobot, RobotClient
 from showme.service.daemon.sessions import Sessions
-from showme.service.daemon.store_port import EventStore, open_event_store
 from showme.service.dialog.policies import UnknownPolicyError
-from showme.service.store import resolve_db_url
+from showme.service.store import EventStore, open_store, resolve_db_url
 
 log = logging.getLogger("dialogd")
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
@@ -198,19 +198,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument(
         "--db",
         default=None,
-        help="a SQLAlchemy URL or SQLite path | memory: | jsonl:PATH "
-        "(default: $SHOWME_DB, then showme.db in the user data directory)",
+        help="a SQLAlchemy URL or SQLite path (default: $SHOWME_DB, then showme.db in the user "
+        "data directory); memory: is a scratch SQLite file that is deleted on exit",
     )
     parser.add_argument(
         "--no-robot", action="store_true", help="symbolic robot in this process: no robotd needed"
     )
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="dialogd: %(message)s", stream=sys.stderr)
-    store = open_event_store(
-        args.db
-        if args.db in ("memory:",) or (args.db or "").startswith("jsonl:")
-        else resolve_db_url(args.db)
-    )
+    scratch = tempfile.TemporaryDirectory(prefix="dialogd-") if args.db == "memory:" else None
+    url = f"sqlite:///{scratch.name}/events.db" if scratch else resolve_db_url(args.db)
+    store = open_store(url)
     bus = bus_from_args(args, DEFAULT_LISTEN)
     stop = threading.Event()
     try:

@@ -43,7 +43,6 @@ from showme.schema.wire import (
     StartSession,
 )
 from showme.service.daemon.robot_client import RobotClient, RobotUnavailable
-from showme.service.daemon.store_port import EventStore
 from showme.service.dialog.manager import (
     AnswerError,
     decide_answer,
@@ -54,6 +53,7 @@ from showme.service.dialog.nl import robot_says
 from showme.service.dialog.policies import policy_named
 from showme.service.dialog.runner import start_events
 from showme.service.knowledge.learner import LearnerState, replay
+from showme.service.store import EventStore
 
 log = logging.getLogger("dialogd")
 ROBOT_GAME = "connect4"
@@ -313,9 +313,7 @@ class Sessions:
         if finished:
             self.publish(
                 self.k_status(m.session_id),
-                SessionStatus(
-                    session_id=m.session_id, status="finished", reason=reason
-                ),
+                SessionStatus(session_id=m.session_id, status="finished", reason=reason),
             )
         else:
             self._prepare(m.session_id)

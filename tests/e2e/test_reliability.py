@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import importlib.util
 import queue
 import signal
 from pathlib import Path
 
-import pytest
 from conftest import Processes, until
 
 from showme.bus import Bus
@@ -78,25 +76,10 @@ def test_robotd_killed_pauses_the_session_and_it_goes_on_when_back(
     assert _finish(client, info) == "finished"
 
 
-def _has_sql_store() -> bool:
-    try:
-        return importlib.util.find_spec("showme.service.store") is not None
-    except ImportError:
-        return False
-
-
-SQL = pytest.mark.skipif(not _has_sql_store(), reason="the SQL event store is not merged yet")
-
-
-@pytest.mark.parametrize("kind", ["jsonl", pytest.param("sqlite", marks=SQL)])
 def test_dialogd_killed_then_restarted_resumes_from_the_store(
-    procs: Processes, client: Bus, tmp_path: Path, kind: str
+    procs: Processes, client: Bus, tmp_path: Path
 ) -> None:
-    db = (
-        f"jsonl:{tmp_path / 'events.jsonl'}"
-        if kind == "jsonl"
-        else f"sqlite:///{tmp_path / 'events.db'}"
-    )
+    db = f"sqlite:///{tmp_path / 'events.db'}"
     dialogd = procs.dialogd("--no-robot", "--db", db)
     alive: queue.Queue[bool] = queue.Queue()
     assert wait_alive(client, client.keys.alive("dialogd"), 20)

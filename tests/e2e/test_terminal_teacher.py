@@ -81,7 +81,7 @@ def test_terminal_teacher_through_a_session_with_a_pause(procs: Processes, clien
 def test_terminal_teacher_is_told_when_dialogd_goes_and_comes_back(
     procs: Processes, client: Bus, tmp_path: Path
 ) -> None:
-    db = f"jsonl:{tmp_path / 'events.jsonl'}"
+    db = f"sqlite:///{tmp_path / 'events.db'}"
     dialogd = procs.dialogd("--no-robot", "--db", db)
     assert wait_alive(client, client.keys.alive("dialogd"), 20)
     child = _teacher(procs, "--learner", "p2", "--game", "tictactoe", "--max-turns", "3")

@@ -223,6 +223,9 @@ class Sessions:
         if session_id in self.live:
             return ErrorReply(code="bad_answer", message=f"session {session_id} exists")
         state = replay(r.event for r in self.store.read(m.learner))
+        if state.game and state.game != m.game:
+            message = f"learner {m.learner!r} learns {state.game}, not {m.game}: pick another name"
+            return ErrorReply(code="bad_answer", message=message)
         self.live[session_id] = Live(state)
         events = start_events(
             state,

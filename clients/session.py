@@ -10,7 +10,7 @@ from typing import Any
 
 from showme.clients.measure import knowledge_report
 from showme.clients.simteacher import SimulatedTeacher
-from showme.schema.events import Event, TurnExchanged
+from showme.schema.events import Event, SpokenAct, TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.dialog.policies import policy_named
 from showme.service.dialog.runner import Teacher, exchanges, start_events
@@ -79,7 +79,8 @@ def run_session(
     return result
 
 
-def _side(spoken: Any) -> dict[str, str]:
+def spoken_side(spoken: SpokenAct) -> dict[str, str]:
+    """One side of an exchange as the JSON output shows it (`act`, `formal`, `nl`)."""
     return {"act": spoken.act.type.replace("Teacher", ""), "formal": spoken.formal, "nl": spoken.nl}
 
 
@@ -95,8 +96,8 @@ def describe(result: SessionResult) -> dict[str, Any]:
         "turns": [
             {
                 "turn": e.turn,
-                "agent": _side(e.agent),
-                "teacher": _side(e.teacher),
+                "agent": spoken_side(e.agent),
+                "teacher": spoken_side(e.teacher),
                 "boards": len(e.boards),
             }
             for e in result.exchanges

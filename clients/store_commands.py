@@ -12,6 +12,7 @@ from rich.console import Console
 from rich.table import Table
 
 from showme.clients.display import print_transcript
+from showme.clients.session import spoken_side
 from showme.schema.events import BeliefUpdated, DemonstrationObserved, Event, TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.dialog.replay import check_log
@@ -67,18 +68,14 @@ def _transcript(stream_events: list[Event], session_id: str) -> list[dict[str, A
             turns.append(
                 {
                     "turn": event.turn,
-                    "agent": _side(event.agent),
-                    "teacher": _side(event.teacher),
+                    "agent": spoken_side(event.agent),
+                    "teacher": spoken_side(event.teacher),
                     "boards": len(event.boards),
                 }
             )
         if turns and isinstance(event, TurnExchanged | BeliefUpdated | DemonstrationObserved):
             turns[-1]["beliefs"] = belief_report(state)
     return turns
-
-
-def _side(spoken: Any) -> dict[str, str]:
-    return {"act": spoken.act.type.replace("Teacher", ""), "formal": spoken.formal, "nl": spoken.nl}
 
 
 def cmd_show(args: argparse.Namespace) -> int:

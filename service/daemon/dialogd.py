@@ -202,13 +202,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         "data directory); memory: is a scratch SQLite file that is deleted on exit",
     )
     parser.add_argument(
+        "--synchronous",
+        choices=("full", "normal"),
+        default="full",
+        help="SQLite durability: full (default) survives a power cut; normal is faster and "
+        "survives a crashed process but may lose the last commits on a power cut",
+    )
+    parser.add_argument(
         "--no-robot", action="store_true", help="symbolic robot in this process: no robotd needed"
     )
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="dialogd: %(message)s", stream=sys.stderr)
     scratch = tempfile.TemporaryDirectory(prefix="dialogd-") if args.db == "memory:" else None
     url = f"sqlite:///{scratch.name}/events.db" if scratch else resolve_db_url(args.db)
-    store = open_store(url)
+    store = open_store(url, synchronous="NORMAL" if args.synchronous == "normal" else "FULL")
     bus = bus_from_args(args, DEFAULT_LISTEN)
     stop = threading.Event()
     try:

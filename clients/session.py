@@ -61,7 +61,6 @@ def run_session(
         params["noise"] = noise
     state = LearnerState()
     events = start_events(
-        state,
         session_id=session_id,
         learner=learner,
         game=game,

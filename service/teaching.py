@@ -93,7 +93,6 @@ def begin(
         return current
     previous = learner.state.session_id
     events = start_events(
-        learner.state,
         session_id=session_id,
         learner=name,
         game=game,

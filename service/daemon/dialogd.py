@@ -228,6 +228,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         worker.join(timeout=5)
     finally:
         bus.close()
+        store.close()
+        if scratch:
+            scratch.cleanup()
     return 0
 
 

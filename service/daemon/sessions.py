@@ -228,7 +228,6 @@ class Sessions:
             return ErrorReply(code="bad_answer", message=message)
         self.live[session_id] = Live(state)
         events = start_events(
-            state,
             session_id=session_id,
             learner=m.learner,
             game=m.game,

@@ -23,7 +23,6 @@ class Teacher(Protocol):
 
 
 def start_events(
-    state: LearnerState,
     *,
     session_id: str,
     learner: str,

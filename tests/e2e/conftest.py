@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import pytest
 
 from showme.bus import Bus, zenoh_config
-from showme.clients.stack import Stack, dialogd_cmd, free_port, robotd_cmd
+from showme.clients.cli.stack import Stack, dialogd_cmd, free_port, robotd_cmd
 
 T = TypeVar("T")
 WAIT_S = 20.0

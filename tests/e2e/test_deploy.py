@@ -14,9 +14,9 @@ import pytest
 from conftest import Processes, until
 
 from showme.bus import Bus, BusError, zenoh_config
-from showme.clients.remote import wait_alive
-from showme.clients.session import PAPER_DEMONSTRATIONS, describe, run_session
-from showme.clients.stack import showme_cmd
+from showme.clients.cli.stack import showme_cmd
+from showme.clients.presentation.session_report import PAPER_DEMONSTRATIONS, describe, run_session
+from showme.clients.teachers.link import wait_alive
 from showme.schema.wire import Observe, Place
 
 DEPLOY = Path(__file__).resolve().parents[2] / "deploy"

@@ -9,8 +9,8 @@ from pathlib import Path
 from conftest import Processes, until
 
 from showme.bus import Bus
-from showme.clients.remote import TeacherLink, wait_alive
-from showme.clients.wire_cli import SimRemote
+from showme.clients.cli.wire_commands import SimRemote
+from showme.clients.teachers.link import TeacherLink, wait_alive
 from showme.schema.wire import (
     AnswerAccepted,
     AnswerQuestion,

@@ -12,7 +12,7 @@ import pexpect
 from conftest import Processes
 
 from showme.bus import Bus
-from showme.clients.remote import wait_alive
+from showme.clients.teachers.link import wait_alive
 
 PROMPTS = [r"press a key", r"yes/no > ", r"demo > ", pexpect.EOF]
 TIMEOUT_S = 30

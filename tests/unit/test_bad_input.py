@@ -3,8 +3,8 @@ from dataclasses import replace
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.session import run_session
-from showme.clients.simteacher import DemonstrationError, SimulatedTeacher
+from showme.clients.presentation.session_report import run_session
+from showme.clients.simulated.teacher import DemonstrationError, SimulatedTeacher
 from showme.schema.acts import Demonstration, Inform, Question, RequestNewWinCondition
 from showme.schema.board import Board
 from showme.schema.game import CONNECT4

@@ -3,7 +3,7 @@
 import json
 
 from showme.clients.cli import main
-from showme.clients.session import PAPER_DEMONSTRATIONS, describe, run_session
+from showme.clients.presentation.session_report import PAPER_DEMONSTRATIONS, describe, run_session
 
 PAPER_ACTS = [
     "Start()",

@@ -1,4 +1,4 @@
-from showme.clients.rules import game_lines, is_win, true_patterns
+from showme.clients.simulated.rules import game_lines, is_win, true_patterns
 from showme.schema.board import Board
 from showme.schema.game import CONNECT4, GOBBLET, QUARTO, TICTACTOE
 from showme.schema.notation import parse_board

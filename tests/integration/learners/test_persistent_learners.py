@@ -6,8 +6,8 @@ from pathlib import Path
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.learners import teach_learner
-from showme.clients.measure import knowledge_report
+from showme.clients.cli.learners import teach_learner
+from showme.clients.simulated.measure import knowledge_report
 from showme.service.store import open_store
 from showme.service.teaching import load_learner
 

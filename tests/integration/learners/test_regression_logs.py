@@ -1,14 +1,14 @@
 """The recorded logs of tests/data replay exactly through the current code.
 
 A failure prints the first divergence (session, turn, expected, got). When the change is
-intended, re-record: `python -m showme.clients.regressions tests/data`.
+intended, re-record: `python tools/regressions.py tests/data`.
 """
 
 from pathlib import Path
 
 import pytest
+from regressions import CASES
 
-from showme.clients.regressions import CASES
 from showme.service.dialog.replay import check_log
 from showme.service.store import open_store
 from showme.service.store.jsonl import import_jsonl, parse_jsonl

@@ -15,62 +15,40 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from showme.clients import store_commands
-from showme.clients.display import belief_table, knowledge_summary, print_transcript
-from showme.clients.evaluate import evaluate
-from showme.clients.learners import teach_learner
-from showme.clients.pictures import tree_svg
-from showme.clients.session import PAPER_DEMONSTRATIONS, SessionResult, describe, run_session
-from showme.clients.simteacher import DemonstrationError
-from showme.schema.events import DemonstrationObserved
+from showme.clients.cli import store_commands
+from showme.clients.cli.learners import teach_learner
+from showme.clients.presentation.session_report import (
+    PAPER_DEMONSTRATIONS,
+    print_session,
+    run_session,
+)
+from showme.clients.simulated.evaluate import evaluate
+from showme.clients.simulated.teacher import DemonstrationError
 from showme.schema.game import GAMES, UnknownGameError, game_spec
 from showme.schema.jsonschema import json_schemas
 from showme.service.dialog.manager import AnswerError
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
-from showme.service.knowledge.tree import tree_text
 from showme.service.store import StoreError
 from showme.service.teaching import LearnerMismatchError
 
 EVAL_POLICIES = ("best", "semi-random", "visual")
 
 
-def _print_session(result: SessionResult, as_json: bool, svg: Path | None = None) -> None:
-    description = describe(result)
-    if svg is not None:
-        svg.write_text(tree_svg(game_spec(result.state.game), description["tree"]))
-    if as_json:
-        print(json.dumps(description, indent=2))
-        return
-    console = Console()
-    spec = game_spec(result.state.game)
-    boards = {
-        e.turn: e.demonstration.board for e in result.events if isinstance(e, DemonstrationObserved)
-    }
-    console.rule(f"[bold]{spec.title}: {result.state.policy} policy, seed {result.state.seed}")
-    print_transcript(console, spec, description, boards)
-    console.print(belief_table(description))
-    console.print("[bold]Learned extensive-form tree[/bold]")
-    console.print(tree_text(description["tree"]), markup=False, highlight=False)
-    console.print(knowledge_summary(description))
-    if svg is not None:
-        console.print(f"learned tree drawn in {svg}")
-
-
 def cmd_demo(args: argparse.Namespace) -> int:
     if args.in_process:
         result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
-        _print_session(result, args.json, args.svg)
+        print_session(result, args.json, args.svg)
         return 0
     if args.svg:
         raise SystemExit("showme demo: --svg draws the tree in this process: add --in-process")
-    from showme.clients.stack import demo_through_stack
+    from showme.clients.cli.wire_commands import demo_through_stack
 
     return demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
 
 
 def cmd_teach(args: argparse.Namespace) -> int:
     if not args.in_process:
-        from showme.clients.stack import teach_through_stack
+        from showme.clients.cli.wire_commands import teach_through_stack
 
         return teach_through_stack(args)
     if args.teacher != "sim":
@@ -96,7 +74,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
             max_turns=args.max_turns,
             p_u=args.pu,
         )
-    _print_session(result, args.json, args.svg)
+    print_session(result, args.json, args.svg)
     return 0
 
 
@@ -238,7 +216,7 @@ def build_parser() -> argparse.ArgumentParser:
     teach.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
     teach.add_argument("--images", help="folder for the pictures of visual questions")
     teach.add_argument("--script", choices=("paper",), help="the paper's demonstrations")
-    from showme.clients.wire_cli import teacher_options
+    from showme.clients.cli.wire_commands import teacher_options
 
     teacher_options(teach)
     teach.add_argument(
@@ -266,7 +244,7 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
     store_commands.register(sub)
-    from showme.clients.wire_cli import add_wire_commands
+    from showme.clients.cli.wire_commands import add_wire_commands
 
     bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))
     store_commands.register_bench(bench)

@@ -11,8 +11,8 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
-from showme.clients.display import print_transcript
-from showme.clients.session import spoken_side
+from showme.clients.presentation.display import print_transcript
+from showme.clients.presentation.session_report import spoken_side
 from showme.schema.events import BeliefUpdated, DemonstrationObserved, Event, TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.dialog.replay import check_log
@@ -161,7 +161,7 @@ def cmd_db_upgrade(args: argparse.Namespace) -> int:
 
 
 def cmd_bench_store(args: argparse.Namespace) -> int:
-    from showme.clients.store_bench import run
+    from showme.clients.bench.store import run
     from showme.service.store.bench import _print_table
 
     result = run(tuple(args.lengths))

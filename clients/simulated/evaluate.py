@@ -7,8 +7,8 @@ from collections.abc import Callable
 from statistics import mean
 from typing import Any
 
-from showme.clients.measure import knowledge_report
-from showme.clients.session import run_session
+from showme.clients.presentation.session_report import run_session
+from showme.clients.simulated.measure import knowledge_report
 
 
 def evaluate(

@@ -10,9 +10,20 @@ import time
 from typing import Any
 
 from showme.bus import Bus, BusError, add_bus_options, bus_from_args, wait_for_signal
-from showme.clients.remote import Outcome, TeacherLink, open_session, session_events, wait_alive
-from showme.clients.session import PAPER_DEMONSTRATIONS, SessionResult
-from showme.clients.simteacher import SimulatedTeacher
+from showme.clients.cli.stack import running_stack, showme_cmd
+from showme.clients.presentation.session_report import (
+    PAPER_DEMONSTRATIONS,
+    SessionResult,
+    print_session,
+)
+from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.clients.teachers.link import (
+    Outcome,
+    TeacherLink,
+    open_session,
+    session_events,
+    wait_alive,
+)
 from showme.schema.acts import TeacherAct
 from showme.schema.game import game_spec
 from showme.schema.wire import AskQuestion, StartSession
@@ -108,10 +119,8 @@ def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> in
     if timings:
         with open(timings, "w") as out:
             json.dump(outcome.round_trips, out)
-    from showme.clients.cli import _print_session
-
     mine = [e for e in events if e.session_id == outcome.session_id]
-    _print_session(SessionResult(state=replay(events), events=mine), as_json)
+    print_session(SessionResult(state=replay(events), events=mine), as_json)
     return 0
 
 
@@ -124,7 +133,7 @@ def cmd_simteacher(args: argparse.Namespace) -> int:
 
 
 def cmd_teacher(args: argparse.Namespace) -> int:
-    from showme.clients.terminal import TerminalTeacher
+    from showme.clients.teachers.terminal import TerminalTeacher
 
     bus, outcome = run_remote(args, lambda game: TerminalTeacher(game, args.images), "terminal")
     return finish(bus, outcome, args.json, None)
@@ -174,6 +183,51 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from showme.clients.bench import bench_turn
+    from showme.clients.bench.turn import bench_turn
 
     return int(bench_turn(args.json, args.sessions, args.symbolic))
+
+
+def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int:
+    """The paper's example across three processes: dialogd, robotd, the simulated teacher."""
+    robotd_args = ["--symbolic"] if symbolic else []
+    with running_stack(dialogd_args=["--db", "memory:"], robotd_args=robotd_args) as stack:
+        teacher = stack.spawn(
+            showme_cmd(
+                "simteacher",
+                "--connect",
+                stack.endpoint,
+                "--learner",
+                "demo",
+                "--game",
+                "connect4",
+                "--policy",
+                "scripted",
+                "--seed",
+                "0",
+                "--script",
+                "paper",
+                "--pu",
+                str(p_u),
+                "--wait-robot",
+                "60",
+                *(["--json"] if as_json else []),
+            ),
+            quiet=False,
+        )
+        return teacher.wait()
+
+
+def teach_through_stack(args: Any) -> int:
+    """`showme teach`: attach with --connect, or start dialogd and robotd first."""
+    from showme.service.store import resolve_db_url
+
+    command = cmd_teacher if args.teacher == "terminal" else cmd_simteacher
+    args.timings = None
+    if args.connect or args.config:
+        return command(args)
+    dialogd_args = ["--db", resolve_db_url(args.db)]
+    robotd_args = ["--symbolic"] if args.symbolic else []
+    with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
+        args.connect, args.wait_robot = [stack.endpoint], max(args.wait_robot, 60.0)
+        return command(args)

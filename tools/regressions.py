@@ -1,6 +1,6 @@
 """Record the regression logs under `tests/data/`, through the real store.
 
-    python -m showme.clients.regressions tests/data
+    python tools/regressions.py tests/data
 
 re-records them all when a change in behaviour is intended (then commit the new logs).
 Each log is a real session (or a learner of several) written to a scratch SQLite store
@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from showme.clients.session import PAPER_DEMONSTRATIONS
-from showme.clients.simteacher import SimulatedTeacher
+from showme.clients.presentation.session_report import PAPER_DEMONSTRATIONS
+from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import game_spec
 from showme.service.store import open_store
 from showme.service.store.jsonl import export_jsonl

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from rich.console import Console
 
-from showme.clients.display import board_text
+from showme.clients.presentation.display import board_text
 from showme.schema.acts import (
     Affirm,
     Demonstration,

@@ -12,7 +12,7 @@ from __future__ import annotations
 import random
 from collections.abc import Sequence
 
-from showme.clients.rules import (
+from showme.clients.simulated.rules import (
     by_cells,
     claim_holds,
     covered_by,

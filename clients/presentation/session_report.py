@@ -3,20 +3,26 @@
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
-from showme.clients.measure import knowledge_report
-from showme.clients.simteacher import SimulatedTeacher
-from showme.schema.events import Event, SpokenAct, TurnExchanged
+from rich.console import Console
+
+from showme.clients.presentation.display import belief_table, knowledge_summary, print_transcript
+from showme.clients.presentation.pictures import tree_svg
+from showme.clients.simulated.measure import knowledge_report
+from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.schema.events import DemonstrationObserved, Event, SpokenAct, TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.dialog.policies import policy_named
 from showme.service.dialog.runner import Teacher, exchanges, start_events
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.report import belief_report, empty_vector
-from showme.service.knowledge.tree import knowledge_tree
+from showme.service.knowledge.tree import knowledge_tree, tree_text
 
 #: The two demonstrations of section 4.3: four in the bottom row from the second column,
 #: and four up the last column.
@@ -106,3 +112,25 @@ def describe(result: SessionResult) -> dict[str, Any]:
         "knowledge": knowledge,
         "tree": knowledge_tree(state),
     }
+
+
+def print_session(result: SessionResult, as_json: bool, svg: Path | None = None) -> None:
+    description = describe(result)
+    if svg is not None:
+        svg.write_text(tree_svg(game_spec(result.state.game), description["tree"]))
+    if as_json:
+        print(json.dumps(description, indent=2))
+        return
+    console = Console()
+    spec = game_spec(result.state.game)
+    boards = {
+        e.turn: e.demonstration.board for e in result.events if isinstance(e, DemonstrationObserved)
+    }
+    console.rule(f"[bold]{spec.title}: {result.state.policy} policy, seed {result.state.seed}")
+    print_transcript(console, spec, description, boards)
+    console.print(belief_table(description))
+    console.print("[bold]Learned extensive-form tree[/bold]")
+    console.print(tree_text(description["tree"]), markup=False, highlight=False)
+    console.print(knowledge_summary(description))
+    if svg is not None:
+        console.print(f"learned tree drawn in {svg}")

@@ -14,9 +14,9 @@ import subprocess
 import time
 
 from showme.bus import Bus, zenoh_config
-from showme.clients.remote import TeacherLink, open_session, wait_alive
-from showme.clients.stack import running_stack, showme_cmd
-from showme.clients.wire_cli import SimRemote
+from showme.clients.cli.stack import running_stack, showme_cmd
+from showme.clients.cli.wire_commands import SimRemote
+from showme.clients.teachers.link import TeacherLink, open_session, wait_alive
 from showme.schema.wire import Observe, Observed, StartSession
 
 

@@ -6,8 +6,8 @@ import time
 import uuid
 from typing import Any
 
-from showme.clients.session import SessionResult
-from showme.clients.simteacher import SimulatedTeacher
+from showme.clients.presentation.session_report import SessionResult
+from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import game_spec
 from showme.service.dialog.policies import policy_named
 from showme.service.store import open_store, resolve_db_url

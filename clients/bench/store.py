@@ -13,7 +13,7 @@ import random
 from collections.abc import Iterator
 from typing import Any
 
-from showme.clients.simteacher import SimulatedTeacher
+from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, SessionStarted
 from showme.schema.game import CONNECT4
 from showme.service.dialog.runner import exchanges

@@ -10,7 +10,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from showme.clients.rules import by_cells, claim_holds, covered_by, is_true_win, true_patterns
+from showme.clients.simulated.rules import (
+    by_cells,
+    claim_holds,
+    covered_by,
+    is_true_win,
+    true_patterns,
+)
 from showme.schema.acts import RequestInfo, RequestOtherPlayer, RobotAct
 from showme.schema.functions import Permute, WinProperty
 from showme.service.knowledge.beliefs import believed, resolved

@@ -14,7 +14,6 @@ import subprocess
 import sys
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 STOP_TIMEOUT_S = 10.0
 
@@ -100,49 +99,3 @@ def running_stack(
         yield stack
     finally:
         stack.stop_all()
-
-
-def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int:
-    """The paper's example across three processes: dialogd, robotd, the simulated teacher."""
-    robotd_args = ["--symbolic"] if symbolic else []
-    with running_stack(dialogd_args=["--db", "memory:"], robotd_args=robotd_args) as stack:
-        teacher = stack.spawn(
-            showme_cmd(
-                "simteacher",
-                "--connect",
-                stack.endpoint,
-                "--learner",
-                "demo",
-                "--game",
-                "connect4",
-                "--policy",
-                "scripted",
-                "--seed",
-                "0",
-                "--script",
-                "paper",
-                "--pu",
-                str(p_u),
-                "--wait-robot",
-                "60",
-                *(["--json"] if as_json else []),
-            ),
-            quiet=False,
-        )
-        return teacher.wait()
-
-
-def teach_through_stack(args: Any) -> int:
-    """`showme teach`: attach with --connect, or start dialogd and robotd first."""
-    from showme.clients.wire_cli import cmd_simteacher, cmd_teacher
-    from showme.service.store import resolve_db_url
-
-    command = cmd_teacher if args.teacher == "terminal" else cmd_simteacher
-    args.timings = None
-    if args.connect or args.config:
-        return command(args)
-    dialogd_args = ["--db", resolve_db_url(args.db)]
-    robotd_args = ["--symbolic"] if args.symbolic else []
-    with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
-        args.connect, args.wait_robot = [stack.endpoint], max(args.wait_robot, 60.0)
-        return command(args)

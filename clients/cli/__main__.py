@@ -1,0 +1,5 @@
+import sys
+
+from showme.clients.cli.main import main
+
+sys.exit(main())

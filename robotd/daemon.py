@@ -1,4 +1,5 @@
-"""The robot daemon: a RobotBackend behind Zenoh queryables, plus a liveliness token.
+"""The robot daemon: a robot (`showme.schema.ports.Robot`) behind Zenoh queryables, plus
+a liveliness token.
 
 It answers observe/place/render/reset and never decides anything about the dialog. One
 backend call at a time (PyBullet is not thread-safe), serialised by a lock.
@@ -16,7 +17,8 @@ from collections.abc import Sequence
 from pydantic import BaseModel
 
 from showme.bus import Bus, add_bus_options, bus_from_args, wait_for_signal
-from showme.robotd.wire_adapter import RobotBackend, RobotError, load_backend
+from showme.robotd.wire_adapter import RobotError, load_backend
+from showme.schema.ports import Robot
 from showme.schema.wire import (
     ErrorReply,
     Message,
@@ -34,9 +36,14 @@ log = logging.getLogger("robotd")
 
 
 class RobotService:
-    def __init__(self, backend: RobotBackend) -> None:
+    """The robot's queryables. A placement for a question the board has not seen yet
+    (`Place.board_for`) clears the board first: the board is made ready for a
+    demonstration when its first disc comes, not on the path of the question."""
+
+    def __init__(self, backend: Robot) -> None:
         self.backend = backend
         self.lock = threading.Lock()
+        self.board_for: str | None = None
 
     def handle(self, message: Message) -> BaseModel:
         with self.lock:
@@ -50,18 +57,22 @@ class RobotService:
         if isinstance(message, Observe):
             return Observed(board=b.observe(), source=b.source)
         if isinstance(message, Place):
+            if message.board_for is not None and message.board_for != self.board_for:
+                b.reset()
+                self.board_for = message.board_for
             row = b.place(message.column, message.piece, message.by)
             return Placed(column=message.column, piece=message.piece, row=row)
         if isinstance(message, Render):
-            png = base64.b64encode(b.render(message.board)).decode()
+            png = base64.b64encode(b.render(message.board, message.game)).decode()
             return Rendered(png_b64=png, source=b.source)
         if isinstance(message, Reset):
             b.reset()
+            self.board_for = None
             return ResetDone()
         return ErrorReply(code="malformed", message=f"robotd does not take {message.type}")
 
 
-def bootstrap(bus: Bus, backend: RobotBackend) -> RobotService:
+def bootstrap(bus: Bus, backend: Robot) -> RobotService:
     service = RobotService(backend)
     for name in ("observe", "place", "render", "reset"):
         bus.serve(bus.keys.robot(name), service.handle)

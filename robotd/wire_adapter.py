@@ -1,6 +1,6 @@
-"""What the robot daemon needs of a robot, and the two robots it can drive.
+"""The two robots the robot daemon can drive, both behind the one robot port
+(`showme.schema.ports.Robot`: observe the board, place a disc, render a board, reset).
 
-`RobotBackend` is the port: observe the board, place a disc, render a board, reset.
 `PyBulletBackend` adapts the robotd library (the Baxter scene, its head camera and the
 OpenCV perception) when it is installed; `SymbolicBackend` keeps the board in memory and
 draws a flat 2-D picture with OpenCV, so `--no-robot` runs anywhere. Every image the
@@ -10,30 +10,22 @@ symbolic robot makes says so in its corner: nobody should take it for the camera
 from __future__ import annotations
 
 import logging
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any
 
 from showme.schema.board import Board, require_valid
 from showme.schema.game import GameSpec, game_spec
+from showme.schema.ports import Robot
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    from showme.robotd.scene import Scene
 
 log = logging.getLogger(__name__)
 
 
 class RobotError(RuntimeError):
     """The robot cannot do what was asked (a full column, no board in view, ...)."""
-
-
-class RobotBackend(Protocol):
-    source: str
-
-    def observe(self) -> Board: ...
-
-    def place(self, column: int, piece: str, by: str = "hand") -> int | None:
-        """Drop a disc in a column; the row it landed in (None: it did not land)."""
-
-    def render(self, board: Board) -> bytes:
-        """A PNG picture of a hypothetical board."""
-
-    def reset(self) -> None: ...
 
 
 _BGR = {"Y": (20, 210, 250), "R": (30, 30, 210), "X": (200, 160, 40), "O": (160, 60, 200)}
@@ -106,8 +98,9 @@ class SymbolicBackend:
                 return row
         raise RobotError(f"column {column} is full")
 
-    def render(self, board: Board) -> bytes:
-        return diagram_png(self.spec, require_valid(self.spec, board))
+    def render(self, board: Board, game: str = "connect4") -> bytes:
+        spec = game_spec(game)
+        return diagram_png(spec, require_valid(spec, board))
 
     def reset(self) -> None:
         self.board = Board.empty(self.spec)
@@ -120,56 +113,58 @@ class PyBulletBackend:
 
     source = "camera"
 
-    def __init__(self, scene: Any, modules: dict[str, Any]) -> None:
+    def __init__(self, scene: Scene) -> None:
         self.scene = scene
-        self.m = modules
 
     @classmethod
     def load(cls, gui: bool = False) -> PyBulletBackend:
         """The scene, built now (Baxter load included); ImportError when the library is absent."""
-        import importlib
+        from showme.robotd.scene import load_scene
 
-        names = ("scene", "arm", "camera", "perception", "synthesis")
-        modules = {n: importlib.import_module(f"showme.robotd.{n}") for n in names}
-        return cls(modules["scene"].load_scene(gui=gui), modules)
+        return cls(load_scene(gui=gui))
 
-    def _capture(self) -> Any:
-        camera = self.m["camera"]
+    def _capture(self) -> NDArray[Any]:
+        from showme.robotd.camera import capture, head_camera_pose
+
         self.scene.rest_arms()
-        return camera.capture(self.scene, camera.head_camera_pose(self.scene))
+        return capture(self.scene, head_camera_pose(self.scene))
 
     def observe(self) -> Board:
+        from showme.robotd.perception import detect_board
+
         try:
-            observation = self.m["perception"].detect_board(self._capture())
+            return detect_board(self._capture()).board
         except ValueError as error:
             raise RobotError(str(error)) from error
-        board: Board = observation.board
-        return board
 
     def place(self, column: int, piece: str, by: str = "hand") -> int | None:
-        arm = self.m["arm"]
+        from showme.robotd.arm import drop_by_hand, place_by_arm
+
         try:
-            placement = (arm.place_by_arm if by == "arm" else arm.drop_by_hand)(
-                self.scene, column, piece
-            )
+            placement = (place_by_arm if by == "arm" else drop_by_hand)(self.scene, column, piece)
         except ValueError as error:
             raise RobotError(str(error)) from error
         return None if placement.landed is None else int(placement.landed[0])
 
-    def render(self, board: Board) -> bytes:
-        synthesis = self.m["synthesis"]
+    def render(self, board: Board, game: str = "connect4") -> bytes:
+        """The camera's picture of a Connect Four board set up in the scene; a flat
+        diagram for the games that have no board in front of Baxter."""
+        if game != "connect4":
+            spec = game_spec(game)
+            return diagram_png(spec, require_valid(spec, board))
+        from showme.robotd.synthesis import encode_png, render_board
+
         true_board = self.scene.true_board()
         try:
-            png: bytes = synthesis.encode_png(synthesis.render_board(self.scene, board))
+            return encode_png(render_board(self.scene, board))
         finally:
             self.scene.show(true_board)  # the real board stands as it stood
-        return png
 
     def reset(self) -> None:
         self.scene.reset()
 
 
-def load_backend(symbolic: bool, gui: bool = False) -> RobotBackend:
+def load_backend(symbolic: bool, gui: bool = False) -> Robot:
     """The simulated Baxter when asked for and installed; the symbolic robot otherwise."""
     if symbolic:
         return SymbolicBackend()

@@ -54,6 +54,9 @@ class TurnExchanged(_Event):
     claim: Claim = "all"
     images: tuple[str, ...] = ()
     timings: dict[str, float] = {}
+    observed_board: str | None = None
+    """The board the robot's camera read when the teacher showed a demonstration (notation):
+    an input of the decision like the answer itself, so replay re-derives the same rule."""
 
 
 class DemonstrationObserved(_Event):
@@ -92,9 +95,16 @@ class BeliefUpdated(_Event):
     after: BeliefValue
 
 
+PauseCause = Literal["teacher", "robot", "teacher_gone"]
+
+
 class SessionPaused(_Event):
+    """`cause` says who must come back for the session to go on: the teacher resumes it,
+    robotd's return resumes it, or the teacher's client reappearing does."""
+
     type: Literal["SessionPaused"] = "SessionPaused"
     reason: str
+    cause: PauseCause = "teacher"
 
 
 class SessionResumed(_Event):

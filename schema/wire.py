@@ -29,6 +29,21 @@ class _Wire(BaseModel):
 # --- session commands (queryables of dialogd) -------------------------------------------
 
 
+class SessionParams(BaseModel):
+    """The knobs of one session, as `StartSession.params` carries them. `p_u` is the
+    paper's confidence in each answer (eq. 2); `max_turns` caps the question exchanges;
+    `noise` is what a simulated teacher was told (recorded, never read by the robot)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    p_u: float = Field(default=1.0, gt=0.0, le=1.0)
+    max_turns: int | None = Field(default=None, ge=1)
+    noise: float = Field(default=0.0, ge=0.0, le=1.0)
+
+    def as_params(self) -> dict[str, Any]:
+        return self.model_dump(exclude_none=True, exclude_defaults=False)
+
+
 class StartSession(_Wire):
     type: Literal["StartSession"] = "StartSession"
     learner: str
@@ -153,6 +168,10 @@ class CommittedEvent(_Wire):
 
 ErrorCode = Literal[
     "malformed",
+    "unknown_game",
+    "unknown_policy",
+    "session_exists",
+    "learner_mismatch",
     "unknown_session",
     "unknown_correlation",
     "bad_answer",
@@ -184,11 +203,15 @@ class Place(_Wire):
     column: int
     piece: str
     by: Literal["hand", "arm"] = "hand"
+    board_for: str | None = None
+    """The question (correlation id) this disc answers: the first disc for a new question
+    finds the board cleared, so no reset sits on the question's path."""
 
 
 class Render(_Wire):
     type: Literal["Render"] = "Render"
     board: Board
+    game: str = "connect4"
 
 
 class Reset(_Wire):

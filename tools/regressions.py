@@ -10,18 +10,20 @@ the current code and fails with the first divergence.
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-from showme.clients.presentation.session_report import PAPER_DEMONSTRATIONS
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.schema.acts import TeacherAct
 from showme.schema.game import game_spec
-from showme.service.store import open_store
+from showme.schema.wire import AskQuestion
+from showme.service.sessions.ports import CountingSessionIds
+from showme.service.store import EventStore, open_store
 from showme.service.store.jsonl import export_jsonl
-from showme.service.teaching import begin, load_learner, teach
 
 
 @dataclass(frozen=True)
@@ -46,29 +48,45 @@ CASES = (
 )
 
 
-def _run(store: Any, case: Case) -> None:
-    """Teach the case's learner; at each interruption stop right after a commit (as if the
-    process died there) and resume from the store, as the next process would."""
+class Interrupted(Exception):
+    """The recording process "dies" here: after a commit, before the next answer."""
+
+
+class DiesAfter:
+    """The simulated teacher, until it has answered `count` questions."""
+
+    def __init__(self, teacher: SimulatedTeacher, count: int | None) -> None:
+        self.teacher, self.count, self.kind = teacher, count, teacher.kind
+
+    def answer(self, ask: AskQuestion) -> TeacherAct:
+        if self.count is not None and self.count <= 0:
+            raise Interrupted
+        if self.count is not None:
+            self.count -= 1
+        return self.teacher.answer(ask)
+
+    def notice(self, text: str) -> None:
+        self.teacher.notice(text)
+
+
+def _run(store: EventStore, case: Case) -> None:
+    """Teach the case's learner through the session engine; at each interruption stop
+    right after a commit (as if the process died there) and resume from the store with a
+    new engine, as the next process would."""
     spec = game_spec(case.game)
-    params = {"p_u": 1.0, "noise": case.noise}
-    stops = [*case.interruptions, None]
-    for stop_after in stops:
-        learner = load_learner(store, case.name, case.game)
-        begin(
-            store,
-            learner,
-            name=case.name,
-            game=case.game,
-            policy=case.policy,
-            seed=case.seed,
-            params=params,
-            teacher="sim",
-            session_id=f"{case.name}-1",
-        )
+    for stop_after in [*case.interruptions, None]:
         teacher = SimulatedTeacher(spec, seed=case.seed, noise=case.noise, script=case.script)
-        for count, _ in enumerate(teach(store, learner, teacher), start=1):
-            if count == stop_after:
-                break
+        with contextlib.suppress(Interrupted):
+            run_session(
+                case.game,
+                case.policy,
+                case.seed,
+                teacher=DiesAfter(teacher, stop_after),
+                noise=case.noise,
+                learner=case.name,
+                store=store,
+                ids=CountingSessionIds(prefix=f"{case.name}-"),
+            )
 
 
 def record(folder: Path) -> list[Path]:

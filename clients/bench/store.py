@@ -13,12 +13,15 @@ import random
 from collections.abc import Iterator
 from typing import Any
 
+from showme.clients.simulated.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, SessionStarted
 from showme.schema.game import CONNECT4
-from showme.service.dialog.runner import exchanges
+from showme.schema.wire import AnswerQuestion, StartSession
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.snapshot import SNAPSHOT_VERSION, state_from_json, state_to_json
+from showme.service.sessions.local import open_locally
+from showme.service.sessions.ports import CountingSessionIds
 from showme.service.store.bench import LearnerFold, run_store_bench
 
 LEARNER: LearnerFold[LearnerState] = LearnerFold(
@@ -40,16 +43,37 @@ def start(session_id: str) -> Event:
 
 
 class RealExchanges:
-    """Hands out the batches of one long real session, restarting it at turn 1."""
+    """Hands out the batches of one long real session, restarting it at turn 1: the
+    session engine runs it on a memory store, and each commit is one batch."""
 
     def __init__(self) -> None:
         self._batches: Iterator[list[Event]] = iter(())
 
     def _session(self, session_id: str) -> Iterator[list[Event]]:
-        state = evolve(LearnerState(), start(session_id))
+        engine = local_engine(ids=CountingSessionIds(prefix=session_id))
+        first = start(session_id)
+        assert isinstance(first, SessionStarted)
+        opening = StartSession(
+            learner=first.learner,
+            game=first.game,
+            policy=first.policy,
+            seed=first.seed,
+            params=first.params,
+            session_id=session_id,
+        )
+        open_locally(engine, opening)
         teacher = SimulatedTeacher(CONNECT4, seed=7, noise=PARAMS["noise"])
-        for _, events in exchanges(state, teacher):
-            yield events
+        seen = engine.store.stream_version(first.learner)
+        while True:
+            ask = engine.live[session_id].ask
+            assert ask is not None
+            answer = AnswerQuestion(
+                correlation_id=ask.correlation_id, session_id=session_id, answer=teacher.answer(ask)
+            )
+            engine.handle(answer)
+            batch = [r.event for r in engine.store.read(first.learner, after=seen)]
+            seen += len(batch)
+            yield batch
 
     def __call__(self, session_id: str, turn: int, rng: random.Random) -> list[Event]:
         if turn == 1:

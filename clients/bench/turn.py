@@ -15,8 +15,9 @@ import time
 
 from showme.bus import Bus, zenoh_config
 from showme.clients.cli.stack import running_stack, showme_cmd
-from showme.clients.cli.wire_commands import SimRemote
+from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.clients.teachers.link import TeacherLink, open_session, wait_alive
+from showme.schema.game import CONNECT4
 from showme.schema.wire import Observe, Observed, StartSession
 
 
@@ -27,7 +28,7 @@ def _round_trips(bus: Bus, policy: str, sessions: int, visual: bool) -> list[flo
             learner=f"bench-{policy}-{index}", game="connect4", policy=policy, seed=index
         )
         info = open_session(bus, start, None, None)
-        link = TeacherLink(bus, SimRemote("connect4", index, 0.0, ()), info)
+        link = TeacherLink(bus, SimulatedTeacher(CONNECT4, seed=index, noise=0.0), info)
         link.attach()
         outcome = link.run()
         samples += [ms for ms, has_image in outcome.round_trips if has_image == visual]

@@ -17,19 +17,16 @@ from rich.table import Table
 
 from showme.clients.cli import store_commands
 from showme.clients.cli.learners import teach_learner
-from showme.clients.presentation.session_report import (
-    PAPER_DEMONSTRATIONS,
-    print_session,
-    run_session,
-)
+from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import DemonstrationError
 from showme.schema.game import GAMES, UnknownGameError, game_spec
 from showme.schema.jsonschema import json_schemas
 from showme.service.dialog.manager import AnswerError
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
+from showme.service.sessions.local import SessionRefused
 from showme.service.store import StoreError
-from showme.service.teaching import LearnerMismatchError
 
 EVAL_POLICIES = ("best", "semi-random", "visual")
 
@@ -261,7 +258,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         DemonstrationError,
         AnswerError,
         StoreError,
-        LearnerMismatchError,
+        SessionRefused,
     ) as error:
         print(f"showme: {error}", file=sys.stderr)
         return 2

@@ -11,11 +11,8 @@ from typing import Any
 
 from showme.bus import Bus, BusError, add_bus_options, bus_from_args, wait_for_signal
 from showme.clients.cli.stack import running_stack, showme_cmd
-from showme.clients.presentation.session_report import (
-    PAPER_DEMONSTRATIONS,
-    SessionResult,
-    print_session,
-)
+from showme.clients.presentation.session_report import SessionResult, print_session
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.clients.teachers.link import (
     Outcome,
@@ -24,27 +21,11 @@ from showme.clients.teachers.link import (
     session_events,
     wait_alive,
 )
-from showme.schema.acts import TeacherAct
 from showme.schema.game import game_spec
-from showme.schema.wire import AskQuestion, StartSession
+from showme.schema.wire import SessionParams, StartSession
 from showme.service.knowledge.learner import replay
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
-
-
-class SimRemote:
-    """The oracle of the learning core, answering over the wire."""
-
-    kind = "sim"
-
-    def __init__(self, game: str, seed: int, noise: float, script: Any) -> None:
-        self.oracle = SimulatedTeacher(game_spec(game), seed=seed, noise=noise, script=script)
-
-    def answer(self, ask: AskQuestion) -> TeacherAct | None:
-        return self.oracle.answer(ask.question)
-
-    def notice(self, text: str) -> None:
-        print(f"simteacher: {text}", file=sys.stderr, flush=True)
 
 
 def teacher_options(p: argparse.ArgumentParser) -> None:
@@ -63,11 +44,9 @@ def teacher_options(p: argparse.ArgumentParser) -> None:
 def start_request(args: argparse.Namespace, teacher: str) -> StartSession | None:
     if args.session or args.resume:
         return None
-    params: dict[str, Any] = {"p_u": args.pu}
-    if getattr(args, "max_turns", None) is not None:
-        params["max_turns"] = args.max_turns
-    if getattr(args, "noise", 0.0):
-        params["noise"] = args.noise
+    params = SessionParams(
+        p_u=args.pu, max_turns=getattr(args, "max_turns", None), noise=getattr(args, "noise", 0.0)
+    ).as_params()
     return StartSession(
         learner=args.learner or "learner",
         game=args.game,
@@ -127,7 +106,11 @@ def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> in
 def cmd_simteacher(args: argparse.Namespace) -> int:
     script = PAPER_DEMONSTRATIONS if args.script == "paper" else ()
     bus, outcome = run_remote(
-        args, lambda game: SimRemote(game, args.seed, args.noise, script), "sim"
+        args,
+        lambda game: SimulatedTeacher(
+            game_spec(game), seed=args.seed, noise=args.noise, script=script
+        ),
+        "sim",
     )
     return finish(bus, outcome, args.json, args.timings)
 

@@ -1,11 +1,9 @@
-"""Run one teaching session in this process and describe it: the one-process path of
-`showme demo` and `showme teach` (the daemons take over in a later step)."""
+"""The report of one teaching session, however it was run: the object `showme demo
+--json` and `showme teach --json` print, and the transcript, beliefs and tree on screen."""
 
 from __future__ import annotations
 
 import json
-import time
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,18 +13,11 @@ from rich.console import Console
 from showme.clients.presentation.display import belief_table, knowledge_summary, print_transcript
 from showme.clients.presentation.pictures import tree_svg
 from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import DemonstrationObserved, Event, SpokenAct, TurnExchanged
 from showme.schema.game import game_spec
-from showme.service.dialog.policies import policy_named
-from showme.service.dialog.runner import Teacher, exchanges, start_events
-from showme.service.knowledge.learner import LearnerState, evolve
+from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.report import belief_report, empty_vector
 from showme.service.knowledge.tree import knowledge_tree, tree_text
-
-#: The two demonstrations of section 4.3: four in the bottom row from the second column,
-#: and four up the last column.
-PAPER_DEMONSTRATIONS = ((1, 2, 3, 4), (6, 13, 20, 27))
 
 
 @dataclass
@@ -42,46 +33,6 @@ class SessionResult:
     def question_turns(self) -> int:
         """Question exchanges: every exchange but Start and Finish."""
         return sum(1 for e in self.exchanges if e.agent.act.type not in ("Start", "Finish"))
-
-
-def run_session(
-    game: str,
-    policy: str,
-    seed: int,
-    *,
-    teacher: Teacher | None = None,
-    noise: float = 0.0,
-    max_turns: int | None = None,
-    p_u: float = 1.0,
-    script: Sequence[Sequence[int]] = (),
-    session_id: str = "session-1",
-    learner: str = "learner",
-) -> SessionResult:
-    spec = game_spec(game)
-    policy_named(policy)
-    teacher = teacher or SimulatedTeacher(spec, seed=seed, noise=noise, script=script)
-    params: dict[str, Any] = {"p_u": p_u}
-    if max_turns is not None:
-        params["max_turns"] = max_turns
-    if noise:
-        params["noise"] = noise
-    state = LearnerState()
-    events = start_events(
-        session_id=session_id,
-        learner=learner,
-        game=game,
-        policy=policy,
-        seed=seed,
-        params=params,
-        teacher=teacher.kind,
-    )
-    for event in events:
-        state = evolve(state, event)
-    result = SessionResult(state=state, events=list(events))
-    for after, batch in exchanges(state, teacher, clock=time.perf_counter):
-        result.events.extend(batch)
-        result.state = after
-    return result
 
 
 def spoken_side(spoken: SpokenAct) -> dict[str, str]:

@@ -7,8 +7,8 @@ from collections.abc import Callable
 from statistics import mean
 from typing import Any
 
-from showme.clients.presentation.session_report import run_session
 from showme.clients.simulated.measure import knowledge_report
+from showme.clients.simulated.sessions import run_session
 
 
 def evaluate(

@@ -10,6 +10,7 @@ teacher is the same oracle with its demonstrations given in advance (section 4.3
 from __future__ import annotations
 
 import random
+import sys
 from collections.abc import Sequence
 
 from showme.clients.simulated.rules import (
@@ -35,6 +36,7 @@ from showme.schema.acts import (
 )
 from showme.schema.board import Board, board_problems
 from showme.schema.game import WILDCARD, GameSpec
+from showme.schema.wire import AskQuestion
 
 
 class DemonstrationError(ValueError):
@@ -58,7 +60,15 @@ class SimulatedTeacher:
         self.script = [tuple(cells) for cells in script]
         self.player = player
 
-    def answer(self, question: Question) -> TeacherAct:
+    def answer(self, ask: AskQuestion) -> TeacherAct:
+        """The teacher port (`showme.schema.ports.Teacher`): the question as asked."""
+        return self.reply(ask.question)
+
+    def notice(self, text: str) -> None:
+        print(f"simteacher: {text}", file=sys.stderr, flush=True)
+
+    def reply(self, question: Question) -> TeacherAct:
+        """The oracle's answer: the question's boards judged by the true rules."""
         act = question.act
         if isinstance(act, Start):
             return TeacherStart()

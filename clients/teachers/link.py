@@ -1,10 +1,10 @@
 """A teacher attached to dialogd over Zenoh: one loop for every kind of teacher.
 
-A `RemoteTeacher` sees each `AskQuestion` and returns a teacher act (None: pause and
-leave). The link does the rest: attach or start a session, set a demonstration up on the
-robot's board when dialogd will read it with the camera, send the answer under the
-question's correlation id, and tell the teacher when dialogd or the robot goes away and
-comes back. Nothing here times out on the teacher.
+A `Teacher` (`showme.schema.ports`) sees each `AskQuestion` and returns a teacher act
+(None: pause and leave). The link does the rest: attach or start a session, set a
+demonstration up on the robot's board when dialogd will read it with the camera, send the
+answer under the question's correlation id, and tell the teacher when dialogd or the robot
+goes away and comes back. Nothing here times out on the teacher.
 """
 
 from __future__ import annotations
@@ -13,12 +13,13 @@ import logging
 import queue
 import time
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any
 
 from showme.bus import Bus, BusError
 from showme.schema.acts import Inform, TeacherAct
 from showme.schema.board import Board
 from showme.schema.events import Event
+from showme.schema.ports import Teacher
 from showme.schema.wire import (
     AnswerAccepted,
     AnswerQuestion,
@@ -40,14 +41,6 @@ from showme.schema.wire import (
 
 log = logging.getLogger("teacher")
 COMMAND_TIMEOUT_S = 30.0
-
-
-class RemoteTeacher(Protocol):
-    kind: str
-
-    def answer(self, ask: AskQuestion) -> TeacherAct | None: ...
-
-    def notice(self, text: str) -> None: ...
 
 
 @dataclass
@@ -82,20 +75,21 @@ def open_session(
     )
 
 
-def place_demonstration(bus: Bus, board: Board) -> None:
-    """The teacher's hand drops the demonstration's discs, bottom row first."""
+def place_demonstration(bus: Bus, board: Board, question: str) -> None:
+    """The teacher's hand drops the demonstration's discs, bottom row first. `question`
+    (the correlation id) tells robotd to clear the board before the first disc of it."""
     for cell in range(board.rows * board.cols):
         piece = board.top(cell)
         if piece:
             bus.expect(
                 bus.keys.robot("place"),
-                Place(column=cell % board.cols, piece=piece, by="hand"),
+                Place(column=cell % board.cols, piece=piece, by="hand", board_for=question),
                 Placed,
             )
 
 
 class TeacherLink:
-    def __init__(self, bus: Bus, teacher: RemoteTeacher, info: SessionInfo) -> None:
+    def __init__(self, bus: Bus, teacher: Teacher, info: SessionInfo) -> None:
         self.bus, self.teacher, self.info = bus, teacher, info
         self.inbox: queue.Queue[tuple[float, str, Any]] = queue.Queue()
         self.answered: set[str] = set()
@@ -180,7 +174,7 @@ class TeacherLink:
     def _send(self, ask: AskQuestion, act: TeacherAct) -> str | None:
         try:
             if ask.robot_observes and isinstance(act, Inform) and act.demonstration:
-                place_demonstration(self.bus, act.demonstration.board)
+                place_demonstration(self.bus, act.demonstration.board, ask.correlation_id)
             self.sent_at = time.perf_counter()
             reply = self.bus.request(
                 self.bus.keys.dialogd("answer"),

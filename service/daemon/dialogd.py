@@ -1,9 +1,8 @@
-"""dialogd: the dialog service. `bootstrap` wires store, bus, robot and clock once.
+"""dialogd: the session engine (`showme.service.sessions`) behind Zenoh.
 
-Zenoh delivers queries on its own threads; they only enqueue. One worker thread applies
-them in order, so the learner state has one writer and robot requests are never made
-from inside a Zenoh callback. A teacher may take as long as they like: dialogd never
-times out a question, it just keeps it pending.
+`bootstrap` wires the store, the bus, the robot and the clock once; everything a command
+does is the engine's. A teacher may take as long as they like: dialogd never times out a
+question, it just keeps it pending.
 """
 
 from __future__ import annotations
@@ -15,34 +14,22 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
-from pydantic import BaseModel
-
 from showme.bus import Bus, add_bus_options, bus_from_args, wait_for_signal
-from showme.schema.acts import Question
-from showme.schema.game import UnknownGameError, game_spec
 from showme.schema.wire import (
-    AnswerQuestion,
+    AskQuestion,
+    CommittedEvent,
     ErrorReply,
-    GetPending,
-    ListSessions,
-    Message,
-    PauseSession,
-    ReadStream,
-    ResumeSession,
-    SessionInfo,
-    SessionList,
-    StartSession,
-    StreamEvents,
+    SessionStatus,
     WireError,
     decode,
     encode,
 )
-from showme.service.daemon.robot_client import LocalRobot, RemoteRobot, RobotClient
-from showme.service.daemon.sessions import Sessions
-from showme.service.dialog.policies import UnknownPolicyError
+from showme.service.daemon.robot_remote import RemoteRobot
+from showme.service.sessions.engine import SessionEngine
+from showme.service.sessions.ports import RandomSessionIds
 from showme.service.store import EventStore, open_store, resolve_db_url
 
 log = logging.getLogger("dialogd")
@@ -50,71 +37,31 @@ DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
 RECHECK_ROBOT_S = 2.0
 
 
-def _render_local(game: str, question: Question) -> bytes:
-    from showme.robotd.wire_adapter import diagram_png
+class BusPublisher:
+    """The engine's publisher on Zenoh: questions and statuses per session, committed
+    events per learner and session."""
 
-    return diagram_png(game_spec(game), question.boards[0])
+    def __init__(self, bus: Bus) -> None:
+        self.bus = bus
+
+    def question(self, ask: AskQuestion) -> None:
+        self.bus.publish(self.bus.keys.question(ask.session_id), ask)
+
+    def status(self, status: SessionStatus) -> None:
+        self.bus.publish(self.bus.keys.status(status.session_id), status)
+
+    def committed(self, event: CommittedEvent) -> None:
+        self.bus.publish(self.bus.keys.events(event.learner, event.session_id), event)
 
 
 class Dialogd:
-    """The commands of dialogd, applied one at a time by the worker thread."""
+    """The session engine behind Zenoh. Zenoh delivers queries on its own threads; they
+    only enqueue, and one worker applies them in order, so the engine has one writer and
+    robot requests are never made from inside a Zenoh callback."""
 
-    def __init__(self, bus: Bus, store: EventStore, robot: RobotClient) -> None:
-        self.bus, self.store = bus, store
-        k = bus.keys
-        self.sessions = Sessions(
-            store,
-            robot,
-            bus.publish,
-            k.question,
-            k.status,
-            k.events,
-            time.perf_counter,
-            _render_local,
-        )
+    def __init__(self, bus: Bus, engine: SessionEngine) -> None:
+        self.bus, self.engine = bus, engine
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
-
-    def apply(self, message: Message) -> BaseModel:
-        s = self.sessions
-        handlers: dict[type[Any], Callable[[Any], BaseModel]] = {
-            StartSession: s.start,
-            ResumeSession: s.resume,
-            PauseSession: s.pause,
-            GetPending: s.pending,
-            AnswerQuestion: s.answer,
-            ListSessions: self.list,
-            ReadStream: self.read_stream,
-        }
-        handler = handlers.get(type(message))
-        if handler is None:
-            return ErrorReply(code="malformed", message=f"dialogd does not take {message.type}")
-        try:
-            return handler(message)
-        except (UnknownGameError, UnknownPolicyError) as error:
-            return ErrorReply(code="bad_answer", message=str(error))
-
-    def list(self, m: ListSessions) -> BaseModel:
-        rows = []
-        for row in self.store.sessions(learner=m.learner):
-            if row.session_id in self.sessions.live:
-                rows.append(self.sessions.info(row.session_id))
-            else:
-                status = "finished" if row.status == "finished" else "paused"
-                rows.append(
-                    SessionInfo(
-                        session_id=row.session_id,
-                        learner=row.stream_id,
-                        game="",
-                        policy="",
-                        status=status,
-                    )
-                )
-        return SessionList(sessions=tuple(rows))
-
-    def read_stream(self, m: ReadStream) -> BaseModel:
-        return StreamEvents(
-            learner=m.learner, events=tuple(r.event for r in self.store.read(m.learner))
-        )
 
     def on_query(self, query: Any) -> None:
         self.inbox.put(("query", query))
@@ -140,21 +87,21 @@ class Dialogd:
         if not up and self.bus.is_alive(self.bus.keys.alive("robotd"), timeout=1.0):
             log.info("robotd's token was withdrawn but robotd still answers: going on")
             return
-        if up != self.sessions.robot_alive or not up:
-            self.sessions.robot_changed(up)
+        if up != self.engine.robot_alive or not up:
+            self.engine.robot_changed(up)
 
     def _recheck_robot(self) -> None:
         """While sessions wait for the robot, ask for its token now and then: a token's
         return can go unnoticed (seen with a router between), a query cannot."""
-        waiting = any(v.paused_by == "robot" for v in self.sessions.live.values())
+        waiting = any(v.state.paused_by == "robot" for v in self.engine.live.values())
         if waiting and self.bus.is_alive(self.bus.keys.alive("robotd"), timeout=0.5):
             log.info("robotd answers again")
-            self.sessions.robot_changed(True)
+            self.engine.robot_changed(True)
 
     def _answer_query(self, query: Any) -> None:
         payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
         try:
-            reply = self.apply(decode(payload))
+            reply = self.engine.handle(decode(payload))
         except WireError as error:
             log.warning("malformed payload on %s: %s", query.key_expr, error)
             reply = ErrorReply(code="malformed", message=str(error))
@@ -166,14 +113,21 @@ class Dialogd:
 
 
 def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
-    """Wire everything, load unfinished sessions, then open for business (queryables and
-    the liveliness token last, so a teacher that sees dialogd finds its question ready)."""
-    robot: RobotClient = LocalRobot() if no_robot else RemoteRobot(bus)
-    daemon = Dialogd(bus, store, robot)
-    if not no_robot:
+    """Wire everything, take up unfinished sessions, then open for business (queryables
+    and the liveliness token last, so a teacher that sees dialogd finds its question)."""
+    robot = None if no_robot else RemoteRobot(bus)
+    engine = SessionEngine(
+        store,
+        robot=robot,
+        publisher=BusPublisher(bus),
+        clock=time.perf_counter,
+        ids=RandomSessionIds(),
+    )
+    daemon = Dialogd(bus, engine)
+    if robot is not None:
         alive_key = bus.keys.alive("robotd")
-        daemon.sessions.robot_alive = bus.is_alive(alive_key, timeout=1.0)
-        if not daemon.sessions.robot_alive:
+        engine.robot_alive = bus.is_alive(alive_key, timeout=1.0)
+        if not engine.robot_alive:
             log.warning(
                 "no robot present on %s: sessions on the board wait for robotd; "
                 "start robotd, or restart dialogd with --no-robot",
@@ -185,7 +139,7 @@ def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
             daemon.inbox.put(("robot", up))
 
         bus.watch_alive(alive_key, robot_token)
-    daemon.sessions.load_unfinished()
+    engine.load_unfinished()
     for command in ("start", "resume", "list", "pause", "pending", "answer", "stream"):
         bus.serve_raw(bus.keys.dialogd(command), daemon.on_query)
     bus.declare_alive(bus.keys.alive("dialogd"))

@@ -5,6 +5,7 @@ answer causes. Nothing here touches a clock, a socket or a database.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Literal
 
 from showme.schema.acts import (
     Demonstration,
@@ -17,13 +18,14 @@ from showme.schema.acts import (
     TeacherAct,
     answer_value,
 )
-from showme.schema.board import board_problems
+from showme.schema.board import Board, board_problems
 from showme.schema.events import (
     BeliefUpdated,
     BeliefValue,
     DemonstrationObserved,
     Event,
     RuleInitialized,
+    SessionFinished,
     SpokenAct,
     TurnExchanged,
 )
@@ -75,7 +77,9 @@ def _spoken_robot(state: LearnerState, act: RobotAct) -> SpokenAct:
     return SpokenAct(act=act, formal=act.formal(), nl=robot_says(state.spec, act, not state.rules))
 
 
-def _demonstration_events(state: LearnerState, turn: int, demo: Demonstration) -> list[Event]:
+def _demonstration_events(
+    state: LearnerState, turn: int, demo: Demonstration, source: Literal["teacher", "camera"]
+) -> list[Event]:
     spec = state.spec
     problems = board_problems(spec, demo.board)
     if problems:
@@ -89,7 +93,7 @@ def _demonstration_events(state: LearnerState, turn: int, demo: Demonstration) -
     sid = state.session_id or ""
     rule_id = len(state.rules) + 1
     events: list[Event] = [
-        DemonstrationObserved(session_id=sid, turn=turn, demonstration=demo),
+        DemonstrationObserved(session_id=sid, turn=turn, demonstration=demo, source=source),
         RuleInitialized(
             session_id=sid,
             rule=rule_id,
@@ -142,12 +146,26 @@ def decide_answer(
     state: LearnerState,
     question: Question,
     answer: TeacherAct,
+    *,
+    observed: Board | None = None,
     timings: Mapping[str, float] | None = None,
     images: tuple[str, ...] = (),
 ) -> list[Event]:
-    """Events for one turn exchange: the exchange itself, then what it taught."""
+    """Events for one turn exchange: the exchange itself, then what it taught.
+
+    `observed` is the board the robot's camera read when the teacher showed a
+    demonstration: an input like the answer, recorded in the exchange, so that the rule is
+    learned from what the robot saw and replay re-derives it from the log alone. Timings
+    and image digests are recorded as they are (replay ignores them).
+    """
     act = question.act
     turn = state.turn
+    demo = answer.demonstration if isinstance(answer, Inform) else None
+    source: Literal["teacher", "camera"] = "teacher"
+    if observed is not None and demo is not None:
+        demo, source = demo.model_copy(update={"board": observed}), "camera"
+    else:
+        observed = None
     exchange = TurnExchanged(
         session_id=state.session_id or "",
         turn=turn,
@@ -159,13 +177,19 @@ def decide_answer(
         claim=question.claim,
         images=images,
         timings=dict(timings or {}),
+        observed_board=format_board(state.spec, observed) if observed is not None else None,
     )
     events: list[Event] = [exchange]
-    if isinstance(act, Start | Finish):
+    if isinstance(act, Finish):
+        return [
+            *events,
+            SessionFinished(session_id=exchange.session_id, reason=finish_reason(state)),
+        ]
+    if isinstance(act, Start):
         return events
     if isinstance(act, RequestNewWinCondition):
-        if isinstance(answer, Inform) and answer.demonstration is not None:
-            return events + _demonstration_events(state, turn, answer.demonstration)
+        if demo is not None:
+            return events + _demonstration_events(state, turn, demo, source)
         if answer_value(answer) is False:
             return events
         raise AnswerError("asked for a demonstration: show a win, or say there is none left")

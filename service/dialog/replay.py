@@ -20,38 +20,82 @@ from showme.schema.events import (
     DemonstrationObserved,
     Event,
     RuleInitialized,
+    SessionFinished,
     TurnExchanged,
 )
 from showme.schema.notation import format_board, parse_board
 from showme.service.dialog.manager import decide_answer, decide_next_question
 from showme.service.knowledge.learner import LearnerState, evolve
 
-_CONSEQUENCES = (DemonstrationObserved, RuleInitialized, BeliefUpdated)
+_CONSEQUENCES = (DemonstrationObserved, RuleInitialized, BeliefUpdated, SessionFinished)
 _VOLATILE = {"timings", "images"}
 
 
 @dataclass(frozen=True)
+class FieldDifference:
+    path: str
+    expected: Any
+    got: Any
+
+    def __str__(self) -> str:
+        return f"{self.path}: expected {self.expected!r}, got {self.got!r}"
+
+
+@dataclass(frozen=True)
 class Divergence:
+    """Where a log and the current code part: the turn, the event, every differing field."""
+
     session_id: str
     turn: int
     expected: str
     got: str
+    event: str = ""
+    fields: tuple[FieldDifference, ...] = ()
 
     def __str__(self) -> str:
-        return (
-            f"session {self.session_id}, turn {self.turn}: expected {self.expected}, got {self.got}"
-        )
+        head = f"session {self.session_id}, turn {self.turn}"
+        if self.fields:
+            lines = "".join(f"\n  {difference}" for difference in self.fields)
+            return f"{head}, {self.event}: {len(self.fields)} field(s) differ:{lines}"
+        return f"{head}: expected {self.expected}, got {self.got}"
 
 
 def _dump(event: Event) -> dict[str, Any]:
     return event.model_dump(mode="json", exclude=_VOLATILE)
 
 
+def field_differences(expected: Any, got: Any, path: str = "") -> list[FieldDifference]:
+    """Every leaf where two JSON values differ, by dotted path (list items by index)."""
+    if isinstance(expected, dict) and isinstance(got, dict):
+        found: list[FieldDifference] = []
+        for key in sorted(set(expected) | set(got), key=str):
+            where = f"{path}.{key}" if path else str(key)
+            found += field_differences(expected.get(key), got.get(key), where)
+        return found
+    if isinstance(expected, list) and isinstance(got, list) and len(expected) == len(got):
+        found = []
+        for index, (want, have) in enumerate(zip(expected, got, strict=True)):
+            found += field_differences(want, have, f"{path}[{index}]")
+        return found
+    return [] if expected == got else [FieldDifference(path or "(value)", expected, got)]
+
+
 def _check_question(state: LearnerState, exchange: TurnExchanged) -> Divergence | None:
     asked = decide_next_question(state)
     recorded: RobotAct = exchange.agent.act  # type: ignore[assignment]
     if asked.act != recorded:
-        return Divergence(exchange.session_id, exchange.turn, recorded.formal(), asked.act.formal())
+        return Divergence(
+            exchange.session_id,
+            exchange.turn,
+            recorded.formal(),
+            asked.act.formal(),
+            "the question asked",
+            tuple(
+                field_differences(
+                    recorded.model_dump(mode="json"), asked.act.model_dump(mode="json"), "act"
+                )
+            ),
+        )
     shown = tuple(format_board(state.spec, b) for b in asked.boards)
     if shown != exchange.boards or asked.claim != exchange.claim:
         return Divergence(
@@ -59,6 +103,13 @@ def _check_question(state: LearnerState, exchange: TurnExchanged) -> Divergence 
             exchange.turn,
             f"{len(exchange.boards)} boards, claim {exchange.claim}",
             f"{len(asked.boards)} boards, claim {asked.claim}",
+            "the boards of the question",
+            tuple(
+                field_differences(
+                    {"boards": list(exchange.boards), "claim": exchange.claim},
+                    {"boards": list(shown), "claim": asked.claim},
+                )
+            ),
         )
     return None
 
@@ -66,18 +117,40 @@ def _check_question(state: LearnerState, exchange: TurnExchanged) -> Divergence 
 def _check_consequences(
     state: LearnerState, exchange: TurnExchanged, recorded: list[Event]
 ) -> Divergence | None:
+    """Re-derive the exchange from its recorded inputs (question, answer, observed board)."""
     answer: TeacherAct = exchange.teacher.act  # type: ignore[assignment]
-    boards = tuple(parse_board(state.spec, text) for text in exchange.boards)
+    spec = state.spec
+    boards = tuple(parse_board(spec, text) for text in exchange.boards)
     question = Question(act=exchange.agent.act, boards=boards, claim=exchange.claim)
-    derived = decide_answer(state, question, answer, exchange.timings, exchange.images)
+    observed = parse_board(spec, exchange.observed_board) if exchange.observed_board else None
+    derived = decide_answer(
+        state,
+        question,
+        answer,
+        observed=observed,
+        timings=exchange.timings,
+        images=exchange.images,
+    )
     got = [_dump(e) for e in derived]
     expected = [_dump(e) for e in [exchange, *recorded]]
     for want, have in zip(expected, got, strict=False):
         if want != have:
-            return Divergence(exchange.session_id, exchange.turn, _brief(want), _brief(have))
+            where = f"event {want['type']}"
+            differences = field_differences(want, have)
+            return Divergence(
+                exchange.session_id,
+                exchange.turn,
+                _brief(want),
+                _brief(have),
+                where,
+                tuple(differences),
+            )
     if len(expected) != len(got):
         return Divergence(
-            exchange.session_id, exchange.turn, f"{len(expected)} events", f"{len(got)} events"
+            exchange.session_id,
+            exchange.turn,
+            f"{len(expected)} events ({', '.join(e['type'] for e in expected)})",
+            f"{len(got)} events ({', '.join(e['type'] for e in got)})",
         )
     return None
 
@@ -93,7 +166,16 @@ def _check_belief(state: LearnerState, event: BeliefUpdated) -> Divergence | Non
     if held != event.before:
         where = f"{event.component}[{event.position}] of rule {event.rule} before the update"
         return Divergence(
-            event.session_id, event.turn, f"{where} = {event.before.p:.3f}", f"{held.p:.3f}"
+            event.session_id,
+            event.turn,
+            f"{where} = {event.before.p:.3f}",
+            f"{held.p:.3f}",
+            f"event BeliefUpdated ({where})",
+            tuple(
+                field_differences(
+                    event.before.model_dump(mode="json"), held.model_dump(mode="json"), "before"
+                )
+            ),
         )
     return None
 

@@ -50,6 +50,8 @@ class LearnerState:
     asked: frozenset[tuple[int, str]] = frozenset()
     no_more_rules: bool = False
     status: str = "new"
+    paused_by: str | None = None
+    """Who must come back for a paused session to go on (the `cause` of its pause)."""
     version: int = 0
 
     @property
@@ -93,6 +95,7 @@ def _started(state: LearnerState, event: SessionStarted) -> LearnerState:
         turn=0,
         sessions=state.sessions + 1,
         status="running",
+        paused_by=None,
     )
 
 
@@ -136,9 +139,9 @@ def evolve(state: LearnerState, event: Event) -> LearnerState:
     if isinstance(event, BeliefUpdated):
         return _belief_updated(state, event)
     if isinstance(event, SessionPaused):
-        return replace(state, status="paused")
+        return replace(state, status="paused", paused_by=event.cause)
     if isinstance(event, SessionResumed):
-        return replace(state, status="running", session_id=event.session_id)
+        return replace(state, status="running", session_id=event.session_id, paused_by=None)
     if isinstance(event, SessionFinished):
         return replace(state, status="finished")
     if isinstance(event, DemonstrationObserved):

@@ -9,8 +9,9 @@ from pathlib import Path
 from conftest import Processes, until
 
 from showme.bus import Bus
-from showme.clients.cli.wire_commands import SimRemote
+from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.clients.teachers.link import TeacherLink, wait_alive
+from showme.schema.game import CONNECT4, game_spec
 from showme.schema.wire import (
     AnswerAccepted,
     AnswerQuestion,
@@ -32,7 +33,7 @@ def _pending(bus: Bus, session_id: str) -> PendingQuestion:
     )
 
 
-def _answer(bus: Bus, oracle: SimRemote, ask: AskQuestion) -> None:
+def _answer(bus: Bus, oracle: SimulatedTeacher, ask: AskQuestion) -> None:
     act = oracle.answer(ask)
     assert act is not None
     bus.expect(
@@ -43,7 +44,7 @@ def _answer(bus: Bus, oracle: SimRemote, ask: AskQuestion) -> None:
 
 
 def _finish(bus: Bus, info: SessionInfo) -> str:
-    link = TeacherLink(bus, SimRemote(info.game, 0, 0.0, ()), info)
+    link = TeacherLink(bus, SimulatedTeacher(game_spec(info.game), seed=0, noise=0.0), info)
     link.attach()
     return link.run().status
 
@@ -60,7 +61,7 @@ def test_robotd_killed_pauses_the_session_and_it_goes_on_when_back(
     )
     statuses: queue.Queue[Message] = queue.Queue()
     client.subscribe(client.keys.status(info.session_id), lambda _k, m: statuses.put(m))
-    oracle = SimRemote("connect4", 0, 0.0, ())
+    oracle = SimulatedTeacher(CONNECT4, seed=0, noise=0.0)
     _answer(client, oracle, until(lambda: _pending(client, info.session_id).question))
     asked = until(lambda: _pending(client, info.session_id).question)
     procs.stop(robotd, signal.SIGKILL)
@@ -88,7 +89,7 @@ def test_dialogd_killed_then_restarted_resumes_from_the_store(
     info = client.expect(
         client.keys.dialogd("start"), StartSession(learner="D", policy="best", seed=3), SessionInfo
     )
-    oracle = SimRemote("connect4", 3, 0.0, ())
+    oracle = SimulatedTeacher(CONNECT4, seed=3, noise=0.0)
     for _ in range(3):
         _answer(client, oracle, until(lambda: _pending(client, info.session_id).question))
     asked = until(lambda: _pending(client, info.session_id).question)
@@ -104,7 +105,8 @@ def test_dialogd_killed_then_restarted_resumes_from_the_store(
     after = client.expect(
         client.keys.dialogd("stream"), ReadStream(learner="D"), StreamEvents
     ).events
-    assert after == committed  # nothing committed was lost
+    assert after[: len(committed)] == committed  # nothing committed was lost
+    assert [e.type for e in after[len(committed) :]] == ["SessionResumed"]  # the take-over, said
     assert _finish(client, info) == "finished"
 
 

@@ -1,4 +1,5 @@
-"""Both robots behind the RobotBackend port: the symbolic one always, the PyBullet Baxter
+"""Both robots behind the one robot port (`showme.schema.ports.Robot`): the symbolic one
+always, the PyBullet Baxter
 when the robot library is installed (it is skipped otherwise, with the reason)."""
 
 from __future__ import annotations
@@ -7,9 +8,10 @@ import importlib.util
 
 import pytest
 
-from showme.robotd.wire_adapter import PyBulletBackend, RobotBackend, SymbolicBackend
+from showme.robotd.wire_adapter import PyBulletBackend, SymbolicBackend
 from showme.schema.board import Board
 from showme.schema.game import CONNECT4
+from showme.schema.ports import Robot
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -32,18 +34,18 @@ def _backends() -> list[object]:
 
 
 @pytest.fixture(scope="module", params=_backends())
-def robot(request: pytest.FixtureRequest) -> RobotBackend:
+def robot(request: pytest.FixtureRequest) -> Robot:
     return SymbolicBackend() if request.param == "symbolic" else PyBulletBackend.load()
 
 
-def test_placed_discs_are_observed_where_they_fell(robot: RobotBackend) -> None:
+def test_placed_discs_are_observed_where_they_fell(robot: Robot) -> None:
     robot.reset()
     rows = [robot.place(col, piece) for col, piece in [(1, "Y"), (2, "Y"), (1, "R")]]
     assert rows == [0, 0, 1]
     assert robot.observe().tops() == {1: "Y", 2: "Y", 8: "R"}
 
 
-def test_render_leaves_the_real_board_as_it_stood(robot: RobotBackend) -> None:
+def test_render_leaves_the_real_board_as_it_stood(robot: Robot) -> None:
     robot.reset()
     robot.place(3, "Y")
     hypothetical = Board.from_pieces(CONNECT4, [(6, "Y"), (13, "Y"), (20, "Y"), (27, "Y")])

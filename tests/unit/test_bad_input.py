@@ -3,10 +3,11 @@ from dataclasses import replace
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.presentation.session_report import run_session
+from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.teacher import DemonstrationError, SimulatedTeacher
 from showme.schema.acts import Demonstration, Inform, Question, RequestNewWinCondition
 from showme.schema.board import Board
+from showme.schema.events import SessionStarted
 from showme.schema.game import CONNECT4
 from showme.service.dialog.manager import AnswerError, decide_answer
 from showme.service.knowledge.learner import replay
@@ -36,8 +37,15 @@ def test_unknown_choice_is_one_line_naming_the_choices(
 
 
 def _state_after_start():  # type: ignore[no-untyped-def]
-    result = run_session("connect4", "best", 0, max_turns=0)
-    return replay([e for e in result.events if e.type == "SessionStarted"])
+    started = SessionStarted(
+        session_id="s", learner="l", game="connect4", policy="best", seed=0, params={}
+    )
+    return replay([started])
+
+
+def test_bad_params_are_refused_in_one_line_before_anything_runs() -> None:
+    with pytest.raises(ValueError, match="max_turns"):
+        run_session("connect4", "best", 0, max_turns=0)
 
 
 def test_floating_demonstration_is_refused_and_nothing_learned() -> None:
@@ -53,8 +61,8 @@ def test_floating_demonstration_is_refused_and_nothing_learned() -> None:
 def test_demonstration_of_a_non_win_is_refused_by_the_teacher() -> None:
     teacher = SimulatedTeacher(CONNECT4, script=[(0, 1, 2)])
     with pytest.raises(DemonstrationError, match="not a win"):
-        teacher.answer(Question(act=RequestNewWinCondition()))
+        teacher.reply(Question(act=RequestNewWinCondition()))
     teacher = SimulatedTeacher(CONNECT4, script=[(8, 9, 10, 11)])
     # a teacher fills the supports, so this one is legal and a win
-    act = teacher.answer(Question(act=RequestNewWinCondition()))
+    act = teacher.reply(Question(act=RequestNewWinCondition()))
     assert isinstance(act, Inform) and act.demonstration is not None

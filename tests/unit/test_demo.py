@@ -3,7 +3,8 @@
 import json
 
 from showme.clients.cli import main
-from showme.clients.presentation.session_report import PAPER_DEMONSTRATIONS, describe, run_session
+from showme.clients.presentation.session_report import describe
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 
 PAPER_ACTS = [
     "Start()",

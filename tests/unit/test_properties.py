@@ -4,8 +4,8 @@ the robot ever shows is physically valid for its game."""
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from showme.clients.presentation.session_report import run_session
 from showme.clients.simulated.measure import knowledge_report
+from showme.clients.simulated.sessions import run_session
 from showme.schema.board import board_problems
 from showme.schema.events import DemonstrationObserved, TurnExchanged
 from showme.schema.game import game_spec

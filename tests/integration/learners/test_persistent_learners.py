@@ -8,8 +8,9 @@ import pytest
 from showme.clients.cli import main
 from showme.clients.cli.learners import teach_learner
 from showme.clients.simulated.measure import knowledge_report
+from showme.service.knowledge.learner import replay
+from showme.service.sessions.learners import load_learner
 from showme.service.store import open_store
-from showme.service.teaching import load_learner
 
 
 def test_a_second_session_starts_from_everything_learned_before(tmp_path: Path) -> None:
@@ -28,10 +29,10 @@ def test_snapshot_and_full_fold_agree_on_a_real_learner(tmp_path: Path) -> None:
     db = f"sqlite:///{tmp_path / 'long.db'}"
     teach_learner("bo", "connect4", "semi-random", 1, db=db, p_u=0.01, max_turns=400)
     store = open_store(db)
-    with_snapshot = load_learner(store, "bo", "connect4")
-    without = load_learner(store, "bo", "connect4", use_snapshot=False)
+    with_snapshot = load_learner(store, "bo")
+    without = replay(r.event for r in store.read("bo"))
     assert store.latest_snapshot("bo") is not None
-    assert with_snapshot.state == without.state and with_snapshot.version == without.version
+    assert with_snapshot == without and with_snapshot.version == store.stream_version("bo")
     store.close()
 
 

@@ -1,0 +1,118 @@
+"""The event store in this process's memory: for the runs that keep nothing.
+
+`showme eval`, the in-process demo and the benches run the one session engine like dialogd
+does, through the store port; when nothing is to be kept they use this adapter instead of
+a database. It keeps the port's contract (optimistic concurrency, the sessions projection,
+snapshots) so the engine cannot tell, and it encodes a payload only when one is exported.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from datetime import datetime
+
+from showme.schema.events import Event
+from showme.service.store.errors import ConcurrencyError
+from showme.service.store.port import (
+    EventStore,
+    JsonObject,
+    RecordedEvent,
+    SessionSummary,
+    Snapshot,
+    SnapshotPolicy,
+    StateSource,
+    StoredRecord,
+)
+from showme.service.store.projection import project
+from showme.service.store.rows import decode_record, record_of, utc_now
+
+
+class InMemoryEventStore(EventStore):
+    def __init__(self, policy: SnapshotPolicy | None = None) -> None:
+        self.policy = policy or SnapshotPolicy()
+        self._events: list[RecordedEvent] = []
+        self._streams: dict[str, list[RecordedEvent]] = {}
+        self._sessions: dict[str, SessionSummary] = {}
+        self._snapshots: dict[str, Snapshot] = {}
+
+    def append(
+        self,
+        stream_id: str,
+        expected_version: int,
+        events: Sequence[Event],
+        *,
+        state: StateSource | None = None,
+    ) -> list[int]:
+        if not events:
+            return []
+        stream = self._streams.setdefault(stream_id, [])
+        if len(stream) != expected_version:
+            raise ConcurrencyError(stream_id, expected_version, len(stream))
+        now = utc_now()
+        positions = [self._add(stream_id, stream, now, e) for e in events]
+        new_version = expected_version + len(events)
+        if state is not None and self.policy.due(expected_version, new_version):
+            self.save_snapshot(stream_id, new_version, state())
+        return positions
+
+    def _add(self, stream_id: str, stream: list[RecordedEvent], at: datetime, e: Event) -> int:
+        recorded = RecordedEvent(len(self._events) + 1, stream_id, len(stream) + 1, at, e)
+        self._events.append(recorded)
+        stream.append(recorded)
+        row = self._sessions.get(e.session_id)
+        self._sessions[e.session_id] = project(row, stream_id, recorded.stream_version, at, e)
+        return recorded.position
+
+    def import_records(self, records: Sequence[StoredRecord]) -> list[int]:
+        positions = []
+        for record in records:
+            stream = self._streams.setdefault(record.stream_id, [])
+            if record.stream_version != len(stream) + 1:
+                raise ConcurrencyError(record.stream_id, record.stream_version - 1, len(stream))
+            event = decode_record(record)
+            positions.append(self._add(record.stream_id, stream, record.recorded_at, event))
+        return positions
+
+    def read(
+        self, stream_id: str, *, after: int = 0, limit: int | None = None
+    ) -> list[RecordedEvent]:
+        tail = self._streams.get(stream_id, [])[after:]
+        return tail[:limit] if limit is not None else tail
+
+    def read_all(self, *, after: int = 0, limit: int | None = None) -> list[RecordedEvent]:
+        tail = self._events[after:]
+        return tail[:limit] if limit is not None else tail
+
+    def read_records(
+        self, *, stream_id: str | None = None, session_id: str | None = None
+    ) -> list[StoredRecord]:
+        return [
+            record_of(r.stream_id, r.stream_version, r.recorded_at, r.event)
+            for r in self._events
+            if (stream_id is None or r.stream_id == stream_id)
+            and (session_id is None or r.event.session_id == session_id)
+        ]
+
+    def stream_version(self, stream_id: str) -> int:
+        return len(self._streams.get(stream_id, []))
+
+    def latest_snapshot(self, stream_id: str) -> Snapshot | None:
+        return self._snapshots.get(stream_id)
+
+    def save_snapshot(self, stream_id: str, version: int, state: JsonObject) -> None:
+        self._snapshots[stream_id] = Snapshot(
+            stream_id, version, self.policy.state_version, state, utc_now()
+        )
+
+    def sessions(self, *, learner: str | None = None) -> list[SessionSummary]:
+        rows = sorted(self._sessions.values(), key=lambda r: (r.started_at, r.session_id))
+        return [r for r in rows if learner is None or r.learner == learner]
+
+    def session(self, session_id: str) -> SessionSummary | None:
+        return self._sessions.get(session_id)
+
+    def session_events(self, session_id: str) -> list[RecordedEvent]:
+        return [r for r in self._events if r.event.session_id == session_id]
+
+    def close(self) -> None:
+        self._events, self._streams, self._sessions, self._snapshots = [], {}, {}, {}

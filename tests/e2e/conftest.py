@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import pytest
 
 from showme.bus import Bus, zenoh_config
-from showme.clients.cli.stack import Stack, dialogd_cmd, free_port, robotd_cmd
+from showme.clients.cli.stack import Stack, dialogd_cmd, free_port, robotd_cmd, showme_cmd
 
 T = TypeVar("T")
 WAIT_S = 20.0
@@ -73,3 +73,23 @@ def client(procs: Processes) -> Iterator[Bus]:
     bus = Bus.open(zenoh_config(connect=[procs.endpoint]))
     yield bus
     bus.close()
+
+
+def export_and_replay(db: str, learner: str, out: Path) -> Path:
+    """What a user runs on a recorded learner: `showme export`, then `showme replay`; the
+    replay must reproduce every event. Returns the exported log."""
+    log = out / f"{learner}.jsonl"
+    export = subprocess.run(
+        showme_cmd("export", "--learner", learner, "--db", db, "-o", str(log)),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert export.returncode == 0, export.stderr
+    replay = subprocess.run(
+        showme_cmd("replay", str(log)), capture_output=True, text=True, timeout=120
+    )
+    assert replay.returncode == 0 and "reproduced exactly" in replay.stdout, (
+        replay.stdout + replay.stderr
+    )
+    return log

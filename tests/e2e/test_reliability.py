@@ -6,7 +6,7 @@ import queue
 import signal
 from pathlib import Path
 
-from conftest import Processes, until
+from conftest import Processes, export_and_replay, until
 
 from showme.bus import Bus
 from showme.clients.simulated.teacher import SimulatedTeacher
@@ -108,6 +108,7 @@ def test_dialogd_killed_then_restarted_resumes_from_the_store(
     assert after[: len(committed)] == committed  # nothing committed was lost
     assert [e.type for e in after[len(committed) :]] == ["SessionResumed"]  # the take-over, said
     assert _finish(client, info) == "finished"
+    export_and_replay(db, "D", tmp_path)  # a log cut by SIGKILL replays whole
 
 
 def test_no_robot_yet_says_so_and_waits_for_it(procs: Processes, client: Bus) -> None:

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 import pexpect
-from conftest import Processes
+from conftest import Processes, export_and_replay
 
 from showme.bus import Bus
 from showme.clients.teachers.link import wait_alive
@@ -61,8 +61,11 @@ def _answer_until(child: pexpect.spawn, quit_at_question: bool) -> str:
             return "ended"
 
 
-def test_terminal_teacher_through_a_session_with_a_pause(procs: Processes, client: Bus) -> None:
-    procs.dialogd("--no-robot")
+def test_terminal_teacher_through_a_session_with_a_pause(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    db = f"sqlite:///{tmp_path / 'events.db'}"
+    procs.dialogd("--no-robot", "--db", db)
     assert wait_alive(client, client.keys.alive("dialogd"), 20)
     first = _teacher(procs, "--learner", "person", "--game", "tictactoe", "--max-turns", "4")
     assert _answer_until(first, quit_at_question=True) == "paused"
@@ -76,6 +79,7 @@ def test_terminal_teacher_through_a_session_with_a_pause(procs: Processes, clien
     assert "full knowledge" in transcript
     second.close()
     assert second.exitstatus == 0
+    export_and_replay(db, "person", tmp_path)  # paused with quit, resumed later: it replays
 
 
 def test_terminal_teacher_is_told_when_dialogd_goes_and_comes_back(

@@ -172,6 +172,7 @@ ErrorCode = Literal[
     "unknown_policy",
     "session_exists",
     "learner_mismatch",
+    "conflict",
     "unknown_session",
     "unknown_correlation",
     "bad_answer",

@@ -1,6 +1,8 @@
 """`showme teach --in-process --learner NAME`: a session whose learner lives in the store.
 
-The same engine as dialogd runs it, in this process, on the store at `--db`.
+The same engine as dialogd runs it, in this process, on the store at `--db`, holding the
+learner's lease: refused in one line while a dialogd serves that store or another process
+teaches the learner.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ import time
 from showme.clients.presentation.session_report import SessionResult
 from showme.clients.simulated.sessions import run_session
 from showme.service.sessions.ports import RandomSessionIds
+from showme.service.sessions.writers import LearnerLease
 from showme.service.store import open_store, resolve_db_url
 
 
@@ -28,17 +31,25 @@ def teach_learner(
     """Resume the learner (and its interrupted session, if any) and teach it on."""
     store = open_store(resolve_db_url(db))
     try:
-        return run_session(
-            game,
-            policy,
-            seed,
-            noise=noise,
-            max_turns=max_turns,
-            p_u=p_u,
-            learner=name,
-            store=store,
-            ids=RandomSessionIds(),
-            between_turns=(lambda: time.sleep(pace)) if pace > 0 else None,
-        )
+        with LearnerLease(store, name) as lease:
+
+            def between_turns() -> None:
+                if pace > 0:
+                    time.sleep(pace)
+                lease.renew()
+
+            return run_session(
+                game,
+                policy,
+                seed,
+                noise=noise,
+                max_turns=max_turns,
+                p_u=p_u,
+                learner=name,
+                store=store,
+                ids=RandomSessionIds(),
+                holder=lease.holder,
+                between_turns=between_turns,
+            )
     finally:
         store.close()

@@ -18,6 +18,7 @@ from showme.schema.game import game_spec
 from showme.service.dialog.replay import check_log
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.report import belief_report
+from showme.service.sessions.writers import refuse_if_served
 from showme.service.store import open_store, resolve_db_url, upgrade_database
 from showme.service.store.jsonl import export_jsonl, import_jsonl, parse_jsonl
 from showme.service.store.rows import decode_record
@@ -120,8 +121,11 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 def cmd_import(args: argparse.Namespace) -> int:
     store = _store(args)
-    count = import_jsonl(store, args.file)
-    store.close()
+    try:
+        refuse_if_served(store, "import")
+        count = import_jsonl(store, args.file)
+    finally:
+        store.close()
     print(f"imported {count} events from {args.file}")
     return 0
 

@@ -27,7 +27,9 @@ from showme.service.store.memory import InMemoryEventStore
 PAPER_DEMONSTRATIONS = ((1, 2, 3, 4), (6, 13, 20, 27))
 
 
-def local_engine(store: EventStore | None = None, ids: SessionIds | None = None) -> SessionEngine:
+def local_engine(
+    store: EventStore | None = None, ids: SessionIds | None = None, holder: str = ""
+) -> SessionEngine:
     """The engine with memory adapters: nothing leaves this process."""
     return SessionEngine(
         store if store is not None else InMemoryEventStore(),
@@ -35,6 +37,7 @@ def local_engine(store: EventStore | None = None, ids: SessionIds | None = None)
         publisher=MemoryPublisher(keep=False),
         clock=time.perf_counter,
         ids=ids or CountingSessionIds(),
+        holder=holder,
     )
 
 
@@ -51,10 +54,12 @@ def run_session(
     learner: str = "learner",
     store: EventStore | None = None,
     ids: SessionIds | None = None,
+    holder: str = "",
     between_turns: Callable[[], None] | None = None,
 ) -> SessionResult:
-    """Teach `learner` one session (going on with its unfinished one, if the store has it)."""
-    engine = local_engine(store, ids)
+    """Teach `learner` one session (going on with its unfinished one, if the store has it).
+    `holder` is this process's lease on the learner, when it holds one."""
+    engine = local_engine(store, ids, holder)
     before = load_learner(engine.store, learner)
     if teacher is None:
         spec = game_spec(game)

@@ -30,11 +30,13 @@ from showme.schema.wire import (
 from showme.service.daemon.robot_remote import RemoteRobot
 from showme.service.sessions.engine import SessionEngine
 from showme.service.sessions.ports import RandomSessionIds
-from showme.service.store import EventStore, open_store, resolve_db_url
+from showme.service.sessions.writers import DaemonLease
+from showme.service.store import EventStore, LeaseHeldError, open_store, resolve_db_url
 
 log = logging.getLogger("dialogd")
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
-RECHECK_ROBOT_S = 2.0
+RENEW_S = 2.0
+"""How often the store lease is renewed and an absent robot looked for again."""
 
 
 class BusPublisher:
@@ -59,27 +61,28 @@ class Dialogd:
     only enqueue, and one worker applies them in order, so the engine has one writer and
     robot requests are never made from inside a Zenoh callback."""
 
-    def __init__(self, bus: Bus, engine: SessionEngine) -> None:
-        self.bus, self.engine = bus, engine
+    def __init__(self, bus: Bus, engine: SessionEngine, lease: DaemonLease) -> None:
+        self.bus, self.engine, self.lease = bus, engine, lease
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
 
     def on_query(self, query: Any) -> None:
         self.inbox.put(("query", query))
 
     def run(self, stop: threading.Event) -> None:
-        last_check = time.monotonic()
+        last_tick = time.monotonic()
         while not stop.is_set():
             try:
                 kind, item = self.inbox.get(timeout=0.5)
             except queue.Empty:
-                if time.monotonic() - last_check > RECHECK_ROBOT_S:
-                    last_check = time.monotonic()
-                    self._recheck_robot()
-                continue
+                kind, item = "idle", None
             if kind == "robot":
                 self._robot_changed(bool(item))
             elif kind == "query":
                 self._answer_query(item)
+            if time.monotonic() - last_tick > RENEW_S:
+                last_tick = time.monotonic()
+                self.lease.renew()
+                self._recheck_robot()
 
     def _robot_changed(self, up: bool) -> None:
         """Act on robotd's token coming or going, once it is confirmed: a router may
@@ -115,6 +118,8 @@ class Dialogd:
 def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
     """Wire everything, take up unfinished sessions, then open for business (queryables
     and the liveliness token last, so a teacher that sees dialogd finds its question)."""
+    lease = DaemonLease(store)
+    lease.renew()  # one dialogd per store: a second one stops here, in one line
     robot = None if no_robot else RemoteRobot(bus)
     engine = SessionEngine(
         store,
@@ -122,8 +127,9 @@ def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
         publisher=BusPublisher(bus),
         clock=time.perf_counter,
         ids=RandomSessionIds(),
+        holder=lease.holder,
     )
-    daemon = Dialogd(bus, engine)
+    daemon = Dialogd(bus, engine, lease)
     if robot is not None:
         alive_key = bus.keys.alive("robotd")
         engine.robot_alive = bus.is_alive(alive_key, timeout=1.0)
@@ -163,24 +169,34 @@ def main(argv: Sequence[str] | None = None) -> int:
         "survives a crashed process but may lose the last commits on a power cut",
     )
     parser.add_argument(
-        "--no-robot", action="store_true", help="symbolic robot in this process: no robotd needed"
+        "--no-robot",
+        action="store_true",
+        help="run without robotd: demonstrations are taken as the teacher states them and "
+        "visual questions go out as boards, without a picture",
     )
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="dialogd: %(message)s", stream=sys.stderr)
+    logging.getLogger("alembic").setLevel(logging.WARNING)  # migrations speak only when wrong
     scratch = tempfile.TemporaryDirectory(prefix="dialogd-") if args.db == "memory:" else None
     url = f"sqlite:///{scratch.name}/events.db" if scratch else resolve_db_url(args.db)
     store = open_store(url, synchronous="NORMAL" if args.synchronous == "normal" else "FULL")
     bus = bus_from_args(args, DEFAULT_LISTEN)
     stop = threading.Event()
+    daemon: Dialogd | None = None
     try:
         daemon = bootstrap(bus, store, args.no_robot)
         worker = threading.Thread(target=daemon.run, args=(stop,), daemon=True)
         worker.start()
-        log.info("ready (store %s, %s)", args.db, "symbolic robot" if args.no_robot else "robotd")
+        log.info("ready (store %s, %s)", url, "no robot" if args.no_robot else "robotd")
         wait_for_signal()
         stop.set()
         worker.join(timeout=5)
+    except LeaseHeldError as error:
+        print(f"dialogd: {error}", file=sys.stderr)
+        return 2
     finally:
+        if daemon is not None:
+            daemon.lease.release()
         bus.close()
         store.close()
         if scratch:

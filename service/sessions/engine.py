@@ -58,6 +58,7 @@ from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
 from showme.service.sessions.questions import RobotView, ask_for, image_digest, turn_of
 from showme.service.store import EventStore, SessionSummary
+from showme.service.store.leases import learner_lease
 
 log = logging.getLogger("dialogd")
 NO_ROBOT = "no robot present: waiting for robotd (or restart dialogd with --no-robot)"
@@ -83,9 +84,10 @@ class SessionEngine:
         publisher: Publisher,
         clock: Clock,
         ids: SessionIds,
+        holder: str = "",
     ) -> None:
         self.store, self.robot, self.publisher = store, robot, publisher
-        self.clock, self.ids = clock, ids
+        self.clock, self.ids, self.holder = clock, ids, holder
         self.robot_alive = robot is not None
         self.live: dict[str, Live] = {}
         self._outbox: list[CommittedEvent] = []
@@ -129,8 +131,16 @@ class SessionEngine:
                 )
         self._flush()
 
+    def _held_elsewhere(self, learner: str) -> str | None:
+        """Another live process teaching this learner (its lease), if one is."""
+        holder = self.store.lease_holder(learner_lease(learner))
+        return holder if holder not in (None, self.holder) else None
+
     def _take(self, learner: str, session_id: str) -> Live | None:
-        """Load the learner and drive its unfinished session `session_id` from here on."""
+        """Load the learner and drive its unfinished session `session_id` from here on,
+        unless a live process holds it: its session is not interrupted, only elsewhere."""
+        if self._held_elsewhere(learner):
+            return None
         state = load_learner(self.store, learner)
         if state.session_id != session_id or state.status not in ("running", "paused"):
             return None
@@ -243,6 +253,11 @@ class SessionEngine:
         session_id = m.session_id or self.ids.new()
         if session_id in self.live or self.store.session(session_id) is not None:
             return ErrorReply(code="session_exists", message=f"session {session_id} exists")
+        elsewhere = self._held_elsewhere(m.learner)
+        if elsewhere:
+            who = elsewhere.rsplit(":", 1)[0]
+            message = f"learner {m.learner!r} is being taught by {who}: wait, or pick another"
+            return ErrorReply(code="conflict", message=message)
         current = self._current(m.learner)
         state = current.state if current else load_learner(self.store, m.learner)
         if state.game and state.game != m.game:

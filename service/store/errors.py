@@ -11,6 +11,10 @@ class StoreError(Exception):
     """Base of every event-store error."""
 
 
+class LeaseHeldError(StoreError):
+    """Another live process writes here: a second writer stops before it writes anything."""
+
+
 class ConcurrencyError(StoreError):
     """Another writer appended to the stream first: re-read it and decide again."""
 

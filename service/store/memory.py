@@ -34,6 +34,7 @@ class InMemoryEventStore(EventStore):
         self._streams: dict[str, list[RecordedEvent]] = {}
         self._sessions: dict[str, SessionSummary] = {}
         self._snapshots: dict[str, Snapshot] = {}
+        self._leases: dict[str, str] = {}
 
     def append(
         self,
@@ -113,6 +114,18 @@ class InMemoryEventStore(EventStore):
 
     def session_events(self, session_id: str) -> list[RecordedEvent]:
         return [r for r in self._events if r.event.session_id == session_id]
+
+    def claim_lease(self, name: str, holder: str, ttl_s: float) -> str | None:
+        """A memory store has one process: whoever asks first holds the name."""
+        current = self._leases.setdefault(name, holder)
+        return None if current == holder else current
+
+    def release_lease(self, name: str, holder: str) -> None:
+        if self._leases.get(name) == holder:
+            del self._leases[name]
+
+    def lease_holder(self, name: str) -> str | None:
+        return self._leases.get(name)
 
     def close(self) -> None:
         self._events, self._streams, self._sessions, self._snapshots = [], {}, {}, {}

@@ -152,5 +152,18 @@ class EventStore(ABC):
         """The events of one session, in stream order."""
 
     @abstractmethod
+    def claim_lease(self, name: str, holder: str, ttl_s: float) -> str | None:
+        """Take or renew the lease `name` for `holder` for `ttl_s` seconds: None when it is
+        now held by `holder`, else the live holder that has it (see `store.leases`)."""
+
+    @abstractmethod
+    def release_lease(self, name: str, holder: str) -> None:
+        """Give the lease up (nothing happens when `holder` does not hold it)."""
+
+    @abstractmethod
+    def lease_holder(self, name: str) -> str | None:
+        """Who holds the lease now (None: nobody alive)."""
+
+    @abstractmethod
     def close(self) -> None:
         """Release connections; the store is unusable afterwards."""

@@ -17,6 +17,7 @@ from sqlalchemy import Connection, Engine, Row, delete, insert, select, update
 from sqlalchemy.exc import IntegrityError, OperationalError
 
 from showme.schema.events import Event
+from showme.service.store import leases
 from showme.service.store import tables as t
 from showme.service.store.engine import WRITER
 from showme.service.store.errors import ConcurrencyError, DatabaseLockedError
@@ -221,6 +222,18 @@ class SqlAlchemyEventStore(EventStore):
     def session(self, session_id: str) -> SessionSummary | None:
         found = self._rows(select(t.sessions).where(t.sessions.c.session_id == session_id))
         return session_summary(found[0]) if found else None
+
+    def claim_lease(self, name: str, holder: str, ttl_s: float) -> str | None:
+        with self._writer() as conn:
+            return leases.claim(conn, name, holder, ttl_s, self._clock())
+
+    def release_lease(self, name: str, holder: str) -> None:
+        with self._writer() as conn:
+            leases.release(conn, name, holder)
+
+    def lease_holder(self, name: str) -> str | None:
+        with self._reader() as conn:
+            return leases.live_holder(conn, name, self._clock())
 
     def close(self) -> None:
         self.engine.dispose()

@@ -71,3 +71,11 @@ sessions = Table(
     Column("last_version", Integer, nullable=False),
     Index("ix_sessions_learner", "learner", "started_at"),
 )
+
+leases = Table(
+    "leases",
+    metadata,
+    Column("name", String(200), primary_key=True),
+    Column("holder", String(200), nullable=False),
+    Column("expires_at", DateTime(timezone=True), nullable=False),
+)

@@ -258,17 +258,18 @@ class SessionEngine:
             who = elsewhere.rsplit(":", 1)[0]
             message = f"learner {m.learner!r} is being taught by {who}: wait, or pick another"
             return ErrorReply(code="conflict", message=message)
-        current = self._current(m.learner)
+        current = self._live_of(m.learner)
         state = current.state if current else load_learner(self.store, m.learner)
         if state.game and state.game != m.game:
             message = f"learner {m.learner!r} learns {state.game}, not {m.game}: pick another name"
             return ErrorReply(code="learner_mismatch", message=message)
         events: list[Event] = []
-        if current is not None:  # a learner is taught in one session at a time
+        if state.status in ("running", "paused"):  # a learner is taught in one session at a time
             reason = f"superseded by session {session_id}"
-            events.append(SessionFinished(session_id=current.state.session_id or "", reason=reason))
-            current.ask = None
-            self.live.pop(current.state.session_id or "", None)
+            events.append(SessionFinished(session_id=state.session_id or "", reason=reason))
+            if current is not None:
+                current.ask = None
+                self.live.pop(current.state.session_id or "", None)
         events.append(
             SessionStarted(
                 session_id=session_id,
@@ -283,14 +284,22 @@ class SessionEngine:
         )
         live = self.live[session_id] = Live(state)
         self._commit(live, events)
+        for ended in events[:-1]:  # tell whoever waits on the superseded session
+            reason = getattr(ended, "reason", "")
+            self.publisher.status(
+                SessionStatus(session_id=ended.session_id, status="finished", reason=reason)
+            )
         self._prepare(live)
         return self.info(live)
 
+    def _live_of(self, learner: str) -> Live | None:
+        return next((v for v in self.live.values() if v.state.learner == learner), None)
+
     def _current(self, learner: str) -> Live | None:
-        """The learner's unfinished session, live or in the store."""
-        for live in self.live.values():
-            if live.state.learner == learner:
-                return live
+        """The learner's unfinished session, live or taken up from the store."""
+        live = self._live_of(learner)
+        if live is not None:
+            return live
         state = load_learner(self.store, learner)
         if state.session_id and state.status in ("running", "paused"):
             return self._take(learner, state.session_id)

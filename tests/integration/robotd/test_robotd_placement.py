@@ -11,8 +11,8 @@ from showme.robotd.arm import ColumnFullError, drop_by_hand, joint_limits, place
 from showme.robotd.bench import bench_placements
 from showme.robotd.camera import capture, head_camera_pose
 from showme.robotd.perception import detect_board
-from showme.robotd.robot import Robot
 from showme.robotd.scene import Scene
+from showme.robotd.wire_adapter import PyBulletBackend
 from showme.schema.board import Board
 from showme.schema.game import CONNECT4
 from showme.schema.notation import parse_board
@@ -53,11 +53,11 @@ def test_the_teachers_hand_drops_a_disc_and_reset_empties_the_board(scene: Scene
 
 
 def test_a_hypothetical_render_leaves_the_game_on_the_table(scene: Scene) -> None:
-    robot = Robot(scene)
+    robot = PyBulletBackend(scene)
     robot.reset()
-    robot.place(2, "Y")
+    robot.place(2, "Y", by="arm")
     robot.place(2, "R", by="hand")
-    game = robot.true_board()
+    game = scene.true_board()
     question = parse_board(CONNECT4, "YYYY.../RRR..../......./......./......./.......")
     assert (
         detect_board(
@@ -65,5 +65,5 @@ def test_a_hypothetical_render_leaves_the_game_on_the_table(scene: Scene) -> Non
         ).board
         == question
     )
-    assert robot.true_board() == game
-    assert robot.observe().seen.board == game
+    assert scene.true_board() == game
+    assert robot.observe() == game

@@ -30,6 +30,8 @@ class SessionStarted(_Event):
     params: dict[str, Any] = {}
     teacher: str = "sim"
     resumed_from: str | None = None
+    owner: str = "local"
+    """The identity that started the session; the learner belongs to whoever first taught it."""
 
 
 class SpokenAct(BaseModel):

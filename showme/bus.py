@@ -12,15 +12,17 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import signal
 import threading
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
 from pydantic import BaseModel
 
-from showme.schema.keys import Keys
+from showme.schema.keys import DEFAULT_IDENTITY, Keys
 from showme.schema.wire import ErrorReply, Message, WireError, decode, encode
 
 log = logging.getLogger(__name__)
@@ -172,6 +174,12 @@ def add_bus_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--connect", action="append", help="Zenoh endpoint to connect to")
     parser.add_argument("--config", help="a Zenoh JSON5 config file")
     parser.add_argument("--prefix", default="showme", help="key expression prefix")
+    parser.add_argument(
+        "--identity",
+        default=os.environ.get("SHOWME_IDENTITY", DEFAULT_IDENTITY),
+        help="who this process is on the wire: under the TLS router, the common name of its "
+        "certificate (default: $SHOWME_IDENTITY, then 'local', for one trusted host)",
+    )
 
 
 def bus_from_args(
@@ -185,7 +193,17 @@ def bus_from_args(
     listen = args.listen or ([default_listen] if default_listen and not given else None)
     connect = args.connect or ([default_connect] if default_connect and not given else None)
     config = zenoh_config(listen=listen, connect=connect, config_file=args.config, mode=mode)
-    return Bus.open(config, Keys(args.prefix))
+    return Bus.open(config, Keys(args.prefix, getattr(args, "identity", DEFAULT_IDENTITY)))
+
+
+def wait_alive(bus: Bus, key: str, timeout: float) -> bool:
+    """Whether a liveliness token under `key` shows up within `timeout` seconds."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if bus.is_alive(key, timeout=0.5):
+            return True
+        time.sleep(0.2)
+    return False
 
 
 def wait_for_signal(stop: threading.Event | None = None) -> None:

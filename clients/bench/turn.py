@@ -13,10 +13,10 @@ import statistics
 import subprocess
 import time
 
-from showme.bus import Bus, zenoh_config
+from showme.bus import Bus, wait_alive, zenoh_config
 from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.simulated.teacher import SimulatedTeacher
-from showme.clients.teachers.link import TeacherLink, open_session, wait_alive
+from showme.clients.teachers.link import TeacherLink, open_session
 from showme.schema.game import CONNECT4
 from showme.schema.wire import Observe, Observed, StartSession
 

@@ -9,7 +9,14 @@ import sys
 import time
 from typing import Any
 
-from showme.bus import Bus, BusError, add_bus_options, bus_from_args, wait_for_signal
+from showme.bus import (
+    Bus,
+    BusError,
+    add_bus_options,
+    bus_from_args,
+    wait_alive,
+    wait_for_signal,
+)
 from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.presentation.session_report import SessionResult, print_session
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
@@ -19,7 +26,6 @@ from showme.clients.teachers.link import (
     TeacherLink,
     open_session,
     session_events,
-    wait_alive,
 )
 from showme.schema.game import game_spec
 from showme.schema.wire import SessionParams, StartSession

@@ -52,15 +52,6 @@ class Outcome:
     """(ms from answer sent to next question received, whether that question has an image)."""
 
 
-def wait_alive(bus: Bus, key: str, timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if bus.is_alive(key, timeout=0.5):
-            return True
-        time.sleep(0.2)
-    return False
-
-
 def open_session(
     bus: Bus, start: StartSession | None, session_id: str | None, learner: str | None
 ) -> SessionInfo:

@@ -17,7 +17,7 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
-from showme.bus import Bus, add_bus_options, bus_from_args, wait_for_signal
+from showme.bus import Bus, add_bus_options, bus_from_args, wait_alive, wait_for_signal
 from showme.schema.wire import (
     AskQuestion,
     CommittedEvent,
@@ -28,15 +28,23 @@ from showme.schema.wire import (
     encode,
 )
 from showme.service.daemon.robot_remote import RemoteRobot
-from showme.service.sessions.engine import SessionEngine
+from showme.service.sessions.checks import MAX_PAYLOAD_BYTES
+from showme.service.sessions.engine import TEACHER_GRACE_S, SessionEngine
 from showme.service.sessions.ports import RandomSessionIds
+from showme.service.sessions.questions import BOARD_GAMES
 from showme.service.sessions.writers import DaemonLease
 from showme.service.store import EventStore, LeaseHeldError, open_store, resolve_db_url
 
 log = logging.getLogger("dialogd")
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
+ROBOT_AT_BOOT_S = 5.0
+"""How long a restarted dialogd waits for robotd before it takes up sessions on the board."""
 RENEW_S = 2.0
 """How often the store lease is renewed and an absent robot looked for again."""
+
+
+class PayloadTooLarge(ValueError):
+    """A message larger than dialogd reads: refused before it is parsed."""
 
 
 class BusPublisher:
@@ -46,14 +54,14 @@ class BusPublisher:
     def __init__(self, bus: Bus) -> None:
         self.bus = bus
 
-    def question(self, ask: AskQuestion) -> None:
-        self.bus.publish(self.bus.keys.question(ask.session_id), ask)
+    def question(self, owner: str, ask: AskQuestion) -> None:
+        self.bus.publish(self.bus.keys.question(ask.session_id, owner), ask)
 
-    def status(self, status: SessionStatus) -> None:
-        self.bus.publish(self.bus.keys.status(status.session_id), status)
+    def status(self, owner: str, status: SessionStatus) -> None:
+        self.bus.publish(self.bus.keys.status(status.session_id, owner), status)
 
-    def committed(self, event: CommittedEvent) -> None:
-        self.bus.publish(self.bus.keys.events(event.learner, event.session_id), event)
+    def committed(self, owner: str, event: CommittedEvent) -> None:
+        self.bus.publish(self.bus.keys.events(event.learner, event.session_id, owner), event)
 
 
 class Dialogd:
@@ -77,8 +85,11 @@ class Dialogd:
                 kind, item = "idle", None
             if kind == "robot":
                 self._robot_changed(bool(item))
+            elif kind == "teacher":
+                self._teacher_changed(*item)
             elif kind == "query":
                 self._answer_query(item)
+            self.engine.tick()
             if time.monotonic() - last_tick > RENEW_S:
                 last_tick = time.monotonic()
                 self.lease.renew()
@@ -93,6 +104,11 @@ class Dialogd:
         if up != self.engine.robot_alive or not up:
             self.engine.robot_changed(up)
 
+    def _teacher_changed(self, key: str, up: bool) -> None:
+        found = self.bus.keys.session_of_teacher(key)
+        if found is not None:
+            self.engine.teacher_seen(found[1], key, up)
+
     def _recheck_robot(self) -> None:
         """While sessions wait for the robot, ask for its token now and then: a token's
         return can go unnoticed (seen with a router between), a query cannot."""
@@ -104,7 +120,13 @@ class Dialogd:
     def _answer_query(self, query: Any) -> None:
         payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
         try:
-            reply = self.engine.handle(decode(payload))
+            if len(payload) > MAX_PAYLOAD_BYTES:
+                raise PayloadTooLarge(f"{len(payload)} bytes; dialogd reads {MAX_PAYLOAD_BYTES}")
+            caller = self.bus.keys.caller_of(str(query.key_expr))
+            reply = self.engine.handle(decode(payload), caller)
+        except PayloadTooLarge as error:
+            log.warning("too large a payload on %s: %s", query.key_expr, error)
+            reply = ErrorReply(code="too_large", message=f"the message is too large: {error}")
         except WireError as error:
             log.warning("malformed payload on %s: %s", query.key_expr, error)
             reply = ErrorReply(code="malformed", message=str(error))
@@ -115,7 +137,9 @@ class Dialogd:
         query.drop()
 
 
-def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
+def bootstrap(
+    bus: Bus, store: EventStore, no_robot: bool, teacher_grace_s: float = TEACHER_GRACE_S
+) -> Dialogd:
     """Wire everything, take up unfinished sessions, then open for business (queryables
     and the liveliness token last, so a teacher that sees dialogd finds its question)."""
     lease = DaemonLease(store)
@@ -128,11 +152,13 @@ def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
         clock=time.perf_counter,
         ids=RandomSessionIds(),
         holder=lease.holder,
+        teacher_grace_s=teacher_grace_s,
     )
     daemon = Dialogd(bus, engine, lease)
     if robot is not None:
         alive_key = bus.keys.alive("robotd")
-        engine.robot_alive = bus.is_alive(alive_key, timeout=1.0)
+        waits = any(r.status != "finished" and r.game in BOARD_GAMES for r in store.sessions())
+        engine.robot_alive = wait_alive(bus, alive_key, ROBOT_AT_BOOT_S if waits else 1.0)
         if not engine.robot_alive:
             log.warning(
                 "no robot present on %s: sessions on the board wait for robotd; "
@@ -145,9 +171,12 @@ def bootstrap(bus: Bus, store: EventStore, no_robot: bool) -> Dialogd:
             daemon.inbox.put(("robot", up))
 
         bus.watch_alive(alive_key, robot_token)
+    bus.watch_alive(
+        bus.keys.teachers_alive(), lambda key, up: daemon.inbox.put(("teacher", (key, up)))
+    )
     engine.load_unfinished()
     for command in ("start", "resume", "list", "pause", "pending", "answer", "stream"):
-        bus.serve_raw(bus.keys.dialogd(command), daemon.on_query)
+        bus.serve_raw(bus.keys.dialogd_served(command), daemon.on_query)
     bus.declare_alive(bus.keys.alive("dialogd"))
     return daemon
 
@@ -169,6 +198,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         "survives a crashed process but may lose the last commits on a power cut",
     )
     parser.add_argument(
+        "--teacher-grace",
+        type=float,
+        default=TEACHER_GRACE_S,
+        help="seconds a session waits for a teacher whose client vanished before it pauses "
+        f"(default {TEACHER_GRACE_S:g}); it goes on when the teacher comes back",
+    )
+    parser.add_argument(
         "--no-robot",
         action="store_true",
         help="run without robotd: demonstrations are taken as the teacher states them and "
@@ -184,7 +220,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     stop = threading.Event()
     daemon: Dialogd | None = None
     try:
-        daemon = bootstrap(bus, store, args.no_robot)
+        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace)
         worker = threading.Thread(target=daemon.run, args=(stop,), daemon=True)
         worker.start()
         log.info("ready (store %s, %s)", url, "no robot" if args.no_robot else "robotd")

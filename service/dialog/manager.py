@@ -16,6 +16,8 @@ from showme.schema.acts import (
     RobotAct,
     Start,
     TeacherAct,
+    TeacherFinish,
+    TeacherStart,
     answer_value,
 )
 from showme.schema.board import Board, board_problems
@@ -44,6 +46,33 @@ DEFAULT_MAX_TURNS = 200
 
 class AnswerError(ValueError):
     """An answer that does not fit its question, or a demonstration that cannot be used."""
+
+
+class WrongActError(AnswerError):
+    """A teacher act of the wrong kind for the question asked (a yes to Start, ...)."""
+
+
+def wrong_act(act: RobotAct, answer: TeacherAct) -> str | None:
+    """Why `answer` is not an answer to `act` at all (None: it is one)."""
+    name = answer.type.replace("Teacher", "")
+    if isinstance(act, Start):
+        return (
+            None
+            if isinstance(answer, TeacherStart)
+            else f"Start() is answered by Start, not {name}"
+        )
+    if isinstance(act, Finish):
+        return (
+            None
+            if isinstance(answer, TeacherFinish)
+            else f"Finish() is answered by Finish, not {name}"
+        )
+    if isinstance(answer, TeacherStart | TeacherFinish):
+        return f"{act.formal()} is not answered by {name}"
+    demonstrated = isinstance(answer, Inform) and answer.demonstration is not None
+    if demonstrated and not isinstance(act, RequestNewWinCondition):
+        return f"{act.formal()} asks a yes or a no, not a demonstration"
+    return None
 
 
 def policy_rng(state: LearnerState) -> SeededDraws:
@@ -87,6 +116,9 @@ def _demonstration_events(
     tops = demo.board.tops()
     if not demo.pattern or any(cell not in tops for cell in demo.pattern):
         raise AnswerError(f"the demonstrated cells {list(demo.pattern)} are not all occupied")
+    if demo.player not in {p.id for p in spec.players}:
+        known = ", ".join(f"{p.id} ({p.name})" for p in spec.players)
+        raise AnswerError(f"there is no player {demo.player} in {spec.name}: players are {known}")
     owner = spec.player(demo.player).owns
     if owner is not None and any(spec.owner_of(tops[c]) != owner for c in demo.pattern):
         raise AnswerError(f"the demonstrated cells are not all {spec.player(demo.player).name}")
@@ -160,6 +192,9 @@ def decide_answer(
     """
     act = question.act
     turn = state.turn
+    misfit = wrong_act(act, answer)
+    if misfit:
+        raise WrongActError(misfit)
     demo = answer.demonstration if isinstance(answer, Inform) else None
     source: Literal["teacher", "camera"] = "teacher"
     if observed is not None and demo is not None:

@@ -39,6 +39,8 @@ GAME_LEVEL = {
 @dataclass(frozen=True)
 class LearnerState:
     learner: str = ""
+    owner: str = ""
+    """The identity the learner belongs to: whoever started its first session."""
     game: str = ""
     session_id: str | None = None
     policy: str = ""
@@ -87,6 +89,7 @@ def _started(state: LearnerState, event: SessionStarted) -> LearnerState:
     return replace(
         state,
         learner=event.learner,
+        owner=state.owner or event.owner,
         game=event.game,
         session_id=event.session_id,
         policy=event.policy,

@@ -43,6 +43,7 @@ def state_to_json(state: LearnerState) -> dict[str, Any]:
     return {
         "snapshot_version": SNAPSHOT_VERSION,
         "learner": state.learner,
+        "owner": state.owner,
         "game": state.game,
         "session_id": state.session_id,
         "policy": state.policy,
@@ -66,6 +67,7 @@ def state_from_json(data: dict[str, Any]) -> LearnerState:
         )
     return LearnerState(
         learner=data["learner"],
+        owner=data.get("owner", "local" if data["learner"] else ""),
         game=data["game"],
         session_id=data["session_id"],
         policy=data["policy"],

@@ -1,28 +1,28 @@
-"""The one session engine: start, resume, answer, pause, and the robot coming and going.
+"""The one session engine: start, resume, answer, pause, and the robot and teachers
+coming and going.
 
 dialogd is this engine behind Zenoh; `showme teach --in-process`, `eval`, the regression
 recorder and the benches are this engine with memory adapters. Every command takes a wire
-message and returns the wire reply. A turn has one path: the answer is checked against the
-question asked, the pure manager decides the events (the camera's board is an input of
-that decision, never an edit after it), the exchange is committed in one transaction, the
-next question is decided and published, and only then are the committed events published.
+message (and the identity that sent it) and returns the wire reply. A command is checked
+in full before anything is written (`checks.py`). A turn has one path: the answer is
+matched to the question asked, the pure manager decides the events (the camera's board is
+an input of that decision, never an edit after it), the exchange is committed in one
+transaction, the next question is decided and published, and only then the committed
+events are published.
 
 What is known about a session lives in its events: a pause says who must come back
 (`SessionPaused.cause`), so a restarted engine knows it as well as the one that paused.
-Finished sessions leave memory; the live ones are one per learner at most.
+A learner belongs to the identity that first taught it. Finished sessions leave memory.
 """
 
 from __future__ import annotations
 
 import logging
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 from pydantic import BaseModel
 
-from showme.schema.acts import Inform
-from showme.schema.board import Board
 from showme.schema.events import (
     Event,
     PauseCause,
@@ -31,48 +31,38 @@ from showme.schema.events import (
     SessionResumed,
     SessionStarted,
 )
-from showme.schema.game import UnknownGameError, game_spec
+from showme.schema.game import game_spec
+from showme.schema.keys import DEFAULT_IDENTITY
 from showme.schema.ports import Robot, RobotUnavailable
 from showme.schema.wire import (
-    AnswerAccepted,
     AnswerQuestion,
-    AskQuestion,
     CommittedEvent,
     ErrorReply,
     GetPending,
     ListSessions,
     PauseSession,
-    PendingQuestion,
     ReadStream,
     ResumeSession,
-    SessionInfo,
     SessionList,
     SessionStatus,
     StartSession,
     StreamEvents,
 )
-from showme.service.dialog.manager import AnswerError, decide_answer, decide_next_question
-from showme.service.dialog.policies import UnknownPolicyError, policy_named
+from showme.service.dialog.manager import decide_next_question
+from showme.service.dialog.policies import policy_named
 from showme.service.knowledge.learner import LearnerState
+from showme.service.sessions import turns
+from showme.service.sessions.checks import name_refusal, start_refusal
 from showme.service.sessions.learners import commit, load_learner
+from showme.service.sessions.live import NO_ROBOT, REASONS, Live, info_of_row
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
-from showme.service.sessions.questions import RobotView, ask_for, image_digest, turn_of
-from showme.service.store import EventStore, SessionSummary
+from showme.service.sessions.questions import RobotView, ask_for
+from showme.service.store import EventStore
 from showme.service.store.leases import learner_lease
 
 log = logging.getLogger("dialogd")
-NO_ROBOT = "no robot present: waiting for robotd (or restart dialogd with --no-robot)"
-REASONS: dict[str, str] = {"teacher": "paused by the teacher", "robot": NO_ROBOT}
-
-
-@dataclass
-class Live:
-    """A session the engine is driving: the learner's state and the question it waits on."""
-
-    state: LearnerState
-    ask: AskQuestion | None = None
-    asked_at: float = 0.0
-    decide_ms: float = 0.0
+TEACHER_GRACE_S = 30.0
+"""How long a session waits for a teacher whose client vanished before it pauses."""
 
 
 class SessionEngine:
@@ -85,16 +75,21 @@ class SessionEngine:
         clock: Clock,
         ids: SessionIds,
         holder: str = "",
+        teacher_grace_s: float = TEACHER_GRACE_S,
     ) -> None:
         self.store, self.robot, self.publisher = store, robot, publisher
         self.clock, self.ids, self.holder = clock, ids, holder
         self.robot_alive = robot is not None
+        self.teacher_grace_s = teacher_grace_s
         self.live: dict[str, Live] = {}
-        self._outbox: list[CommittedEvent] = []
+        self.teachers: dict[str, set[str]] = {}
+        self.teacher_gone_at: dict[str, float] = {}
+        self._owners: dict[str, str] = {}
+        self._outbox: list[tuple[str, CommittedEvent]] = []
 
-    def handle(self, message: BaseModel) -> BaseModel:
-        """Apply one command; committed events go out after the reply's question."""
-        handlers: dict[type[Any], Callable[[Any], BaseModel]] = {
+    def handle(self, message: BaseModel, caller: str = DEFAULT_IDENTITY) -> BaseModel:
+        """Apply one command from `caller`; committed events go out after its question."""
+        handlers: dict[type[Any], Callable[[Any, str], BaseModel]] = {
             StartSession: self.start,
             ResumeSession: self.resume,
             PauseSession: self.pause,
@@ -108,38 +103,35 @@ class SessionEngine:
             kind = getattr(message, "type", type(message).__name__)
             return ErrorReply(code="malformed", message=f"dialogd does not take {kind}")
         try:
-            return handler(message)
+            return handler(message, caller)
         finally:
-            self._flush()
+            self.flush()
 
     # --- loading and committing ---------------------------------------------------------
 
     def load_unfinished(self) -> None:
         """After a (re)start: take up every learner's latest session that is not finished.
-        A session that cannot be loaded is reported and skipped, never fatal."""
-        latest: dict[str, SessionSummary] = {}
-        for row in self.store.sessions():
-            latest[row.stream_id] = row
+        A session that cannot be loaded is reported in one line and skipped, never fatal."""
+        latest = {row.stream_id: row for row in self.store.sessions()}
         for stream, row in latest.items():
             if row.status == "finished":
                 continue
             try:
-                self._take(stream, row.session_id)
-            except (UnknownGameError, UnknownPolicyError, ValueError) as error:
-                log.warning(
-                    "session %s of %s cannot run here, skipped: %s", row.session_id, stream, error
-                )
-        self._flush()
+                self.take(stream, row.session_id)
+            except Exception as error:  # a stored session this code cannot run
+                log.warning("skipped session %s of %r: %s", row.session_id, stream, error)
+                self.live.pop(row.session_id, None)
+        self.flush()
 
-    def _held_elsewhere(self, learner: str) -> str | None:
+    def held_elsewhere(self, learner: str) -> str | None:
         """Another live process teaching this learner (its lease), if one is."""
         holder = self.store.lease_holder(learner_lease(learner))
         return holder if holder not in (None, self.holder) else None
 
-    def _take(self, learner: str, session_id: str) -> Live | None:
-        """Load the learner and drive its unfinished session `session_id` from here on,
-        unless a live process holds it: its session is not interrupted, only elsewhere."""
-        if self._held_elsewhere(learner):
+    def take(self, learner: str, session_id: str) -> Live | None:
+        """Drive the learner's unfinished session `session_id` from here on, unless a live
+        process holds the learner: its session is not interrupted, only elsewhere."""
+        if self.held_elsewhere(learner):
             return None
         state = load_learner(self.store, learner)
         if state.session_id != session_id or state.status not in ("running", "paused"):
@@ -148,17 +140,15 @@ class SessionEngine:
         policy_named(state.policy)
         live = self.live[session_id] = Live(state)
         if state.status == "running":
-            self._commit(
-                live,
-                [SessionResumed(session_id=session_id, reason="resumed after an interruption")],
-            )
-            self._prepare(live)
+            reason = "resumed after an interruption"
+            self.commit(live, [SessionResumed(session_id=session_id, reason=reason)])
+            self.prepare(live)
         elif state.paused_by == "robot" and self.robot_alive:
-            self._resume(live, "robotd is back")
-        log.info("took up %s (%s, turn %d)", session_id, live.state.status, live.state.turn)
+            self.resume_live(live, "robotd is back")
+        log.info("took up %s (%s, turn %d)", session_id, live.status, live.state.turn)
         return live
 
-    def _get(self, session_id: str) -> Live | None:
+    def get(self, session_id: str) -> Live | None:
         """The session if it is live, or the store's unfinished session of that id."""
         live = self.live.get(session_id)
         if live is not None:
@@ -166,110 +156,123 @@ class SessionEngine:
         row = self.store.session(session_id)
         if row is None or row.status == "finished":
             return None
-        return self._take(row.stream_id, session_id)
+        return self.take(row.stream_id, session_id)
 
-    def _commit(self, live: Live, events: Sequence[Event]) -> None:
+    def commit(self, live: Live, events: Sequence[Event]) -> None:
         first = events[0]
         learner = first.learner if isinstance(first, SessionStarted) else live.state.learner
         before = live.state.version
         live.state = commit(self.store, learner, live.state, events)
         self._outbox += [
-            CommittedEvent(
-                learner=learner, session_id=e.session_id, stream_version=before + i, event=e
+            (
+                live.owner,
+                CommittedEvent(
+                    learner=learner, session_id=e.session_id, stream_version=before + i, event=e
+                ),
             )
             for i, e in enumerate(events, 1)
         ]
 
-    def _flush(self) -> None:
+    def flush(self) -> None:
         outbox, self._outbox = self._outbox, []
-        for committed in outbox:
-            self.publisher.committed(committed)
+        for owner, committed in outbox:
+            self.publisher.committed(owner, committed)
 
-    def info(self, live: Live) -> SessionInfo:
-        s = live.state
-        status = s.status if s.status in ("running", "paused", "finished") else "new"
-        return SessionInfo(
-            session_id=s.session_id or "",
-            learner=s.learner,
-            game=s.game,
-            policy=s.policy,
-            status=status,
-            turn=s.turn,
-            reason=REASONS.get(s.paused_by or "teacher") if status == "paused" else None,
-        )
+    def owner_of(self, learner: str) -> str:
+        """The identity a learner belongs to ('' for a learner nobody has taught)."""
+        if learner not in self._owners:
+            owner = load_learner(self.store, learner).owner
+            if not owner:
+                return ""
+            self._owners[learner] = owner
+        return self._owners[learner]
+
+    def forbidden(self, live: Live | None, caller: str) -> ErrorReply | None:
+        if live is not None and live.owner != caller:
+            return ErrorReply(
+                code="forbidden", message=f"session {live.session_id} is not {caller}'s"
+            )
+        return None
 
     # --- questions, pauses ----------------------------------------------------------------
 
-    def _view(self) -> RobotView:
+    def view(self) -> RobotView:
         return RobotView(self.robot, self.robot_alive)
 
-    def _prepare(self, live: Live) -> None:
+    def prepare(self, live: Live) -> None:
         """Decide the next question and publish it; a robot that is away pauses instead."""
         started = self.clock()
         question = decide_next_question(live.state)
         live.decide_ms = (self.clock() - started) * 1e3
         try:
-            live.ask = ask_for(live.state, question, self._view())
+            live.ask = ask_for(live.state, question, self.view())
         except RobotUnavailable as error:
-            log.warning("%s: %s", live.state.session_id, error)
-            self._pause(live, "robot")
+            log.warning("%s: %s", live.session_id, error)
+            self.pause_live(live, "robot")
             return
         live.asked_at = self.clock()
-        self.publisher.question(live.ask)
+        self.publisher.question(live.owner, live.ask)
 
-    def _status(self, live: Live, reason: str) -> None:
-        s = live.state
-        status = SessionStatus(session_id=s.session_id or "", status=s.status, reason=reason)
-        self.publisher.status(status)
+    def status(self, live: Live, reason: str) -> None:
+        status = SessionStatus(session_id=live.session_id, status=live.status, reason=reason)
+        self.publisher.status(live.owner, status)
 
-    def _pause(self, live: Live, cause: PauseCause, reason: str | None = None) -> None:
+    def pause_live(self, live: Live, cause: PauseCause, reason: str | None = None) -> None:
         live.ask = None
         reason = reason or REASONS[cause]
         if live.state.status == "running":
-            sid = live.state.session_id or ""
-            self._commit(live, [SessionPaused(session_id=sid, reason=reason, cause=cause)])
-        self._status(live, reason)
+            paused = SessionPaused(session_id=live.session_id, reason=reason, cause=cause)
+            self.commit(live, [paused])
+        self.status(live, reason)
 
-    def _resume(self, live: Live, reason: str) -> None:
-        self._commit(live, [SessionResumed(session_id=live.state.session_id or "", reason=reason)])
-        self._status(live, reason)
-        self._prepare(live)
+    def resume_live(self, live: Live, reason: str) -> None:
+        self.commit(live, [SessionResumed(session_id=live.session_id, reason=reason)])
+        self.status(live, reason)
+        self.prepare(live)
 
-    def _finish(self, live: Live, events: Sequence[Event]) -> None:
+    def finish_live(self, live: Live, events: Sequence[Event]) -> None:
         reasons = [e.reason for e in events if isinstance(e, SessionFinished)]
-        self._status(live, reasons[-1] if reasons else "finished")
-        self.live.pop(live.state.session_id or "", None)
+        self.status(live, reasons[-1] if reasons else "finished")
+        self.forget(live.session_id)
 
-    # --- commands -----------------------------------------------------------------------
+    def forget(self, session_id: str) -> None:
+        self.live.pop(session_id, None)
+        self.teachers.pop(session_id, None)
+        self.teacher_gone_at.pop(session_id, None)
 
-    def start(self, m: StartSession) -> BaseModel:
-        try:
-            game_spec(m.game)
-            policy_named(m.policy)
-        except UnknownGameError as error:
-            return ErrorReply(code="unknown_game", message=str(error))
-        except UnknownPolicyError as error:
-            return ErrorReply(code="unknown_policy", message=str(error))
+    # --- session commands -------------------------------------------------------------
+
+    def start(self, m: StartSession, caller: str) -> BaseModel:
+        refusal = start_refusal(m)
+        if refusal is not None:
+            return refusal
+        owner = self.owner_of(m.learner)
+        if owner and owner != caller:
+            return ErrorReply(code="forbidden", message=f"learner {m.learner!r} is not {caller}'s")
         session_id = m.session_id or self.ids.new()
         if session_id in self.live or self.store.session(session_id) is not None:
             return ErrorReply(code="session_exists", message=f"session {session_id} exists")
-        elsewhere = self._held_elsewhere(m.learner)
+        elsewhere = self.held_elsewhere(m.learner)
         if elsewhere:
             who = elsewhere.rsplit(":", 1)[0]
             message = f"learner {m.learner!r} is being taught by {who}: wait, or pick another"
             return ErrorReply(code="conflict", message=message)
-        current = self._live_of(m.learner)
+        current = next((v for v in self.live.values() if v.state.learner == m.learner), None)
         state = current.state if current else load_learner(self.store, m.learner)
         if state.game and state.game != m.game:
             message = f"learner {m.learner!r} learns {state.game}, not {m.game}: pick another name"
             return ErrorReply(code="learner_mismatch", message=message)
+        return self._start(m, caller, session_id, state, current)
+
+    def _start(
+        self, m: StartSession, caller: str, session_id: str, state: LearnerState, old: Live | None
+    ) -> BaseModel:
         events: list[Event] = []
         if state.status in ("running", "paused"):  # a learner is taught in one session at a time
             reason = f"superseded by session {session_id}"
             events.append(SessionFinished(session_id=state.session_id or "", reason=reason))
-            if current is not None:
-                current.ask = None
-                self.live.pop(current.state.session_id or "", None)
+            if old is not None:
+                self.forget(old.session_id)
         events.append(
             SessionStarted(
                 session_id=session_id,
@@ -280,163 +283,125 @@ class SessionEngine:
                 params=dict(m.params),
                 teacher=m.teacher,
                 resumed_from=state.session_id,
+                owner=caller,
             )
         )
         live = self.live[session_id] = Live(state)
-        self._commit(live, events)
+        self.commit(live, events)
         for ended in events[:-1]:  # tell whoever waits on the superseded session
             reason = getattr(ended, "reason", "")
             self.publisher.status(
-                SessionStatus(session_id=ended.session_id, status="finished", reason=reason)
+                live.owner,
+                SessionStatus(session_id=ended.session_id, status="finished", reason=reason),
             )
-        self._prepare(live)
-        return self.info(live)
+        self.prepare(live)
+        return live.info()
 
-    def _live_of(self, learner: str) -> Live | None:
-        return next((v for v in self.live.values() if v.state.learner == learner), None)
-
-    def _current(self, learner: str) -> Live | None:
+    def current(self, learner: str) -> Live | None:
         """The learner's unfinished session, live or taken up from the store."""
-        live = self._live_of(learner)
+        live = next((v for v in self.live.values() if v.state.learner == learner), None)
         if live is not None:
             return live
         state = load_learner(self.store, learner)
         if state.session_id and state.status in ("running", "paused"):
-            return self._take(learner, state.session_id)
+            return self.take(learner, state.session_id)
         return None
 
-    def resume(self, m: ResumeSession) -> BaseModel:
-        live = self._get(m.session_id) if m.session_id else self._current(m.learner or "")
+    def resume(self, m: ResumeSession, caller: str) -> BaseModel:
+        refusal = name_refusal("session", m.session_id) if m.session_id else None
+        if refusal is None and m.learner is not None:
+            refusal = name_refusal("learner", m.learner)
+        if refusal is not None:
+            return refusal
+        live = self.get(m.session_id) if m.session_id else self.current(m.learner or "")
         if live is None:
             return ErrorReply(code="unknown_session", message="no such unfinished session")
-        if live.state.status == "paused":
+        if refused := self.forbidden(live, caller):
+            return refused
+        if live.status == "paused":
             if live.state.paused_by == "robot" and not self.robot_alive:
                 return ErrorReply(code="robot_unavailable", message=NO_ROBOT)
-            self._resume(live, "the teacher resumed")
-        return self.info(live)
+            self.resume_live(live, "the teacher resumed")
+        return live.info()
 
-    def pause(self, m: PauseSession) -> BaseModel:
-        live = self._get(m.session_id)
+    def pause(self, m: PauseSession, caller: str) -> BaseModel:
+        live = self.get(m.session_id)
         if live is None:
-            return self._unknown(m.session_id)
-        if live.state.status == "running":
-            self._pause(live, "teacher", m.reason)
-        return self.info(live)
+            return self.unknown(m.session_id)
+        if refused := self.forbidden(live, caller):
+            return refused
+        if live.status == "running":
+            self.pause_live(live, "teacher", m.reason[:200])
+        return live.info()
 
-    def pending(self, m: GetPending) -> BaseModel:
-        live = self._get(m.session_id)
-        if live is None:
-            row = self.store.session(m.session_id)
-            if row is None:
-                return self._unknown(m.session_id)
-            return PendingQuestion(session=_info_of_row(row))
-        running = live.state.status == "running"
-        return PendingQuestion(session=self.info(live), question=live.ask if running else None)
+    def pending(self, m: GetPending, caller: str) -> BaseModel:
+        return turns.pending(self, m, caller)
 
-    def answer(self, m: AnswerQuestion) -> BaseModel:
-        live = self._get(m.session_id)
-        if live is None:
-            return self._answer_to_gone(m)
-        ask = live.ask
-        if ask is None or m.correlation_id != ask.correlation_id:
-            return self._stale(m, live)
-        try:
-            observed = self._observe(ask, m)
-            events = decide_answer(
-                live.state,
-                ask.question,
-                m.answer,
-                observed=observed,
-                timings={
-                    "decide_ms": live.decide_ms,
-                    "answer_ms": (self.clock() - live.asked_at) * 1e3,
-                },
-                images=(image_digest(ask.image_png_b64),) if ask.image_png_b64 else (),
-            )
-        except RobotUnavailable as error:
-            self._pause(live, "robot")
-            return ErrorReply(code="robot_unavailable", message=str(error))
-        except AnswerError as error:
-            return ErrorReply(code="bad_answer", message=str(error))
-        live.ask = None
-        self._commit(live, events)
-        if live.state.status == "finished":
-            self._finish(live, events)
-        else:
-            self._prepare(live)
-        return AnswerAccepted(correlation_id=m.correlation_id, status=self.info(live).status)
+    def answer(self, m: AnswerQuestion, caller: str) -> BaseModel:
+        return turns.answer(self, m, caller)
 
-    def _observe(self, ask: AskQuestion, m: AnswerQuestion) -> Board | None:
-        """The demonstration as the camera sees it, when the robot is to read it."""
-        if not (ask.robot_observes and isinstance(m.answer, Inform) and m.answer.demonstration):
-            return None
-        if self.robot is None:
-            raise RobotUnavailable("no robot to read the demonstration")
-        return self.robot.observe()
+    def unknown(self, session_id: str) -> ErrorReply:
+        shown = session_id if len(session_id) <= 64 else session_id[:64] + "..."
+        return ErrorReply(code="unknown_session", message=f"no session {shown}")
 
-    def _stale(self, m: AnswerQuestion, live: Live) -> BaseModel:
-        turn = turn_of(m.correlation_id, m.session_id)
-        status = self.info(live).status
-        if turn is not None and turn < live.state.turn:
-            return AnswerAccepted(correlation_id=m.correlation_id, duplicate=True, status=status)
-        if status != "running":
-            code = "paused" if status == "paused" else "finished"
-            return ErrorReply(code=code, message=f"session {m.session_id} is {status}")
-        return ErrorReply(
-            code="unknown_correlation", message=f"{m.correlation_id} is not the question asked"
-        )
-
-    def _answer_to_gone(self, m: AnswerQuestion) -> BaseModel:
-        """An answer repeated after its session finished is acknowledged, not an error."""
-        row = self.store.session(m.session_id)
-        if row is None:
-            return self._unknown(m.session_id)
-        if turn_of(m.correlation_id, m.session_id) is not None:
-            return AnswerAccepted(
-                correlation_id=m.correlation_id, duplicate=True, status="finished"
-            )
-        return ErrorReply(code="finished", message=f"session {m.session_id} is finished")
-
-    def _unknown(self, session_id: str) -> ErrorReply:
-        return ErrorReply(code="unknown_session", message=f"no session {session_id}")
-
-    def list(self, m: ListSessions) -> BaseModel:
+    def list(self, m: ListSessions, caller: str) -> BaseModel:
         rows = []
         for row in self.store.sessions(learner=m.learner):
+            if self.owner_of(row.stream_id) not in ("", caller):
+                continue
             live = self.live.get(row.session_id)
-            rows.append(self.info(live) if live else _info_of_row(row))
+            rows.append(live.info() if live else info_of_row(row))
         return SessionList(sessions=tuple(rows))
 
-    def read_stream(self, m: ReadStream) -> BaseModel:
+    def read_stream(self, m: ReadStream, caller: str) -> BaseModel:
+        owner = self.owner_of(m.learner)
+        if owner and owner != caller:
+            return ErrorReply(code="forbidden", message=f"learner {m.learner!r} is not {caller}'s")
         events = tuple(r.event for r in self.store.read(m.learner))
         return StreamEvents(learner=m.learner, events=events)
 
-    # --- the robot coming and going -----------------------------------------------------
+    # --- the robot and the teachers coming and going ------------------------------------
 
     def robot_changed(self, alive: bool) -> None:
         self.robot_alive = alive and self.robot is not None
-        view = self._view()
+        view = self.view()
         for live in list(self.live.values()):
-            s = live.state
-            if not view.on_board(s.game):
+            if not view.on_board(live.state.game):
                 continue
-            if not alive and s.status == "running":
-                log.warning("%s: robotd went away; pausing", s.session_id)
-                self._pause(live, "robot")
-            elif alive and s.status == "paused" and s.paused_by == "robot":
-                log.info("%s: robotd is back; going on", s.session_id)
-                self._resume(live, "robotd is back")
-        self._flush()
+            if not alive and live.status == "running":
+                log.warning("%s: robotd went away; pausing", live.session_id)
+                self.pause_live(live, "robot")
+            elif alive and live.status == "paused" and live.state.paused_by == "robot":
+                log.info("%s: robotd is back; going on", live.session_id)
+                self.resume_live(live, "robotd is back")
+        self.flush()
 
+    def teacher_seen(self, session_id: str, token: str, present: bool) -> None:
+        """A teacher's client for `session_id` appeared or vanished (its liveliness token)."""
+        if session_id not in self.live:
+            return
+        tokens = self.teachers.setdefault(session_id, set())
+        if present:
+            tokens.add(token)
+            self.teacher_gone_at.pop(session_id, None)
+            live = self.live.get(session_id)
+            if live and live.status == "paused" and live.state.paused_by == "teacher_gone":
+                self.resume_live(live, "the teacher is back")
+        else:
+            tokens.discard(token)
+            if not tokens:
+                self.teacher_gone_at[session_id] = self.clock()
+        self.flush()
 
-def _info_of_row(row: SessionSummary) -> SessionInfo:
-    status = {"active": "running"}.get(row.status, row.status)
-    return SessionInfo(
-        session_id=row.session_id,
-        learner=row.learner,
-        game=row.game,
-        policy=row.policy,
-        status=status if status in ("running", "paused", "finished") else "paused",
-        turn=row.turns,
-        reason=row.reason,
-    )
+    def tick(self) -> None:
+        """Pause the sessions whose teachers have been gone longer than the grace period."""
+        now = self.clock()
+        for session_id, since in list(self.teacher_gone_at.items()):
+            if now - since < self.teacher_grace_s:
+                continue
+            del self.teacher_gone_at[session_id]
+            live = self.live.get(session_id)
+            if live is not None and live.status == "running":
+                log.info("%s: its teacher is gone; pausing", session_id)
+                self.pause_live(live, "teacher_gone")
+        self.flush()

@@ -18,13 +18,14 @@ Clock = Callable[[], float]
 
 
 class Publisher(Protocol):
-    """Where the engine tells the world what happened, after it is committed."""
+    """Where the engine tells the world what happened, after it is committed; `owner` is
+    the identity whose keys it goes to (the learner's)."""
 
-    def question(self, ask: AskQuestion) -> None: ...
+    def question(self, owner: str, ask: AskQuestion) -> None: ...
 
-    def status(self, status: SessionStatus) -> None: ...
+    def status(self, owner: str, status: SessionStatus) -> None: ...
 
-    def committed(self, event: CommittedEvent) -> None: ...
+    def committed(self, owner: str, event: CommittedEvent) -> None: ...
 
 
 class SessionIds(Protocol):
@@ -59,14 +60,14 @@ class MemoryPublisher:
     statuses: list[SessionStatus] = field(default_factory=list)
     events: list[CommittedEvent] = field(default_factory=list)
 
-    def question(self, ask: AskQuestion) -> None:
+    def question(self, owner: str, ask: AskQuestion) -> None:
         if self.keep:
             self.questions.append(ask)
 
-    def status(self, status: SessionStatus) -> None:
+    def status(self, owner: str, status: SessionStatus) -> None:
         if self.keep:
             self.statuses.append(status)
 
-    def committed(self, event: CommittedEvent) -> None:
+    def committed(self, owner: str, event: CommittedEvent) -> None:
         if self.keep:
             self.events.append(event)

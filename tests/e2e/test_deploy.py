@@ -13,11 +13,10 @@ from pathlib import Path
 import pytest
 from conftest import Processes, until
 
-from showme.bus import Bus, BusError, zenoh_config
+from showme.bus import Bus, BusError, wait_alive, zenoh_config
 from showme.clients.cli.stack import showme_cmd
 from showme.clients.presentation.session_report import describe
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
-from showme.clients.teachers.link import wait_alive
 from showme.schema.wire import Observe, Place
 
 DEPLOY = Path(__file__).resolve().parents[2] / "deploy"

@@ -8,9 +8,8 @@ from pathlib import Path
 
 from conftest import Processes
 
-from showme.bus import Bus
+from showme.bus import Bus, wait_alive
 from showme.clients.cli.stack import dialogd_cmd, showme_cmd
-from showme.clients.teachers.link import wait_alive
 from showme.service.store import open_store
 
 

@@ -8,9 +8,9 @@ from pathlib import Path
 
 from conftest import Processes, export_and_replay, until
 
-from showme.bus import Bus
+from showme.bus import Bus, wait_alive
 from showme.clients.simulated.teacher import SimulatedTeacher
-from showme.clients.teachers.link import TeacherLink, wait_alive
+from showme.clients.teachers.link import TeacherLink
 from showme.schema.game import CONNECT4, game_spec
 from showme.schema.wire import (
     AnswerAccepted,

@@ -11,8 +11,7 @@ from pathlib import Path
 import pexpect
 from conftest import Processes, export_and_replay
 
-from showme.bus import Bus
-from showme.clients.teachers.link import wait_alive
+from showme.bus import Bus, wait_alive
 
 PROMPTS = [r"press a key", r"yes/no > ", r"demo > ", pexpect.EOF]
 TIMEOUT_S = 30

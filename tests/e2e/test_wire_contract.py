@@ -7,11 +7,10 @@ import subprocess
 
 from conftest import Processes, until
 
-from showme.bus import Bus
+from showme.bus import Bus, wait_alive
 from showme.clients.cli.stack import showme_cmd
 from showme.clients.presentation.session_report import describe
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
-from showme.clients.teachers.link import wait_alive
 from showme.schema.acts import TeacherStart
 from showme.schema.wire import (
     AnswerAccepted,

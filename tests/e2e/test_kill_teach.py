@@ -1,12 +1,15 @@
 """`showme teach --learner` killed with SIGKILL mid-dialog, many times, at random points:
 nothing committed is lost, no exchange is half written, and the session resumes."""
 
+import contextlib
 import json
 import random
 import signal
+import sqlite3
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from showme.schema.events import SessionResumed
@@ -70,6 +73,56 @@ def test_killed_teacher_sessions_lose_nothing_and_resume(tmp_path: Path) -> None
     assert events[: len(before)] == before
     assert check_log(events) is None
     assert any(isinstance(e, SessionResumed) for e in events)
+
+
+def _lease_taken(db: Path) -> bool:
+    if not db.exists():
+        return False
+    with contextlib.closing(sqlite3.connect(db)) as conn:
+        try:
+            return conn.execute("SELECT count(*) FROM leases").fetchone()[0] > 0
+        except sqlite3.OperationalError:  # not migrated yet
+            return False
+
+
+@contextlib.contextmanager
+def _cpu_hog() -> Iterator[None]:
+    """Both cores busy, as on a loaded CI machine."""
+    hogs = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    try:
+        yield
+    finally:
+        for hog in hogs:
+            hog.kill()
+            hog.wait()
+
+
+def test_two_writers_on_one_learner_the_later_always_loses(tmp_path: Path) -> None:
+    """20 races under a CPU hog: the second `teach` starts while the first holds the
+    learner; the second always gets the one-line conflict and writes nothing, the first
+    always finishes its session."""
+    slow = [*TEACH, "--max-turns", "12", "--pace", "0.2"]
+    with _cpu_hog():
+        for race in range(20):
+            db = tmp_path / f"race-{race}.db"
+            first = subprocess.Popen(
+                [*slow, "--db", str(db)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+            )
+            deadline = time.monotonic() + 60
+            while not _lease_taken(db) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            second = subprocess.run(
+                [*slow, "--db", str(db)], capture_output=True, text=True, timeout=120
+            )
+            out, err = first.communicate(timeout=120)
+            assert first.returncode == 0, err
+            assert json.loads(out)["turns"][-1]["agent"]["act"] == "Finish"
+            assert second.returncode == 2, second.stderr
+            assert "being taught by" in second.stderr
+            assert len(second.stderr.strip().splitlines()) == 1
+            events = _stream(db)
+            assert sum(isinstance(e, SessionResumed) for e in events) == 0  # never taken over
+            assert check_log(events) is None
 
 
 def test_two_teachers_on_one_learner_one_gets_a_clear_conflict(tmp_path: Path) -> None:

@@ -168,7 +168,19 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     turn.add_argument("--sessions", type=int, default=12, help="sessions per kind of turn")
     turn.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
     turn.set_defaults(run=cmd_bench)
+    memory = benches.add_parser(
+        "memory", help="dialogd's RSS after 100 and after N sessions through it"
+    )
+    memory.add_argument("--sessions", type=int, default=1000, help="sessions to run (1000)")
+    memory.add_argument("--json", action="store_true", help="print one JSON object")
+    memory.set_defaults(run=cmd_bench_memory)
     return benches
+
+
+def cmd_bench_memory(args: argparse.Namespace) -> int:
+    from showme.clients.bench.memory import bench_memory
+
+    return bench_memory(args.sessions, args.json)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

@@ -327,7 +327,14 @@ class SessionEngine:
     def pause(self, m: PauseSession, caller: str) -> BaseModel:
         live = self.get(m.session_id)
         if live is None:
-            return self.unknown(m.session_id)
+            row = self.store.session(m.session_id)
+            if row is None:
+                return self.unknown(m.session_id)
+            if self.owner_of(row.stream_id) not in ("", caller):
+                return ErrorReply(
+                    code="forbidden", message=f"session {row.session_id} is not {caller}'s"
+                )
+            return info_of_row(row)  # finished already: nothing to pause
         if refused := self.forbidden(live, caller):
             return refused
         if live.status == "running":

@@ -11,7 +11,9 @@ from __future__ import annotations
 import json
 import statistics
 import subprocess
+import tempfile
 import time
+from pathlib import Path
 
 from showme.bus import Bus, wait_alive, zenoh_config
 from showme.clients.cli.stack import running_stack, showme_cmd
@@ -21,8 +23,10 @@ from showme.schema.game import CONNECT4
 from showme.schema.wire import Observe, Observed, StartSession
 
 
-def _round_trips(bus: Bus, policy: str, sessions: int, visual: bool) -> list[float]:
-    samples: list[float] = []
+def _round_trips(
+    bus: Bus, policy: str, sessions: int, visual: bool
+) -> list[tuple[float, bool, bool]]:
+    samples: list[tuple[float, bool, bool]] = []
     for index in range(sessions):
         start = StartSession(
             learner=f"bench-{policy}-{index}", game="connect4", policy=policy, seed=index
@@ -31,7 +35,7 @@ def _round_trips(bus: Bus, policy: str, sessions: int, visual: bool) -> list[flo
         link = TeacherLink(bus, SimulatedTeacher(CONNECT4, seed=index, noise=0.0), info)
         link.attach()
         outcome = link.run()
-        samples += [ms for ms, has_image in outcome.round_trips if has_image == visual]
+        samples += [trip for trip in outcome.round_trips if trip[1] == visual]
     return samples
 
 
@@ -40,9 +44,25 @@ def _p99(values: list[float]) -> float:
     return ordered[min(len(ordered) - 1, round(0.99 * (len(ordered) - 1)))]
 
 
+STEPS = ("receive_ms", "observe_ms", "decide_ms", "commit_ms", "next_question_ms", "publish_ms")
+
+
+def _breakdown(profile: Path) -> dict[str, float]:
+    """Median of each step of dialogd's plain turns (no robot work), from its profile."""
+    steps = [s for s in json.loads(profile.read_text()) if not s.get("robot")]
+    return {
+        step: round(statistics.median(s.get(step, 0.0) for s in steps), 3)
+        for step in STEPS
+        if steps
+    }
+
+
 def bench_turn(as_json: bool, sessions: int, symbolic: bool) -> int:
     robotd_args = ["--symbolic"] if symbolic else []
-    with running_stack(dialogd_args=["--db", "memory:"], robotd_args=robotd_args) as stack:
+    scratch = tempfile.TemporaryDirectory(prefix="bench-turn-")
+    profile = Path(scratch.name) / "turns.json"
+    dialogd_args = ["--db", "memory:", "--turn-profile", str(profile)]
+    with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
         bus = Bus.open(zenoh_config(connect=[stack.endpoint]))
         try:
             if not (
@@ -56,14 +76,23 @@ def bench_turn(as_json: bool, sessions: int, symbolic: bool) -> int:
             visual = _round_trips(bus, "visual", max(1, sessions // 2), True)
         finally:
             bus.close()
+    breakdown = _breakdown(profile) if profile.exists() else {}
+    scratch.cleanup()
     started = time.perf_counter()
     demo = showme_cmd("demo", "--json", *(["--symbolic"] if symbolic else []))
     subprocess.run(demo, check=True, stdout=subprocess.DEVNULL)
+    every = [ms for ms, _, _ in plain]
+    no_robot = [ms for ms, _, worked in plain if not worked]
     figures = {
-        "turn_ms_median": round(statistics.median(plain), 3),
-        "turn_ms_p99": round(_p99(plain), 3),
-        "turns": len(plain),
-        "visual_turn_ms_median": round(statistics.median(visual), 3) if visual else None,
+        "turn_ms_median": round(statistics.median(every), 3),
+        "turn_ms_p99": round(_p99(every), 3),
+        "turn_ms_p99_no_robot": round(_p99(no_robot), 3) if no_robot else None,
+        "turns": len(every),
+        "turns_no_robot": len(no_robot),
+        "steps_ms_median_no_robot": breakdown,
+        "visual_turn_ms_median": (
+            round(statistics.median(ms for ms, _, _ in visual), 3) if visual else None
+        ),
         "visual_turns": len(visual),
         "demo_s": round(time.perf_counter() - started, 3),
         "robot": robot,
@@ -72,5 +101,5 @@ def bench_turn(as_json: bool, sessions: int, symbolic: bool) -> int:
         print(json.dumps(figures, indent=2))
     else:
         for key, value in figures.items():
-            print(f"{key:>22}  {value}")
+            print(f"{key:>26}  {value}")
     return 0

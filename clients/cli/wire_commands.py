@@ -34,6 +34,13 @@ from showme.service.knowledge.learner import replay
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
 
 
+class SpeakingOracle(SimulatedTeacher):
+    """The simulated teacher of `showme simteacher`, which says what happens around it."""
+
+    def notice(self, text: str) -> None:
+        print(f"simteacher: {text}", file=sys.stderr, flush=True)
+
+
 def teacher_options(p: argparse.ArgumentParser) -> None:
     add_bus_options(p)
     p.add_argument("--learner", help="whose knowledge is being taught (default: learner)")

@@ -10,7 +10,6 @@ teacher is the same oracle with its demonstrations given in advance (section 4.3
 from __future__ import annotations
 
 import random
-import sys
 from collections.abc import Sequence
 
 from showme.clients.simulated.rules import (
@@ -65,7 +64,7 @@ class SimulatedTeacher:
         return self.reply(ask.question)
 
     def notice(self, text: str) -> None:
-        print(f"simteacher: {text}", file=sys.stderr, flush=True)
+        """The oracle needs no news of the world; `showme simteacher` prints it."""
 
     def reply(self, question: Question) -> TeacherAct:
         """The oracle's answer: the question's boards judged by the true rules."""

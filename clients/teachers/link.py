@@ -48,8 +48,9 @@ class Outcome:
     session_id: str
     learner: str
     status: str
-    round_trips: list[tuple[float, bool]] = field(default_factory=list)
-    """(ms from answer sent to next question received, whether that question has an image)."""
+    round_trips: list[tuple[float, bool, bool]] = field(default_factory=list)
+    """(ms from answer sent to next question received, whether that question has an image,
+    whether the robot worked on the turn: read a demonstration or drew a picture)."""
 
 
 def open_session(
@@ -85,6 +86,7 @@ class TeacherLink:
         self.inbox: queue.Queue[tuple[float, str, Any]] = queue.Queue()
         self.answered: set[str] = set()
         self.sent_at: float | None = None
+        self.robot_reads = False
         self.outcome = Outcome(info.session_id, info.learner, info.status)
 
     def _put(self, kind: str, item: Any) -> None:
@@ -148,8 +150,9 @@ class TeacherLink:
         if not isinstance(message, AskQuestion) or message.correlation_id in self.answered:
             return None
         if self.sent_at is not None:
+            drawn = message.image_png_b64 is not None
             self.outcome.round_trips.append(
-                ((at - self.sent_at) * 1e3, message.image_png_b64 is not None)
+                ((at - self.sent_at) * 1e3, drawn, drawn or self.robot_reads)
             )
             self.sent_at = None
         act = self.teacher.answer(message)
@@ -164,7 +167,10 @@ class TeacherLink:
 
     def _send(self, ask: AskQuestion, act: TeacherAct) -> str | None:
         try:
-            if ask.robot_observes and isinstance(act, Inform) and act.demonstration:
+            self.robot_reads = bool(
+                ask.robot_observes and isinstance(act, Inform) and act.demonstration
+            )
+            if self.robot_reads and isinstance(act, Inform) and act.demonstration:
                 place_demonstration(self.bus, act.demonstration.board, ask.correlation_id)
             self.sent_at = time.perf_counter()
             reply = self.bus.request(

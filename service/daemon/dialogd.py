@@ -8,6 +8,7 @@ question, it just keeps it pending.
 from __future__ import annotations
 
 import argparse
+import json
 import logging
 import queue
 import sys
@@ -15,6 +16,7 @@ import tempfile
 import threading
 import time
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from showme.bus import Bus, add_bus_options, bus_from_args, wait_alive, wait_for_signal
@@ -74,7 +76,7 @@ class Dialogd:
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
 
     def on_query(self, query: Any) -> None:
-        self.inbox.put(("query", query))
+        self.inbox.put(("query", (query, time.perf_counter())))
 
     def run(self, stop: threading.Event) -> None:
         last_tick = time.monotonic()
@@ -88,7 +90,7 @@ class Dialogd:
             elif kind == "teacher":
                 self._teacher_changed(*item)
             elif kind == "query":
-                self._answer_query(item)
+                self._answer_query(*item)
             self.engine.tick()
             if time.monotonic() - last_tick > RENEW_S:
                 last_tick = time.monotonic()
@@ -117,13 +119,19 @@ class Dialogd:
             log.info("robotd answers again")
             self.engine.robot_changed(True)
 
-    def _answer_query(self, query: Any) -> None:
+    def _answer_query(self, query: Any, arrived: float) -> None:
         payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
         try:
             if len(payload) > MAX_PAYLOAD_BYTES:
                 raise PayloadTooLarge(f"{len(payload)} bytes; dialogd reads {MAX_PAYLOAD_BYTES}")
             caller = self.bus.keys.caller_of(str(query.key_expr))
-            reply = self.engine.handle(decode(payload), caller)
+            message = decode(payload)
+            received_ms = (time.perf_counter() - arrived) * 1e3
+            steps = self.engine.turn_steps
+            before = len(steps) if steps is not None else 0
+            reply = self.engine.handle(message, caller)
+            if steps is not None and len(steps) > before:
+                steps[-1]["receive_ms"] = received_ms
         except PayloadTooLarge as error:
             log.warning("too large a payload on %s: %s", query.key_expr, error)
             reply = ErrorReply(code="too_large", message=f"the message is too large: {error}")
@@ -205,6 +213,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"(default {TEACHER_GRACE_S:g}); it goes on when the teacher comes back",
     )
     parser.add_argument(
+        "--turn-profile",
+        type=Path,
+        help="write the time of each step of every answered turn (receive, observe, decide, "
+        "commit, next question, publish) to this JSON file on exit (showme bench turn)",
+    )
+    parser.add_argument(
         "--no-robot",
         action="store_true",
         help="run without robotd: demonstrations are taken as the teacher states them and "
@@ -221,6 +235,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     daemon: Dialogd | None = None
     try:
         daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace)
+        if args.turn_profile:
+            daemon.engine.turn_steps = []
         worker = threading.Thread(target=daemon.run, args=(stop,), daemon=True)
         worker.start()
         log.info("ready (store %s, %s)", url, "no robot" if args.no_robot else "robotd")
@@ -233,6 +249,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         if daemon is not None:
             daemon.lease.release()
+            if args.turn_profile and daemon.engine.turn_steps is not None:
+                args.turn_profile.write_text(json.dumps(daemon.engine.turn_steps))
         bus.close()
         store.close()
         if scratch:

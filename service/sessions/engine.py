@@ -85,6 +85,8 @@ class SessionEngine:
         self.teachers: dict[str, set[str]] = {}
         self.teacher_gone_at: dict[str, float] = {}
         self._owners: dict[str, str] = {}
+        self.turn_steps: list[dict[str, float]] | None = None
+        """Where each answered turn's step times go, when someone measures them."""
         self._outbox: list[tuple[str, CommittedEvent]] = []
 
     def handle(self, message: BaseModel, caller: str = DEFAULT_IDENTITY) -> BaseModel:
@@ -105,7 +107,10 @@ class SessionEngine:
         try:
             return handler(message, caller)
         finally:
+            flushing = self.clock()
             self.flush()
+            if self.turn_steps and isinstance(message, AnswerQuestion):
+                self.turn_steps[-1]["publish_ms"] = (self.clock() - flushing) * 1e3
 
     # --- loading and committing ---------------------------------------------------------
 

@@ -54,8 +54,10 @@ def answer(engine: SessionEngine, m: AnswerQuestion, caller: str) -> BaseModel:
     ask = live.ask
     if ask is None or m.correlation_id != ask.correlation_id:
         return _stale(m, live)
+    began = engine.clock()
     try:
         observed = _observe(engine, ask, m)
+        observed_at = engine.clock()
         events = decide_answer(
             live.state,
             ask.question,
@@ -75,11 +77,24 @@ def answer(engine: SessionEngine, m: AnswerQuestion, caller: str) -> BaseModel:
     except AnswerError as error:
         return ErrorReply(code="bad_answer", message=str(error))
     live.ask = None
+    decided = engine.clock()
     engine.commit(live, events)
+    committed = engine.clock()
     if live.status == "finished":
         engine.finish_live(live, events)
     else:
         engine.prepare(live)
+    if engine.turn_steps is not None:
+        drawn = live.ask is not None and live.ask.image_png_b64 is not None
+        engine.turn_steps.append(
+            {
+                "observe_ms": (observed_at - began) * 1e3,
+                "decide_ms": (decided - observed_at) * 1e3,
+                "commit_ms": (committed - decided) * 1e3,
+                "next_question_ms": (engine.clock() - committed) * 1e3,
+                "robot": float(observed is not None or drawn),
+            }
+        )
     return AnswerAccepted(correlation_id=m.correlation_id, status=live.status)
 
 

@@ -332,14 +332,7 @@ class SessionEngine:
     def pause(self, m: PauseSession, caller: str) -> BaseModel:
         live = self.get(m.session_id)
         if live is None:
-            row = self.store.session(m.session_id)
-            if row is None:
-                return self.unknown(m.session_id)
-            if self.owner_of(row.stream_id) not in ("", caller):
-                return ErrorReply(
-                    code="forbidden", message=f"session {row.session_id} is not {caller}'s"
-                )
-            return info_of_row(row)  # finished already: nothing to pause
+            return self.stored_info(m.session_id, caller)  # finished: nothing to pause
         if refused := self.forbidden(live, caller):
             return refused
         if live.status == "running":
@@ -351,6 +344,15 @@ class SessionEngine:
 
     def answer(self, m: AnswerQuestion, caller: str) -> BaseModel:
         return turns.answer(self, m, caller)
+
+    def stored_info(self, session_id: str, caller: str) -> BaseModel:
+        """A session nobody drives (finished, or unknown), as the store has it."""
+        row = self.store.session(session_id)
+        if row is None:
+            return self.unknown(session_id)
+        if self.owner_of(row.stream_id) not in ("", caller):
+            return ErrorReply(code="forbidden", message=f"session {session_id} is not {caller}'s")
+        return info_of_row(row)
 
     def unknown(self, session_id: str) -> ErrorReply:
         shown = session_id if len(session_id) <= 64 else session_id[:64] + "..."

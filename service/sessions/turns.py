@@ -21,9 +21,10 @@ from showme.schema.wire import (
     ErrorReply,
     GetPending,
     PendingQuestion,
+    SessionInfo,
 )
 from showme.service.dialog.manager import AnswerError, WrongActError, decide_answer
-from showme.service.sessions.live import Live, info_of_row
+from showme.service.sessions.live import Live
 from showme.service.sessions.questions import image_digest, turn_of
 
 if TYPE_CHECKING:
@@ -33,12 +34,8 @@ if TYPE_CHECKING:
 def pending(engine: SessionEngine, m: GetPending, caller: str) -> BaseModel:
     live = engine.get(m.session_id)
     if live is None:
-        row = engine.store.session(m.session_id)
-        if row is None:
-            return engine.unknown(m.session_id)
-        if engine.owner_of(row.stream_id) not in ("", caller):
-            return ErrorReply(code="forbidden", message=f"session {m.session_id} is not {caller}'s")
-        return PendingQuestion(session=info_of_row(row))
+        info = engine.stored_info(m.session_id, caller)
+        return PendingQuestion(session=info) if isinstance(info, SessionInfo) else info
     if refused := engine.forbidden(live, caller):
         return refused
     question = live.ask if live.status == "running" else None

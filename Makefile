@@ -25,7 +25,7 @@ lint: $(STAMP)
 	$(BIN)/ruff check .
 	rm -rf $(TYPECHECK) && mkdir -p $(TYPECHECK)/showme
 	cp showme/*.py showme/py.typed $(TYPECHECK)/showme/
-	for d in schema service clients robotd migrations; do [ -d $$d ] && ln -s ../../$$d $(TYPECHECK)/showme/$$d || true; done
+	for d in schema service clients robotd migrations games; do [ -d $$d ] && ln -s ../../$$d $(TYPECHECK)/showme/$$d || true; done
 	cd $(TYPECHECK) && ../$(BIN)/mypy --config-file ../pyproject.toml -p showme
 
 # The learning figures of the README: every game, every policy, with and without noise.

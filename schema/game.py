@@ -1,5 +1,7 @@
 """Game specs: the robot's a-priori knowledge of a game, never its win rules.
 
+Games are data: every game is a file (`games/*.toml`, or any file a user writes, see
+`game_file`), and `game_spec(name)` is the one way the rest of the code gets a spec.
 A spec says what the board looks like, which pieces exist and what features they carry,
 whether pieces fall or stack, and which functions of Tables 2-4 make sense. The win
 rules are exactly what the robot has to learn, so they live with the simulated teacher
@@ -11,6 +13,9 @@ feature writes `*` in that feature's place.
 """
 
 from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict
 
@@ -59,6 +64,9 @@ class GameSpec(BaseModel):
     supply: tuple[tuple[str, int], ...]
     property_features: tuple[str, ...]
     piece_word: str
+    #: How a terminal and a picture show the pieces: discs, marks, quarto, gobblet.
+    look: str = "marks"
+    turn_order: str = "alternate"
     #: A-priori probability that a generalisation holds, by function family: what a
     #: robot that knows the family of games expects before it asks (used by `best`).
     priors: tuple[tuple[str, float], ...] = (
@@ -113,94 +121,60 @@ class GameSpec(BaseModel):
         return " ".join(words) + f" {self.piece_word}"
 
 
-def _supply(codes: list[str], count: int) -> tuple[tuple[str, int], ...]:
-    return tuple((code, count) for code in codes)
+def builtin_games() -> list[str]:
+    """The names of the game files shipped with showme (`games/*.toml`), in a stable order."""
+    from importlib.resources import files
+
+    folder = files("showme.games")
+    found = [entry.name.removesuffix(".toml") for entry in folder.iterdir()]
+    names = sorted(n for n in found if not n.startswith("_") and not n.endswith(".py"))
+    first = [n for n in BUILTIN_ORDER if n in names]
+    return first + [n for n in names if n not in first]
 
 
-CONNECT4 = GameSpec(
-    name="connect4",
-    title="Connect Four",
-    rows=6,
-    cols=7,
-    gravity=True,
-    stacking=False,
-    features=(Feature(name="color", values=("Y", "R"), words=("yellow", "red")),),
-    owner_feature="color",
-    players=(Player(id=1, name="yellow", owns="Y"), Player(id=2, name="red", owns="R")),
-    supply=_supply(["Y", "R"], 21),
-    property_features=("quantity", "pattern"),
-    piece_word="disc",
-)
-
-TICTACTOE = GameSpec(
-    name="tictactoe",
-    title="tic-tac-toe",
-    rows=3,
-    cols=3,
-    gravity=False,
-    stacking=False,
-    features=(Feature(name="mark", values=("X", "O"), words=("X", "O")),),
-    owner_feature="mark",
-    players=(Player(id=1, name="X", owns="X"), Player(id=2, name="O", owns="O")),
-    supply=_supply(["X", "O"], 5),
-    property_features=("quantity", "pattern"),
-    piece_word="mark",
-)
-
-_QUARTO_FEATURES = (
-    Feature(name="height", values=("T", "S"), words=("tall", "short")),
-    Feature(name="color", values=("D", "L"), words=("dark", "light")),
-    Feature(name="shape", values=("R", "Q"), words=("round", "square")),
-    Feature(name="fill", values=("F", "H"), words=("solid", "hollow")),
-)
-
-QUARTO = GameSpec(
-    name="quarto",
-    title="Quarto",
-    rows=4,
-    cols=4,
-    gravity=False,
-    stacking=False,
-    features=_QUARTO_FEATURES,
-    owner_feature=None,
-    players=(
-        Player(id=1, name="first player", owns=None),
-        Player(id=2, name="second player", owns=None),
-    ),
-    supply=_supply([h + c + s + f for h in "TS" for c in "DL" for s in "RQ" for f in "FH"], 1),
-    property_features=("quantity", "pattern", "height", "color", "shape", "fill"),
-    piece_word="piece",
-)
-
-GOBBLET = GameSpec(
-    name="gobblet",
-    title="Gobblet Gobblers",
-    rows=3,
-    cols=3,
-    gravity=False,
-    stacking=True,
-    features=(
-        Feature(name="color", values=("B", "O"), words=("blue", "orange")),
-        Feature(name="size", values=("1", "2", "3"), words=("small", "medium", "large")),
-    ),
-    owner_feature="color",
-    players=(Player(id=1, name="blue", owns="B"), Player(id=2, name="orange", owns="O")),
-    supply=_supply([c + s for c in "BO" for s in "123"], 2),
-    property_features=("quantity", "pattern", "size"),
-    piece_word="piece",
-)
-
-GAMES: dict[str, GameSpec] = {g.name: g for g in (CONNECT4, TICTACTOE, QUARTO, GOBBLET)}
+#: The paper's four games first, as `--game` has always listed them.
+BUILTIN_ORDER = ("connect4", "tictactoe", "quarto", "gobblet")
 
 
 class UnknownGameError(ValueError):
     pass
 
 
+def game_path(name: str) -> Path:
+    """Where a game is written: a shipped game by its name, or a file by its path."""
+    from importlib.resources import as_file, files
+
+    if name in builtin_games():
+        with as_file(files("showme.games") / f"{name}.toml") as path:
+            return Path(path)
+    path = Path(name)
+    if path.suffix in (".toml", ".json") and path.is_file():
+        return path
+    choices = ", ".join(builtin_games())
+    raise UnknownGameError(
+        f"unknown game {name!r}: choose one of {choices}, or give a .toml or .json game file"
+    )
+
+
+@cache
 def game_spec(name: str) -> GameSpec:
-    """Look a game up by the name `--game` takes; the error names every choice."""
-    try:
-        return GAMES[name]
-    except KeyError:
-        choices = ", ".join(GAMES)
-        raise UnknownGameError(f"unknown game {name!r}: choose one of {choices}") from None
+    """The one way to get a game's spec: `name` is a shipped game's name or the path of a
+    game file. A file's spec is named by its absolute path, so that every event, cache
+    and process that meets the name finds the same file again."""
+    from showme.schema.game_file import load_spec
+
+    path = game_path(name)
+    if name in builtin_games():
+        return load_spec(path)
+    resolved = str(path.resolve())
+    return load_spec(path, resolved) if resolved == name else game_spec(resolved)
+
+
+def __getattr__(attribute: str) -> GameSpec:
+    """`CONNECT4`, `TICTACTOE`, `QUARTO`, `GOBBLET`: the shipped specs by their old names,
+    read from their files when first asked for (nothing is loaded at import)."""
+    names = {"CONNECT4": "connect4", "TICTACTOE": "tictactoe", "QUARTO": "quarto"}
+    names["GOBBLET"] = "gobblet"
+    if attribute in names:
+        return game_spec(names[attribute])
+    raise AttributeError(attribute)

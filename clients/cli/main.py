@@ -21,7 +21,8 @@ from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import DemonstrationError
-from showme.schema.game import GAMES, UnknownGameError, game_spec
+from showme.schema.game import UnknownGameError, builtin_games, game_spec
+from showme.schema.game_file import GameFileError
 from showme.schema.jsonschema import json_schemas
 from showme.service.dialog.manager import AnswerError
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
@@ -119,8 +120,22 @@ def cmd_eval(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_games(args: argparse.Namespace) -> int:
+    from showme.clients.simulated.catalogue import describe_games, games_table
+
+    rows = describe_games(builtin_games())
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    Console().print(games_table(rows))
+    return 0
+
+
 def cmd_schema(args: argparse.Namespace) -> int:
+    from showme.clients.simulated.true_rules import GameFileWithRules
+
     schemas = json_schemas()
+    schemas["game-file"] = GameFileWithRules.model_json_schema()
     if args.out is None:
         print(json.dumps(schemas, indent=2))
         return 0
@@ -142,12 +157,20 @@ def _choice(choices: Sequence[str], kind: str) -> Any:
     return check
 
 
+def game_choice(value: str) -> str:
+    """A shipped game's name, or a game file's path (then named by its absolute path)."""
+    try:
+        return game_spec(value).name
+    except (UnknownGameError, GameFileError) as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
 def _session_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--game",
-        type=_choice(list(GAMES), "game"),
+        type=game_choice,
         default="connect4",
-        help="connect4, tictactoe, quarto or gobblet",
+        help="a game's name (see showme games) or the path of a game file (.toml or .json)",
     )
     p.add_argument(
         "--seed", type=int, default=0, help="seeds the teacher's demonstrations and the policy"
@@ -237,6 +260,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument("--episodes", type=int, default=100)
     ev.set_defaults(run=cmd_eval)
+    games = sub.add_parser("games", help="the games showme ships, and what each one is")
+    games.add_argument("--json", action="store_true", help="print a JSON list")
+    games.set_defaults(run=cmd_games)
     schema = sub.add_parser("schema", help="JSON Schema of boards, acts, questions and events")
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
@@ -254,6 +280,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.run(args))
     except (
         UnknownGameError,
+        GameFileError,
         UnknownPolicyError,
         DemonstrationError,
         AnswerError,

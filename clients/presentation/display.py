@@ -27,14 +27,14 @@ def _cell_text(spec: GameSpec, stack: tuple[str, ...]) -> Text:
     if not stack:
         return Text(" · ", style="dim")
     piece = stack[-1]
-    if spec.name == "quarto":
-        return Text(f"{piece}", style=_QUARTO[piece[1]])
-    if spec.name == "gobblet":
+    if spec.look == "quarto":
+        return Text(f"{piece}", style=_QUARTO.get(piece[1:2], "bold"))
+    if spec.look == "gobblet":
         colour = "bold blue" if piece[0] == "B" else "bold dark_orange"
         return Text(f" {'sml'[int(piece[1]) - 1].upper()} ", style=colour)
-    if spec.name == "connect4":
-        return Text(" ● ", style=_COLOURS[piece])
-    return Text(f" {piece} ", style=_COLOURS[piece])
+    if spec.look == "discs":
+        return Text(" ● ", style=_COLOURS.get(piece[0], "bold"))
+    return Text(f" {piece} ", style=_COLOURS.get(piece[0], "bold"))
 
 
 def board_text(spec: GameSpec, board: Board, highlight: tuple[int, ...] = ()) -> Text:
@@ -48,11 +48,11 @@ def board_text(spec: GameSpec, board: Board, highlight: tuple[int, ...] = ()) ->
             if cell in highlight:
                 piece.stylize("underline")
             text.append_text(piece)
-            text.append(" " if spec.name == "quarto" else "")
+            text.append(" " if spec.look == "quarto" else "")
         text.append("\n")
     text.append(
         "  "
-        + "".join(f" {c} " + (" " * 2 if spec.name == "quarto" else "") for c in range(board.cols)),
+        + "".join(f" {c} " + (" " * 2 if spec.look == "quarto" else "") for c in range(board.cols)),
         style="dim",
     )
     return text

@@ -11,7 +11,7 @@ from showme.schema.game import GameSpec
 CELL = 18
 GAP = 30
 COLOURS = {"abstract": "#3b82f6", "specific": "#16a34a"}
-PIECE = {"connect4": "#eab308", "tictactoe": "#0891b2", "gobblet": "#2563eb", "quarto": "#52525b"}
+PIECE = {"discs": "#eab308", "marks": "#0891b2", "gobblet": "#2563eb", "quarto": "#52525b"}
 
 
 def _board(spec: GameSpec, x: float, y: float, cells: list[int], colour: str) -> list[str]:
@@ -23,7 +23,7 @@ def _board(spec: GameSpec, x: float, y: float, cells: list[int], colour: str) ->
         row, col = divmod(cell, spec.cols)
         cx = x + col * CELL + CELL / 2
         cy = y + (spec.rows - 1 - row) * CELL + CELL / 2
-        fill = PIECE[spec.name] if cell in cells else "#e5e7eb"
+        fill = PIECE[spec.look] if cell in cells else "#e5e7eb"
         parts.append(f'<circle cx="{cx}" cy="{cy}" r="{CELL * 0.38}" fill="{fill}"/>')
         if cell in cells:
             order = cells.index(cell) + 1

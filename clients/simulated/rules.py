@@ -1,60 +1,114 @@
-"""The true win rules of every game. They live here, with the simulated teacher, and
-nowhere in the service: the robot has to learn them.
+"""The true win rules, evaluated: the game file's `rules` table (see `true_rules`) applied
+to boards, and the true minimal win patterns it implies for scoring. They live here, with
+the simulated teacher, and nowhere in the service; nothing here comes from the learner.
 
-A true minimal win pattern is written like a recognised one: (cell, piece spec) pairs with
-`*` for any value, so the robot's knowledge can be scored against it symbolically.
+A true minimal win pattern is written like a recognised one: (cell, code) constraints with
+`*` for any value of a feature; a code written `~code` says that the piece seen at that
+cell must not match `code` (an empty cell never does). Gomoku's "exactly five" is the
+five cells plus `~` constraints on the two cells that would make the line longer.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
 from functools import cache, lru_cache
 
+from showme.clients.simulated.true_rules import STEPS, WinShape, true_rules
 from showme.schema.acts import Claim
 from showme.schema.board import Board
 from showme.schema.game import WILDCARD, GameSpec
 
 Pattern = tuple[tuple[int, str], ...]
+NOT = "~"
 
-LINE_LENGTH = {"connect4": 4, "tictactoe": 3, "gobblet": 3, "quarto": 4}
-_DIRECTIONS = ((0, 1), (1, 0), (1, 1), (1, -1))
+
+@dataclass(frozen=True)
+class Place:
+    """Where one way to win can be made: its cells and, for a line, the cell just before
+    and just after it along its direction (None off the board)."""
+
+    cells: tuple[int, ...]
+    ends: tuple[int | None, int | None] = (None, None)
+
+
+def _cell(rows: int, cols: int, row: int, col: int) -> int | None:
+    return row * cols + col if 0 <= row < rows and 0 <= col < cols else None
 
 
 @cache
-def lines(rows: int, cols: int, length: int) -> tuple[tuple[int, ...], ...]:
-    found = []
+def places(rows: int, cols: int, win: WinShape) -> tuple[Place, ...]:
+    found: list[Place] = []
     for row in range(rows):
         for col in range(cols):
-            for d_row, d_col in _DIRECTIONS:
-                cells = [(row + i * d_row, col + i * d_col) for i in range(length)]
-                if all(0 <= r < rows and 0 <= c < cols for r, c in cells):
-                    found.append(tuple(sorted(r * cols + c for r, c in cells)))
-    return tuple(sorted(found))
+            if win.shape == "square":
+                block = [
+                    _cell(rows, cols, row + r, col + c)
+                    for r in range(win.length)
+                    for c in range(win.length)
+                ]
+                if all(b is not None for b in block):
+                    found.append(Place(tuple(sorted(b for b in block if b is not None))))
+                continue
+            for direction in win.directions:
+                d_row, d_col = STEPS[direction]
+                run = [_cell(rows, cols, row + i * d_row, col + i * d_col) for i in range(win.length)]
+                if any(c is None for c in run):
+                    continue
+                before = _cell(rows, cols, row - d_row, col - d_col)
+                after = _cell(rows, cols, row + win.length * d_row, col + win.length * d_col)
+                cells = tuple(sorted(c for c in run if c is not None))
+                found.append(Place(cells, (before, after)))
+    return tuple(sorted(set(found), key=lambda p: p.cells))
+
+
+def game_places(spec: GameSpec) -> tuple[tuple[WinShape, Place], ...]:
+    return tuple((w, p) for w in true_rules(spec).wins for p in places(spec.rows, spec.cols, w))
 
 
 def game_lines(spec: GameSpec) -> tuple[tuple[int, ...], ...]:
-    return lines(spec.rows, spec.cols, LINE_LENGTH[spec.name])
+    """The cells of every way to win, once each."""
+    return tuple(sorted({p.cells for _, p in game_places(spec)}))
 
 
-def _shares_feature(pieces: list[str]) -> bool:
-    return any(len({p[i] for p in pieces}) == 1 for i in range(len(pieces[0])))
+def _seen(spec: GameSpec, board: Board, cell: int) -> tuple[str, ...]:
+    """The pieces at a cell that count: the top one, or all of them with covering = any."""
+    stack = board.cells[cell]
+    if not stack:
+        return ()
+    return stack if true_rules(spec).covering == "any" else stack[-1:]
+
+
+def _owned(spec: GameSpec, board: Board, cell: int | None, owner: str | None) -> bool:
+    if cell is None or owner is None:
+        return False
+    return any(spec.owner_of(p) == owner for p in _seen(spec, board, cell))
+
+
+def _shares(spec: GameSpec, win: WinShape, pieces: list[str]) -> bool:
+    names = win.features or tuple(f.name for f in spec.piece_features())
+    return any(len({p[spec.feature_index(n)] for p in pieces}) == 1 for n in names)
+
+
+def _wins_at(spec: GameSpec, board: Board, player: int, win: WinShape, place: Place) -> bool:
+    if win.share == "feature":
+        tops = [board.top(c) for c in place.cells]
+        present = [p for p in tops if p is not None]
+        return len(present) == len(tops) and _shares(spec, win, present)
+    own = spec.player(player).owns
+    if not all(_owned(spec, board, c, own) for c in place.cells):
+        return False
+    if win.exact and any(_owned(spec, board, end, own) for end in place.ends):
+        return False
+    other = spec.opponent(player).owns
+    return not (win.blocked and all(_owned(spec, board, end, other) for end in place.ends))
 
 
 @lru_cache(maxsize=1 << 18)
 def winning_lines(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int, ...], ...]:
-    tops = board.tops()
-    found = []
-    for line in game_lines(spec):
-        pieces = [tops.get(cell) for cell in line]
-        if any(p is None for p in pieces):
-            continue
-        present = [p for p in pieces if p is not None]
-        if spec.owner_feature is None:
-            if _shares_feature(present):
-                found.append(line)
-        elif all(spec.owner_of(p) == spec.player(player).owns for p in present):
-            found.append(line)
-    return tuple(found)
+    """The cells of every win `player` has on `board`, by the true rules."""
+    found = {p.cells for w, p in game_places(spec) if _wins_at(spec, board, player, w, p)}
+    return tuple(sorted(found))
 
 
 def is_win(spec: GameSpec, board: Board, player: int) -> bool:
@@ -70,63 +124,112 @@ def claim_holds(spec: GameSpec, boards: Iterable[Board], claim: Claim, player: i
     return not all(wins)
 
 
+def _code(spec: GameSpec, feature: str, value: str) -> str:
+    index = spec.feature_index(feature)
+    return "".join(value if i == index else WILDCARD for i in range(len(spec.features)))
+
+
+def _place_patterns(spec: GameSpec, player: int, win: WinShape, place: Place) -> list[Pattern]:
+    if win.share == "feature":
+        names = win.features or tuple(f.name for f in spec.piece_features())
+        return [
+            tuple((cell, _code(spec, n, v)) for cell in place.cells)
+            for n in names
+            for v in spec.feature(n).values
+        ]
+    assert spec.owner_feature is not None
+    own = _code(spec, spec.owner_feature, spec.player(player).owns or "")
+    other = _code(spec, spec.owner_feature, spec.opponent(player).owns or "")
+    base = [(cell, own) for cell in place.cells]
+    ends = [e for e in place.ends if e is not None]
+    if win.exact:
+        base += [(end, NOT + own) for end in ends]
+    if not win.blocked or len(ends) < 2:
+        return [tuple(sorted(base))]
+    return [tuple(sorted([*base, (end, NOT + other)])) for end in ends]
+
+
 @cache
 def true_patterns(spec: GameSpec, player: int) -> tuple[Pattern, ...]:
-    """Every true minimal win pattern for `player`, as cell/spec pairs."""
-    found: list[Pattern] = []
-    for line in game_lines(spec):
-        if spec.owner_feature is None:
-            for index, feature in enumerate(spec.features):
-                for value in feature.values:
-                    code = "".join(
-                        value if i == index else WILDCARD for i in range(len(spec.features))
-                    )
-                    found.append(tuple((cell, code) for cell in line))
-        else:
-            owner = spec.player(player).owns or ""
-            code = owner + WILDCARD * (len(spec.features) - 1)
-            found.append(tuple((cell, code) for cell in line))
+    """Every true minimal win pattern for `player`, as (cell, code) constraints."""
+    found: dict[Pattern, None] = {}
+    for win, place in game_places(spec):
+        for pattern in _place_patterns(spec, player, win, place):
+            found.setdefault(pattern)
     return tuple(found)
 
 
-def _at_least_as_general(general: str, specific: str) -> bool:
+def positive_cells(pattern: Pattern) -> tuple[int, ...]:
+    return tuple(sorted(c for c, code in pattern if not code.startswith(NOT)))
+
+
+def _general(general: str, specific: str) -> bool:
+    """Every piece matching `specific` matches `general`."""
     return all(
         g == WILDCARD or (s != WILDCARD and g == s) for g, s in zip(general, specific, strict=True)
     )
 
 
+def _disjoint(one: str, two: str) -> bool:
+    return any(a != WILDCARD and b != WILDCARD and a != b for a, b in zip(one, two, strict=True))
+
+
+def implies(specific: Pattern, general: Pattern) -> bool:
+    """Every board that matches `specific` matches `general`."""
+    have: dict[int, list[str]] = {}
+    for cell, code in specific:
+        have.setdefault(cell, []).append(code)
+    for cell, code in general:
+        codes = have.get(cell, [])
+        if code.startswith(NOT):
+            banned = code[1:]
+            if not any(
+                (c.startswith(NOT) and _general(c[1:], banned))
+                or (not c.startswith(NOT) and _disjoint(c, banned))
+                for c in codes
+            ):
+                return False
+        elif not any(not c.startswith(NOT) and _general(code, c) for c in codes):
+            return False
+    return True
+
+
 def covers(robot: Pattern, true: Pattern) -> bool:
     """The robot's pattern accepts every instance of the true one."""
-    if len(robot) != len(true) or [c for c, _ in robot] != [c for c, _ in true]:
-        return False
-    return all(_at_least_as_general(r, t) for (_, r), (_, t) in zip(robot, true, strict=True))
+    return implies(true, robot)
 
 
-def covered_by(truth: Pattern, known: dict[tuple[int, ...], list[Pattern]]) -> bool:
-    """`covers` over many known patterns, looking only at those on the same cells."""
-    return any(covers(r, truth) for r in known.get(tuple(c for c, _ in truth), ()))
+class CellIndex(dict[tuple[int, ...], list[Pattern]]):
+    """Patterns by the cells their pieces stand on, with the smallest size among them."""
+
+    smallest: int = 0
 
 
-def by_cells(patterns: Iterable[Pattern]) -> dict[tuple[int, ...], list[Pattern]]:
-    index: dict[tuple[int, ...], list[Pattern]] = {}
+def by_cells(patterns: Iterable[Pattern]) -> CellIndex:
+    index = CellIndex()
     for pattern in patterns:
-        index.setdefault(tuple(c for c, _ in pattern), []).append(pattern)
+        index.setdefault(positive_cells(pattern), []).append(pattern)
+    index.smallest = min((len(k) for k in index), default=0)
     return index
 
 
-def is_true_win(robot: Pattern, truths: dict[tuple[int, ...], list[Pattern]]) -> bool:
-    """Every instance of the robot's pattern is a win: some true pattern lies inside it.
-    `truths` is indexed by cells (`by_cells`); a pattern as large as the true ones needs
-    only the entry on its own cells."""
-    codes = dict(robot)
-    cells = tuple(c for c, _ in robot)
-    sizes = {len(key) for key in truths}
-    candidates = (
-        truths.get(cells, [])
-        if sizes == {len(cells)}
-        else [t for ts in truths.values() for t in ts]
-    )
-    return any(
-        all(cell in codes and _at_least_as_general(t, codes[cell]) for cell, t in true)
-        for true in candidates
-    )
+def _within(index: CellIndex, cells: tuple[int, ...]) -> list[Pattern]:
+    """Patterns whose pieces lie on `cells`: those on exactly these cells, then smaller ones."""
+    found = list(index.get(cells, ()))
+    if index.smallest >= len(cells):
+        return found
+    inside = set(cells)
+    for key, patterns in index.items():
+        if len(key) < len(cells) and inside.issuperset(key):
+            found += patterns
+    return found
+
+
+def covered_by(truth: Pattern, known: CellIndex) -> bool:
+    """`covers` over many known patterns, looking only at those inside the truth's cells."""
+    return any(covers(r, truth) for r in _within(known, positive_cells(truth)))
+
+
+def is_true_win(robot: Pattern, truths: CellIndex) -> bool:
+    """Every instance of the robot's pattern is a win: some true pattern lies inside it."""
+    return any(implies(robot, t) for t in _within(truths, positive_cells(robot)))

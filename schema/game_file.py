@@ -166,10 +166,7 @@ def read_game_document(path: Path) -> tuple[dict[str, Any], str]:
     except OSError as error:
         raise GameFileError(f"{path}: cannot read the game file ({error.strerror})") from None
     try:
-        if path.suffix == ".json":
-            document = json.loads(text)
-        else:
-            document = tomllib.loads(text)
+        document = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
     except json.JSONDecodeError as error:
         raise GameFileError(f"{path}, line {error.lineno}: not JSON ({error.msg})") from None
     except tomllib.TOMLDecodeError as error:

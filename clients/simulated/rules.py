@@ -52,7 +52,9 @@ def places(rows: int, cols: int, win: WinShape) -> tuple[Place, ...]:
                 continue
             for direction in win.directions:
                 d_row, d_col = STEPS[direction]
-                run = [_cell(rows, cols, row + i * d_row, col + i * d_col) for i in range(win.length)]
+                run = [
+                    _cell(rows, cols, row + i * d_row, col + i * d_col) for i in range(win.length)
+                ]
                 if any(c is None for c in run):
                     continue
                 before = _cell(rows, cols, row - d_row, col - d_col)

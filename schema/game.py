@@ -76,6 +76,7 @@ class GameSpec(BaseModel):
         ("other_player", 0.8),
         ("quantity", 0.8),
         ("pattern", 0.9),
+        ("longer", 0.8),
         ("feature", 0.5),
     )
 

@@ -28,6 +28,7 @@ DEFAULT_PRIORS = {
     "other_player": 0.8,
     "quantity": 0.8,
     "pattern": 0.9,
+    "longer": 0.8,
     "feature": 0.5,
 }
 
@@ -124,6 +125,13 @@ class GameFile(BaseModel):
     def codes(self) -> list[str]:
         return ["".join(c) for c in product(*(f.values for f in self.features))]
 
+    def default_properties(self) -> list[str]:
+        """The WinProperty questions: count, shape, a longer line (for pieces someone
+        owns), and every feature but ownership."""
+        longer = ["longer"] if self.owner_feature is not None else []
+        features = [f.name for f in self.features if f.name != self.owner_feature]
+        return ["quantity", "pattern", *longer, *features]
+
     def spec(self, name: str | None = None) -> GameSpec:
         """The spec the robot starts from; `name` is how it is found again (a path)."""
         supply = (
@@ -134,7 +142,6 @@ class GameFile(BaseModel):
         bad = [code for code, _ in supply if code not in self.codes()]
         if bad:
             raise ValueError(f"supply piece {bad[0]!r} is not one value per feature")
-        piece_features = [f.name for f in self.features if f.name != self.owner_feature]
         return GameSpec(
             name=name or self.name,
             title=self.title,
@@ -151,7 +158,7 @@ class GameFile(BaseModel):
                 Player(id=i, name=p.name, owns=p.owns) for i, p in enumerate(self.players, 1)
             ),
             supply=tuple(supply),
-            property_features=tuple(self.properties or ["quantity", "pattern", *piece_features]),
+            property_features=tuple(self.properties or self.default_properties()),
             piece_word=self.piece_word,
             look=self.look,
             turn_order=self.turn_order,

@@ -27,6 +27,7 @@ def teach_learner(
     max_turns: int | None = None,
     p_u: float = 1.0,
     pace: float = 0.0,
+    teacher: str = "sim",
 ) -> SessionResult:
     """Resume the learner (and its interrupted session, if any) and teach it on."""
     store = open_store(resolve_db_url(db))
@@ -42,6 +43,7 @@ def teach_learner(
                 game,
                 policy,
                 seed,
+                teacher_kind=teacher,
                 noise=noise,
                 max_turns=max_turns,
                 p_u=p_u,

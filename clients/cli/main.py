@@ -49,8 +49,8 @@ def cmd_teach(args: argparse.Namespace) -> int:
         from showme.clients.cli.wire_commands import teach_through_stack
 
         return teach_through_stack(args)
-    if args.teacher != "sim":
-        raise SystemExit("showme teach --in-process: only --teacher sim runs in one process")
+    if args.teacher == "terminal":
+        raise SystemExit("showme teach --in-process: only a simulated teacher (sim, yes) runs here")
     if args.learner or args.db:
         result = teach_learner(
             args.learner or "learner",
@@ -62,12 +62,14 @@ def cmd_teach(args: argparse.Namespace) -> int:
             max_turns=args.max_turns,
             p_u=args.pu,
             pace=args.pace,
+            teacher=args.teacher,
         )
     else:
         result = run_session(
             args.game,
             args.policy,
             args.seed,
+            teacher_kind=args.teacher,
             noise=args.noise,
             max_turns=args.max_turns,
             p_u=args.pu,
@@ -92,6 +94,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
                     noise=args.noise,
                     max_turns=args.max_turns,
                     p_u=args.pu,
+                    teacher=args.teacher,
                     progress=partial(progress.advance, task),
                 )
             )
@@ -99,7 +102,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
         print(json.dumps(rows, indent=2))
         return 0
     table = Table(
-        title=f"{args.game}: {args.episodes} episodes, seed {args.seed}, noise {args.noise}"
+        title=f"{args.game}: {args.episodes} episodes, seed {args.seed}, noise {args.noise}, "
+        f"teacher {args.teacher}"
     )
     columns = (
         "policy",
@@ -229,8 +233,9 @@ def build_parser() -> argparse.ArgumentParser:
     teach.add_argument(
         "--teacher",
         default="sim",
-        choices=("sim", "terminal"),
-        help="sim: the oracle that knows the true rules; terminal: you, at this keyboard",
+        choices=("sim", "yes", "terminal"),
+        help="sim: the oracle that knows the true rules; yes: demonstrates like sim and says "
+        "yes to every yes/no question; terminal: you, at this keyboard",
     )
     teach.add_argument("--in-process", action="store_true", help="no daemons (sim only)")
     teach.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
@@ -259,6 +264,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="a policy, or all",
     )
     ev.add_argument("--episodes", type=int, default=100)
+    ev.add_argument(
+        "--teacher",
+        default="sim",
+        choices=("sim", "yes"),
+        help="sim: the oracle; yes: demonstrates like sim, says yes to every yes/no question",
+    )
     ev.set_defaults(run=cmd_eval)
     games = sub.add_parser("games", help="the games showme ships, and what each one is")
     games.add_argument("--json", action="store_true", help="print a JSON list")

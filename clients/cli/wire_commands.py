@@ -20,7 +20,7 @@ from showme.bus import (
 from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.presentation.session_report import SessionResult, print_session
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
-from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.clients.simulated.teacher import simulated_teacher
 from showme.clients.teachers.link import (
     Outcome,
     TeacherLink,
@@ -118,12 +118,11 @@ def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> in
 
 def cmd_simteacher(args: argparse.Namespace) -> int:
     script = PAPER_DEMONSTRATIONS if args.script == "paper" else ()
+    kind = getattr(args, "teacher", "sim")
     bus, outcome = run_remote(
         args,
-        lambda game: SimulatedTeacher(
-            game_spec(game), seed=args.seed, noise=args.noise, script=script
-        ),
-        "sim",
+        lambda game: simulated_teacher(kind, game_spec(game), args.seed, args.noise, script),
+        kind,
     )
     return finish(bus, outcome, args.json, args.timings)
 
@@ -157,6 +156,12 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     teacher_options(sim)
     sim.add_argument("--policy", type=policy_type, default="best")
     sim.add_argument("--script", choices=("paper",), help="the paper's demonstrations")
+    sim.add_argument(
+        "--teacher",
+        choices=("sim", "yes"),
+        default="sim",
+        help="yes: demonstrate like sim, say yes to every yes/no question",
+    )
     sim.add_argument("--timings", help="write the turn round trips (ms) to this JSON file")
     sim.set_defaults(run=cmd_simteacher)
     person = sub.add_parser("teacher", help="teach in this terminal, over Zenoh")

@@ -19,6 +19,7 @@ def evaluate(
     noise: float = 0.0,
     max_turns: int | None = None,
     p_u: float = 1.0,
+    teacher: str = "sim",
     progress: Callable[[], None] | None = None,
 ) -> dict[str, Any]:
     turns: list[int] = []
@@ -28,7 +29,13 @@ def evaluate(
     started = time.perf_counter()
     for episode in range(episodes):
         result = run_session(
-            game, policy, seed + episode, noise=noise, max_turns=max_turns, p_u=p_u
+            game,
+            policy,
+            seed + episode,
+            teacher_kind=teacher,
+            noise=noise,
+            max_turns=max_turns,
+            p_u=p_u,
         )
         report = knowledge_report(result.state)
         turns.append(result.question_turns)
@@ -41,6 +48,7 @@ def evaluate(
     return {
         "game": game,
         "policy": policy,
+        "teacher": teacher,
         "episodes": episodes,
         "noise": noise,
         "p_u": p_u,

@@ -11,7 +11,7 @@ import time
 from collections.abc import Callable, Sequence
 
 from showme.clients.presentation.session_report import SessionResult
-from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.clients.simulated.teacher import simulated_teacher
 from showme.schema.game import game_spec
 from showme.schema.ports import Teacher
 from showme.schema.wire import ResumeSession, SessionParams, StartSession
@@ -47,6 +47,7 @@ def run_session(
     seed: int,
     *,
     teacher: Teacher | None = None,
+    teacher_kind: str = "sim",
     noise: float = 0.0,
     max_turns: int | None = None,
     p_u: float = 1.0,
@@ -63,7 +64,7 @@ def run_session(
     before = load_learner(engine.store, learner)
     if teacher is None:
         spec = game_spec(game)
-        teacher = SimulatedTeacher(spec, seed=seed + before.sessions, noise=noise, script=script)
+        teacher = simulated_teacher(teacher_kind, spec, seed + before.sessions, noise, script)
     params = SessionParams(p_u=p_u, max_turns=max_turns, noise=noise).as_params()
     interrupted = before.status in ("running", "paused") and before.game == game
     opening = (

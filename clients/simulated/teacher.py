@@ -4,7 +4,9 @@ judging the boards it denotes.
 It is cooperative: asked for a new win condition it shows a true pattern the robot does
 not yet recognise (the robot says what it knows), and when there is none it says so.
 With `noise` it answers a yes/no question wrongly with that probability. A scripted
-teacher is the same oracle with its demonstrations given in advance (section 4.3).
+teacher is the same oracle with its demonstrations given in advance (section 4.3). The
+yes-sayer (`--teacher yes`) demonstrates like it but says yes to every yes/no question:
+the teacher that shows whether the robot's answers matter at all.
 """
 
 from __future__ import annotations
@@ -12,11 +14,12 @@ from __future__ import annotations
 import random
 from collections.abc import Sequence
 
+from showme.clients.simulated.positions import position_of_play
 from showme.clients.simulated.rules import (
+    NOT,
     by_cells,
     claim_holds,
     covered_by,
-    is_win,
     true_patterns,
     winning_lines,
 )
@@ -75,12 +78,17 @@ class SimulatedTeacher:
             return TeacherFinish()
         if isinstance(act, RequestNewWinCondition):
             return self._demonstrate(act)
-        truth = claim_holds(self.spec, question.boards, question.claim, self.player)
-        if self.noise and self.rng.random() < self.noise:
-            truth = not truth
+        truth = self.judge(question)
         if getattr(act, "win_value", None) is None:
             return Inform(value=truth)
         return Affirm() if truth else Negate()
+
+    def judge(self, question: Question) -> bool:
+        """The claim of a yes/no question, judged by the true rules (wrongly, with noise)."""
+        truth = claim_holds(self.spec, question.boards, question.claim, self.player)
+        if self.noise and self.rng.random() < self.noise:
+            truth = not truth
+        return truth
 
     def _demonstrate(self, act: RequestNewWinCondition) -> TeacherAct:
         if self.script:
@@ -97,6 +105,7 @@ class SimulatedTeacher:
     def _instance(self, pattern: tuple[tuple[int, str], ...]) -> list[tuple[int, str]]:
         """Concrete pieces for a true pattern, drawn at random. A good teacher avoids
         coincidences: it redraws (a few times) pieces that share more than they must."""
+        pattern = tuple((cell, code) for cell, code in pattern if not code.startswith(NOT))
         wanted = sum(c != WILDCARD for c in pattern[0][1])
         pieces = self._draw(pattern)
         for _ in range(20):
@@ -123,33 +132,47 @@ class SimulatedTeacher:
         return pieces
 
     def demonstration(self, pieces: list[tuple[int, str]]) -> Demonstration:
-        """Set up the pieces (with supports that make no win of their own) and check it."""
-        board = Board.from_pieces(self.spec, pieces)
-        if self.spec.gravity:
-            board = self._supported(board, {cell for cell, _ in pieces})
-        problems = board_problems(self.spec, board)
+        """The pieces shown as the end of a game (`positions`): the one win on the board."""
+        raw = board_problems(self.spec, Board.from_pieces(self.spec, pieces))
+        problems = [p for p in raw if not p.endswith("floats")]  # supports come below
         if problems:
             raise DemonstrationError(
                 "that demonstration is not a legal board: " + "; ".join(problems)
             )
         cells = tuple(sorted(cell for cell, _ in pieces))
-        if cells not in winning_lines(self.spec, board, self.player) and not (
-            self.spec.owner_feature is None and is_win(self.spec, board, self.player)
-        ):
-            raise DemonstrationError(f"cells {list(cells)} are not a win in {self.spec.title}")
+        board = None
+        for _ in range(5):
+            board = position_of_play(self.spec, pieces, self.player, self.rng)
+            if board is not None:
+                break
+        if board is None or cells not in winning_lines(self.spec, board, self.player):
+            raise DemonstrationError(
+                f"cells {list(cells)} are not a win in {self.spec.title} "
+                "that can end a game on its own"
+            )
         return Demonstration(board=board, pattern=cells, player=self.player)
 
-    def _supported(self, board: Board, pattern: set[int]) -> Board:
-        other = self.spec.opponent(self.player).owns or ""
-        own = self.spec.player(self.player).owns or ""
-        cols = self.spec.cols
-        for cell in range(self.spec.cells):
-            if board.cells[cell] or not any(
-                c in pattern for c in range(cell + cols, self.spec.cells, cols)
-            ):
-                continue
-            trial = board.place(cell, other)
-            if is_win(self.spec, trial, self.spec.opponent(self.player).id):
-                trial = board.place(cell, own)
-            board = trial
-        return board
+
+class YesTeacher(SimulatedTeacher):
+    """Demonstrates like the simulated teacher, and says yes to every yes/no question."""
+
+    kind = "yes"
+
+    def judge(self, question: Question) -> bool:
+        return True
+
+
+TEACHERS: dict[str, type[SimulatedTeacher]] = {"sim": SimulatedTeacher, "yes": YesTeacher}
+
+
+def simulated_teacher(
+    kind: str,
+    spec: GameSpec,
+    seed: int = 0,
+    noise: float = 0.0,
+    script: Sequence[Sequence[int]] = (),
+) -> SimulatedTeacher:
+    """The simulated teacher of that kind (`sim` or `yes`)."""
+    if kind not in TEACHERS:
+        raise ValueError(f"unknown teacher {kind!r}: choose one of {', '.join(TEACHERS)}")
+    return TEACHERS[kind](spec, seed=seed, noise=noise, script=script)

@@ -29,9 +29,9 @@ from showme.service.knowledge.beliefs import believed, resolved
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import offsets, rotate
-from showme.service.knowledge.learner import GAME_LEVEL, LearnerState
+from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.realize import realize
-from showme.service.knowledge.rules import Rule
+from showme.service.knowledge.rules import GAME_LEVEL, Rule
 
 #: How far one concrete confirmation moves the general belief (visual induction): two
 #: agreeing boards are needed before the robot generalises.

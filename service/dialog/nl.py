@@ -63,6 +63,8 @@ def _property_question(spec: GameSpec, feature: str) -> str:
         return f"Is it a win because of the number of {pieces} on the board?"
     if feature == "pattern":
         return f"Is it a win because of the shape my {pieces} make?"
+    if feature == "longer":
+        return f"If I make the line longer with one more of my {pieces}, is it still a win?"
     return f"Does the {feature} of the {pieces} matter for this win?"
 
 
@@ -95,13 +97,13 @@ def robot_says(spec: GameSpec, act: RobotAct, first_rule: bool = True) -> str:
             else "Could you show me another way to win?"
         )
     if isinstance(act, RequestOtherPlayer):
-        return "Can the other player undo this win once I have it?"
+        return "If the other player has pieces elsewhere on the board, is it still my win?"
     return _request_info(spec, act)
 
 
 def _yes_no(question: RobotAct, value: bool) -> str:
     if isinstance(question, RequestOtherPlayer):
-        return "No, they have no effect on it." if value else "Yes, they can undo it."
+        return "Yes, they have no effect on it." if value else "No, they can spoil it."
     if isinstance(question, RequestInfo):
         functions = question.functions
         if len(functions) == 1 and isinstance(functions[0], Permute) and not question.visual:

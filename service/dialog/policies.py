@@ -84,7 +84,8 @@ def visual(state: LearnerState, rng: SeededDraws) -> Candidate | None:
 
 
 def _prior(state: LearnerState, component: str, position: str) -> float:
-    family = {"property": position if position in ("quantity", "pattern") else "feature"}.get(
+    named = ("quantity", "pattern", "longer")
+    family = {"property": position if position in named else "feature"}.get(
         component, component
     )
     return state.spec.prior(family)

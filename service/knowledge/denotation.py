@@ -16,7 +16,13 @@ from showme.schema.board import Board
 from showme.schema.functions import AddPiece, Function, Permute, RemovePiece, Rotate, Translate
 from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.extension import Moves, closure
-from showme.service.knowledge.geometry import Pattern, Placement, rotate, translate
+from showme.service.knowledge.geometry import (
+    Pattern,
+    Placement,
+    continuation,
+    rotate,
+    translate,
+)
 from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.realize import realize, stack_onto
 
@@ -38,6 +44,8 @@ def additions(spec: GameSpec, board: Board, player: int, cell: int | None = None
     codes = other_pieces(spec, board, player)
     found = []
     for target in cells:
+        if board.cells[target]:
+            continue  # elsewhere: a win once made is not covered over
         for code in codes:
             added = stack_onto(spec, board, target, code)
             if added is not None:
@@ -148,7 +156,18 @@ def _boards(spec: GameSpec, candidates: list[list[Placement]]) -> list[Board]:
     return list(boards)
 
 
+def lengthened(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
+    """The line made one longer at either end with one more of the player's pieces."""
+    pieces = sorted(base.pieces)
+    code = pieces[0][1]
+    return [[*pieces, (end, code)] for end in continuation(base, spec.rows, spec.cols)]
+
+
 def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:
+    if feature == "longer":
+        if spec.owner_feature is None:
+            return (), "all"
+        return tuple(_boards(spec, lengthened(spec, base))), "all"
     if feature == "quantity":
         return tuple(_boards(spec, reduced(base))), "none"
     if feature == "pattern":

@@ -103,3 +103,21 @@ def rotate(pattern: Pattern, angle: int, rows: int, cols: int) -> Pattern | None
             return None
         turned.append((row * cols + col, piece))
     return Pattern(pivot=pattern.pivot, pieces=frozenset(turned))
+
+
+def continuation(pattern: Pattern, rows: int, cols: int) -> tuple[int, ...]:
+    """The cells that would make a straight line of the pattern longer: one step beyond
+    each end along its direction (those on the board). Nothing for any other shape."""
+    coords = sorted(divmod(cell, cols) for cell in pattern.cells)
+    if len(coords) < 2:
+        return ()
+    step = (coords[1][0] - coords[0][0], coords[1][1] - coords[0][1])
+    if max(abs(step[0]), abs(step[1])) != 1 or any(
+        (b[0] - a[0], b[1] - a[1]) != step for a, b in zip(coords, coords[1:], strict=False)
+    ):
+        return ()
+    ends = [
+        (coords[0][0] - step[0], coords[0][1] - step[1]),
+        (coords[-1][0] + step[0], coords[-1][1] + step[1]),
+    ]
+    return tuple(r * cols + c for r, c in ends if 0 <= r < rows and 0 <= c < cols)

@@ -27,14 +27,6 @@ from showme.service.knowledge.beliefs import resolved
 from showme.service.knowledge.geometry import Pattern
 from showme.service.knowledge.rules import Recognised, Rule, recognised_patterns
 
-#: Components that describe the game rather than one pattern: settled once, for all rules.
-GAME_LEVEL = {
-    ("permute", "any_order"),
-    ("other_player", "no_effect"),
-    ("property", "quantity"),
-    ("property", "pattern"),
-}
-
 
 @dataclass(frozen=True)
 class LearnerState:

@@ -4,6 +4,14 @@ What a rule recognises follows from its beliefs alone: the positional closure of
 base under the ShiftBoard functions it believes (see `extension`), with every piece
 feature it believes irrelevant written as a wildcard. The robot's win predicate is the
 union over all rules.
+
+The game-level beliefs change it too (`WinTerms`), each in its own way, so that no belief
+is inert: a denied "a longer line wins too" makes a line win only when the cells that
+would lengthen it hold none of the player's pieces (Gomoku's exactly five); a denied "the
+other player's pieces elsewhere change nothing" makes it win only when those cells hold
+none of the other player's; a denied "the number matters" lets one piece fewer win. A
+recognised pattern writes such a condition as `~code` at a cell: the piece seen there
+must not match `code` (an empty cell never does).
 """
 
 from __future__ import annotations
@@ -16,10 +24,29 @@ from showme.schema.events import BeliefValue
 from showme.schema.game import WILDCARD, GameSpec, game_spec
 from showme.service.knowledge.beliefs import believed, denied
 from showme.service.knowledge.extension import Moves, closure
-from showme.service.knowledge.geometry import Pattern
+from showme.service.knowledge.geometry import Pattern, continuation
 
 BeliefKey = tuple[str, str]
 Recognised = tuple[tuple[int, str], ...]
+NOT = "~"
+
+#: Components that describe the game rather than one pattern: settled once, for all rules.
+GAME_LEVEL = {
+    ("permute", "any_order"),
+    ("other_player", "no_effect"),
+    ("property", "quantity"),
+    ("property", "pattern"),
+    ("property", "longer"),
+}
+
+
+@dataclass(frozen=True, slots=True)
+class WinTerms:
+    """What the game-level beliefs add to every rule's patterns."""
+
+    exact: bool = False  # a longer line is no win: its lengthening cells hold none of mine
+    guarded: bool = False  # the other player's pieces at those cells spoil it
+    fewer: bool = False  # the number does not matter: one piece fewer wins too
 
 
 @dataclass(frozen=True)
@@ -71,23 +98,77 @@ class Rule:
             if believed(self.belief("property", f"{f.name}:either"))
         )
 
-    def recognised(self, spec: GameSpec) -> frozenset[Recognised]:
+    def recognised(self, spec: GameSpec, terms: WinTerms = WinTerms()) -> frozenset[Recognised]:
         return _recognised(
-            spec.name, self.base, self.moves(), self.free_features(spec), self.either_value(spec)
+            spec.name,
+            self.base,
+            self.moves(),
+            self.free_features(spec),
+            self.either_value(spec),
+            terms,
         )
+
+
+def game_belief(rules: tuple[Rule, ...], key: BeliefKey) -> BeliefValue | None:
+    """A game-level belief: held by the latest rule that heard about it."""
+    for rule in reversed(rules):
+        value = rule.belief(*key)
+        if value is not None:
+            return value
+    return None
+
+
+def win_terms(rules: tuple[Rule, ...]) -> WinTerms:
+    return WinTerms(
+        exact=denied(game_belief(rules, ("property", "longer"))),
+        guarded=denied(game_belief(rules, ("other_player", "no_effect"))),
+        fewer=denied(game_belief(rules, ("property", "quantity"))),
+    )
+
+
+def _owner_code(spec: GameSpec, code: str, other: bool) -> str:
+    """`code`'s owner (or the other player) with every other feature a wildcard."""
+    index = spec.feature_index(spec.owner_feature or "")
+    owner = code[index]
+    if other:
+        owner = next(v for v in spec.feature(spec.owner_feature or "").values if v != owner)
+    return "".join(owner if i == index else WILDCARD for i in range(len(spec.features)))
+
+
+def _conditions(spec: GameSpec, member: Pattern, terms: WinTerms) -> list[tuple[int, str]]:
+    if spec.owner_feature is None or not (terms.exact or terms.guarded):
+        return []
+    code = next(iter(member.pieces))[1]
+    ends = continuation(member, spec.rows, spec.cols)
+    found = []
+    if terms.exact:
+        found += [(end, NOT + _owner_code(spec, code, other=False)) for end in ends]
+    if terms.guarded:
+        found += [(end, NOT + _owner_code(spec, code, other=True)) for end in ends]
+    return found
 
 
 @lru_cache(maxsize=1 << 14)
 def _recognised(
-    game: str, base: Pattern, moves: Moves, free: frozenset[str], either: frozenset[str]
+    game: str,
+    base: Pattern,
+    moves: Moves,
+    free: frozenset[str],
+    either: frozenset[str],
+    terms: WinTerms,
 ) -> frozenset[Recognised]:
     spec = game_spec(game)
     indices = sorted(spec.feature_index(name) for name in free)
-    members = closure(base, moves, spec.rows, spec.cols)
-    found = {generalise(m.key(), indices) for m in members}
-    for name in sorted(either):
-        index = spec.feature_index(name)
-        found |= {with_value(p, index, v) for p in found for v in spec.feature(name).values}
+    found: set[Recognised] = set()
+    for member in closure(base, moves, spec.rows, spec.cols):
+        shown = {generalise(member.key(), indices)}
+        for name in sorted(either):
+            index = spec.feature_index(name)
+            shown |= {with_value(p, index, v) for p in shown for v in spec.feature(name).values}
+        if terms.fewer and len(member.pieces) > 1:
+            shown |= {tuple(q for q in p if q != piece) for p in shown for piece in p}
+        extra = _conditions(spec, member, terms)
+        found |= {tuple(sorted((*p, *extra))) for p in shown}
     return frozenset(found)
 
 
@@ -109,9 +190,10 @@ def generalise(pieces: Recognised, free_indices: list[int]) -> Recognised:
 
 
 def recognised_patterns(spec: GameSpec, rules: tuple[Rule, ...]) -> frozenset[Recognised]:
+    terms = win_terms(rules)
     found: set[Recognised] = set()
     for rule in rules:
-        found |= rule.recognised(spec)
+        found |= rule.recognised(spec, terms)
     return frozenset(found)
 
 
@@ -119,9 +201,12 @@ def piece_matches(spec_code: str, piece: str) -> bool:
     return all(s in (WILDCARD, p) for s, p in zip(spec_code, piece, strict=True))
 
 
+def _holds(tops: Mapping[int, str], cell: int, code: str) -> bool:
+    if code.startswith(NOT):
+        return cell not in tops or not piece_matches(code[1:], tops[cell])
+    return cell in tops and piece_matches(code, tops[cell])
+
+
 def recognises_board(tops: Mapping[int, str], patterns: frozenset[Recognised]) -> bool:
     """The robot's win predicate on what a board shows (the top piece of every cell)."""
-    return any(
-        all(cell in tops and piece_matches(code, tops[cell]) for cell, code in pattern)
-        for pattern in patterns
-    )
+    return any(all(_holds(tops, cell, code) for cell, code in pattern) for pattern in patterns)

@@ -61,14 +61,16 @@ def test_remove_piece_claims_no_win_and_fills_holes() -> None:
     assert claim == "all" and len(single) == 1 and single[0].top(20) == "R"
 
 
-def test_other_player_adds_one_opposing_piece_where_it_can_go() -> None:
+def test_other_player_adds_one_opposing_piece_elsewhere() -> None:
+    """Elsewhere: a win once made ends the game, so no board covers one of its pieces."""
     boards, claim = denote(_state("connect4", ROW), RequestOtherPlayer(rule=1))
     assert claim == "all" and len(boards) == 7  # one per column
     assert all(sum(p == "R" for p in b.tops().values()) == 1 for b in boards)
     gobblet = _state("gobblet", [(0, "B1"), (1, "B2"), (2, "B3")])
     boards, _ = denote(gobblet, RequestOtherPlayer(rule=1))
     covering = [b for b in boards if any(len(s) == 2 for s in b.cells)]
-    assert covering and all(board_problems(GOBBLET, b) == [] for b in boards)
+    assert boards and not covering and all(board_problems(GOBBLET, b) == [] for b in boards)
+    assert len(boards) == 6 * 3  # six empty cells, three sizes of orange
     on_top, _ = _ask(_state("connect4", ROW), AddPiece(position=9), visual=True)
     assert len(on_top) == 1 and on_top[0].top(9) == "R"  # row 1 above a yellow disc
     floating, _ = _ask(_state("connect4", ROW), AddPiece(position=14), visual=True)

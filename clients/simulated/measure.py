@@ -2,52 +2,44 @@
 
 coverage: true minimal win patterns the robot recognises / all of them; precision:
 recognised patterns that are truly wins / all recognised (1.0 when it recognises nothing:
-it has made no false claim); and each property (order, quantity, other player) right or
-wrong, where the truth is what a perfect teacher says about the first rule.
+it has made no false claim); and each property (order, quantity, other player, and a
+longer line where a line can be longer) right or wrong, where the truth is a fact of the
+true rules on positions and play sequences (`facts`), never the robot's own denotation.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
+from showme.clients.simulated.facts import true_properties
 from showme.clients.simulated.rules import (
+    NOT,
     by_cells,
-    claim_holds,
     covered_by,
     is_true_win,
     true_patterns,
 )
-from showme.schema.acts import RequestInfo, RequestOtherPlayer, RobotAct
-from showme.schema.functions import Permute, WinProperty
 from showme.service.knowledge.beliefs import believed, resolved
-from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.learner import LearnerState
 
 PROPERTIES: dict[str, tuple[str, str]] = {
     "order": ("permute", "any_order"),
     "quantity": ("property", "quantity"),
     "other_player": ("other_player", "no_effect"),
+    "longer": ("property", "longer"),
 }
-
-
-def _property_question(name: str, rule: int, player: int) -> RobotAct:
-    if name == "order":
-        return RequestInfo(player=player, rule=rule, functions=(Permute(),))
-    if name == "quantity":
-        return RequestInfo(player=player, rule=rule, functions=(WinProperty(feature="quantity"),))
-    return RequestOtherPlayer(player=player, rule=rule)
 
 
 def property_report(state: LearnerState, player: int) -> dict[str, dict[str, Any]]:
     report: dict[str, dict[str, Any]] = {}
+    facts = true_properties(state.spec, player)
     for name, (component, position) in PROPERTIES.items():
+        truth = facts[name]
+        if truth is None:
+            continue  # nothing to know: no line of this game can be made longer
         rule = state.game_belief_rule(component, position)
         value = rule.belief(component, position) if rule else None
         believed_value = believed(value) if resolved(value) else None
-        truth = None
-        if state.rules:
-            boards, claim = denote(state, _property_question(name, 1, player))
-            truth = claim_holds(state.spec, boards, claim, player)
         report[name] = {
             "believed": believed_value,
             "truth": truth,
@@ -67,7 +59,9 @@ def knowledge_report(state: LearnerState, player: int = 1) -> dict[str, Any]:
     properties = property_report(state, player)
     coverage = covered / len(truths)
     precision = true_claims / len(recognised) if recognised else 1.0
-    win_lines = sorted({tuple(sorted(c for c, _ in r)) for r in recognised})
+    win_lines = sorted(
+        {tuple(sorted(c for c, k in r if not k.startswith(NOT))) for r in recognised}
+    )
     return {
         "win_lines": [list(line) for line in win_lines],
         "recognised_patterns": len(recognised),

@@ -44,7 +44,8 @@ def _supported(
     holes = [
         c
         for c in range(spec.cells)
-        if not board.cells[c] and any(p in cells for p in range(c + spec.cols, spec.cells, spec.cols))
+        if not board.cells[c]
+        and any(p in cells for p in range(c + spec.cols, spec.cells, spec.cols))
     ]
     own = spec.player(player).owns or ""
     other = spec.opponent(player).owns or ""
@@ -120,8 +121,10 @@ def position_of_play(
         board = _supported(spec, board, player, cells, rng)
     if board is not None:
         board = _balanced(spec, board, player, cells, rng)
-    if board is None or board_problems(spec, board) or cells not in winning_lines(
-        spec, board, player
+    if (
+        board is None
+        or board_problems(spec, board)
+        or cells not in winning_lines(spec, board, player)
     ):
         return None
     return board if _only_win(spec, board, player, cells) else None

@@ -64,6 +64,7 @@ def places(rows: int, cols: int, win: WinShape) -> tuple[Place, ...]:
     return tuple(sorted(set(found), key=lambda p: p.cells))
 
 
+@cache
 def game_places(spec: GameSpec) -> tuple[tuple[WinShape, Place], ...]:
     return tuple((w, p) for w in true_rules(spec).wins for p in places(spec.rows, spec.cols, w))
 
@@ -73,18 +74,16 @@ def game_lines(spec: GameSpec) -> tuple[tuple[int, ...], ...]:
     return tuple(sorted({p.cells for _, p in game_places(spec)}))
 
 
-def _seen(spec: GameSpec, board: Board, cell: int) -> tuple[str, ...]:
-    """The pieces at a cell that count: the top one, or all of them with covering = any."""
-    stack = board.cells[cell]
-    if not stack:
-        return ()
-    return stack if true_rules(spec).covering == "any" else stack[-1:]
-
-
-def _owned(spec: GameSpec, board: Board, cell: int | None, owner: str | None) -> bool:
-    if cell is None or owner is None:
-        return False
-    return any(spec.owner_of(p) == owner for p in _seen(spec, board, cell))
+def _owners(spec: GameSpec, board: Board) -> dict[int, frozenset[str]]:
+    """The owner of every piece that counts at each cell: the top one, or every piece of
+    the stack with covering = "any"."""
+    index = spec.feature_index(spec.owner_feature or "")
+    every = true_rules(spec).covering == "any"
+    return {
+        cell: frozenset(p[index] for p in (stack if every else stack[-1:]))
+        for cell, stack in enumerate(board.cells)
+        if stack
+    }
 
 
 def _shares(spec: GameSpec, win: WinShape, pieces: list[str]) -> bool:
@@ -92,24 +91,38 @@ def _shares(spec: GameSpec, win: WinShape, pieces: list[str]) -> bool:
     return any(len({p[spec.feature_index(n)] for p in pieces}) == 1 for n in names)
 
 
-def _wins_at(spec: GameSpec, board: Board, player: int, win: WinShape, place: Place) -> bool:
-    if win.share == "feature":
-        tops = [board.top(c) for c in place.cells]
-        present = [p for p in tops if p is not None]
-        return len(present) == len(tops) and _shares(spec, win, present)
-    own = spec.player(player).owns
-    if not all(_owned(spec, board, c, own) for c in place.cells):
+def _feature_win(spec: GameSpec, board: Board, win: WinShape, place: Place) -> bool:
+    tops = [board.top(c) for c in place.cells]
+    present = [p for p in tops if p is not None]
+    return len(present) == len(tops) and _shares(spec, win, present)
+
+
+def _owner_win(
+    owners: dict[int, frozenset[str]], own: str, other: str, win: WinShape, place: Place
+) -> bool:
+    empty: frozenset[str] = frozenset()
+    if not all(own in owners.get(c, empty) for c in place.cells):
         return False
-    if win.exact and any(_owned(spec, board, end, own) for end in place.ends):
+    if win.exact and any(e is not None and own in owners.get(e, empty) for e in place.ends):
         return False
-    other = spec.opponent(player).owns
-    return not (win.blocked and all(_owned(spec, board, end, other) for end in place.ends))
+    return not (
+        win.blocked and all(e is not None and other in owners.get(e, empty) for e in place.ends)
+    )
 
 
 @lru_cache(maxsize=1 << 18)
 def winning_lines(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int, ...], ...]:
     """The cells of every win `player` has on `board`, by the true rules."""
-    found = {p.cells for w, p in game_places(spec) if _wins_at(spec, board, player, w, p)}
+    found: set[tuple[int, ...]] = set()
+    if spec.owner_feature is None:
+        found = {p.cells for w, p in game_places(spec) if _feature_win(spec, board, w, p)}
+        return tuple(sorted(found))
+    owners = _owners(spec, board)
+    own = spec.player(player).owns or ""
+    other = spec.opponent(player).owns or ""
+    for win, place in game_places(spec):
+        if place.cells[0] in owners and _owner_win(owners, own, other, win, place):
+            found.add(place.cells)
     return tuple(sorted(found))
 
 

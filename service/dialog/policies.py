@@ -85,9 +85,7 @@ def visual(state: LearnerState, rng: SeededDraws) -> Candidate | None:
 
 def _prior(state: LearnerState, component: str, position: str) -> float:
     named = ("quantity", "pattern", "longer")
-    family = {"property": position if position in named else "feature"}.get(
-        component, component
-    )
+    family = {"property": position if position in named else "feature"}.get(component, component)
     return state.spec.prior(family)
 
 

@@ -157,10 +157,23 @@ def _boards(spec: GameSpec, candidates: list[list[Placement]]) -> list[Board]:
 
 
 def lengthened(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
-    """The line made one longer at either end with one more of the player's pieces."""
-    pieces = sorted(base.pieces)
-    code = pieces[0][1]
-    return [[*pieces, (end, code)] for end in continuation(base, spec.rows, spec.cols)]
+    """The line made one longer at either end with one more of the player's pieces, shown
+    where it stands lowest (under gravity the fewest supports to fill) and can grow: a line
+    reaching the edge at both ends is shown moved (an anti-diagonal corner to corner)."""
+    moved = closure(base, Moves(translate_all=True), spec.rows, spec.cols)
+
+    def height(member: Pattern) -> int:
+        return sum(cell // spec.cols for cell in member.cells) if spec.gravity else 0
+
+    nearest = sorted(
+        moved, key=lambda m: (height(m), m != base, abs(m.pivot - base.pivot), m.key())
+    )
+    for member in nearest:
+        ends = continuation(member, spec.rows, spec.cols)
+        if ends:
+            pieces = sorted(member.pieces)
+            return [[*pieces, (end, pieces[0][1])] for end in ends]
+    return []
 
 
 def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:

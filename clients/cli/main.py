@@ -25,8 +25,12 @@ from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.schema.game_file import GameFileError
 from showme.schema.jsonschema import json_schemas
 from showme.service.dialog.manager import AnswerError
+<<<<<<< HEAD
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
 from showme.service.sessions.local import SessionRefused
+=======
+from showme.service.dialog.policies import POLICIES, PolicyCannotRunError, UnknownPolicyError
+>>>>>>> 3e3296e (A policy that cannot run a game is refused in one line before anything starts (scripted outside Connect Four); dialogd answers a bad game file with an error reply)
 from showme.service.store import StoreError
 
 EVAL_POLICIES = ("best", "semi-random", "visual")
@@ -44,7 +48,15 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
 
 
+def check_policy_runs(game: str, policy: str, seed: int) -> None:
+    """Refuse, before any daemon starts, a policy that cannot run this game: the paper's
+    script is tried against the simulated teacher, the rest run every game."""
+    if policy == "scripted" and game != "connect4":
+        run_session(game, policy, seed, max_turns=8)
+
+
 def cmd_teach(args: argparse.Namespace) -> int:
+    check_policy_runs(args.game, args.policy, args.seed)
     if not args.in_process:
         from showme.clients.cli.wire_commands import teach_through_stack
 
@@ -80,7 +92,8 @@ def cmd_teach(args: argparse.Namespace) -> int:
 
 def cmd_eval(args: argparse.Namespace) -> int:
     policies = EVAL_POLICIES if args.policy == "all" else (args.policy,)
-    game_spec(args.game)
+    for policy in policies:
+        check_policy_runs(args.game, policy, args.seed)
     rows: list[dict[str, Any]] = []
     with Progress(disable=args.json, transient=True) as progress:
         for policy in policies:
@@ -293,6 +306,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         UnknownGameError,
         GameFileError,
         UnknownPolicyError,
+        PolicyCannotRunError,
         DemonstrationError,
         AnswerError,
         StoreError,

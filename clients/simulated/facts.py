@@ -29,7 +29,7 @@ SAMPLE = 8
 def _instance(spec: GameSpec, pattern: tuple[tuple[int, str], ...]) -> list[tuple[int, str]]:
     """Concrete pieces for a pattern: the first supply piece each constraint accepts."""
     used: dict[str, int] = {}
-    pieces = []
+    pieces: list[tuple[int, str]] = []
     for cell, wanted in pattern:
         if wanted.startswith(NOT):
             continue

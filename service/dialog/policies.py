@@ -61,7 +61,11 @@ def scripted(state: LearnerState, rng: SeededDraws) -> Candidate | None:
                     candidate, act=candidate.act.model_copy(update={"win_value": win_value})
                 )
             return candidate
-    raise LookupError(f"scripted step {step + 1} ({act_type} {kinds}) is not in the action space")
+    asked = " ".join((act_type, *kinds))
+    raise PolicyCannotRunError(
+        f"the scripted policy is the paper's Connect Four dialog: in {state.spec.title} its "
+        f"step {step + 1} ({asked}) cannot be asked; use best, semi-random or visual"
+    )
 
 
 def semi_random(state: LearnerState, rng: SeededDraws) -> Candidate | None:
@@ -136,6 +140,10 @@ POLICIES: dict[str, Policy] = {
 
 class UnknownPolicyError(ValueError):
     pass
+
+
+class PolicyCannotRunError(ValueError):
+    """A policy asked to run a game it cannot: the message says which step and why."""
 
 
 def policy_named(name: str) -> Policy:

@@ -11,6 +11,7 @@ the board.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from functools import cache
 
@@ -113,7 +114,7 @@ def continuation(pattern: Pattern, rows: int, cols: int) -> tuple[int, ...]:
         return ()
     step = (coords[1][0] - coords[0][0], coords[1][1] - coords[0][1])
     if max(abs(step[0]), abs(step[1])) != 1 or any(
-        (b[0] - a[0], b[1] - a[1]) != step for a, b in zip(coords, coords[1:], strict=False)
+        (b[0] - a[0], b[1] - a[1]) != step for a, b in itertools.pairwise(coords)
     ):
         return ()
     ends = [

@@ -12,6 +12,7 @@ import json
 from pydantic import ValidationError
 
 from showme.schema.game import UnknownGameError, game_spec
+from showme.schema.game_file import GameFileError
 from showme.schema.keys import name_problem
 from showme.schema.wire import ErrorReply, SessionParams, StartSession
 from showme.service.dialog.policies import UnknownPolicyError, policy_named
@@ -45,7 +46,7 @@ def start_refusal(m: StartSession) -> ErrorReply | None:
     try:
         game_spec(m.game)
         policy_named(m.policy)
-    except UnknownGameError as error:
+    except (UnknownGameError, GameFileError) as error:
         return ErrorReply(code="unknown_game", message=str(error))
     except UnknownPolicyError as error:
         return ErrorReply(code="unknown_policy", message=str(error))

@@ -3,7 +3,9 @@
 The root is the player to move. A rule believed to move anywhere becomes an abstract path
 set: all paths of its shape, named once with how many concrete paths it stands for. What
 no abstract set covers stays a specific path: the robot's cell actions with the other
-player's turns as `?`. With order believed not to matter, a path may be played in any order.
+player's turns as `?`. With order believed not to matter, a path may be played in any
+legal order, and a branch counts them: under gravity a piece goes in only once the one
+below it is there, so a vertical Connect Four line has one order and a row has 24.
 """
 
 from __future__ import annotations
@@ -31,6 +33,25 @@ def shape_of(cells: tuple[int, ...], cols: int) -> str:
         if (-step[0], -step[1]) in _SHAPES:
             return f"{_SHAPES[(-step[0], -step[1])]} line of {len(cells)}"
     return f"shape of {len(cells)}"
+
+
+def legal_orders(spec: GameSpec, cells: tuple[int, ...]) -> int:
+    """How many orders of placing `cells` the game allows (the cells under them that are
+    not part of the path are already filled)."""
+    wanted = set(cells)
+
+    def count(placed: frozenset[int]) -> int:
+        if len(placed) == len(wanted):
+            return 1
+        total = 0
+        for cell in sorted(wanted - placed):
+            below = cell - spec.cols
+            if spec.gravity and below in wanted and below not in placed:
+                continue
+            total += count(placed | {cell})
+        return total
+
+    return count(frozenset())
 
 
 def _path(cells: tuple[int, ...]) -> list[int | str]:
@@ -73,6 +94,7 @@ def knowledge_tree(state: LearnerState) -> dict[str, Any]:
                     "paths": len(members),
                     "example": _path(min(members)),
                     "order": "any" if any_order else "as shown",
+                    "orders": legal_orders(spec, min(members)) if any_order else 1,
                 }
             )
     for rule in state.rules:
@@ -88,6 +110,7 @@ def knowledge_tree(state: LearnerState) -> dict[str, Any]:
                     "path": _path(member.cells),
                     "via": _how(rule, member, spec),
                     "order": "any" if any_order else "as shown",
+                    "orders": legal_orders(spec, member.cells) if any_order else 1,
                 }
             )
     player = spec.players[0].name
@@ -100,7 +123,14 @@ def tree_text(tree: dict[str, Any]) -> str:
     branches = root["branches"]
     for index, branch in enumerate(branches):
         joint = "└──" if index == len(branches) - 1 else "├──"
-        order = ", any order" if branch["order"] == "any" else ""
+        n = branch.get("orders", 1)
+        order = (
+            ""
+            if branch["order"] != "any"
+            else f", any of {n} legal orders"
+            if n > 1
+            else ", its one legal order"
+        )
         if branch["kind"] == "abstract":
             example = " ".join(str(s) for s in branch["example"])
             lines.append(

@@ -47,7 +47,10 @@ def test_scripted_demo_learns_26_lines_with_precision_one() -> None:
     assert len(knowledge["win_lines"]) == 26
     assert knowledge["precision"] == 1.0
     assert round(knowledge["coverage"] * 69) == 26
-    assert all(p["right"] for p in knowledge["properties"].values())
+    properties = knowledge["properties"]
+    assert all(properties[name]["right"] for name in ("order", "quantity", "other_player"))
+    # the paper's seven questions never ask whether a longer line wins (it does)
+    assert properties["longer"] == {"believed": None, "truth": True, "right": False}
 
 
 def test_beliefs_start_on_none_and_tree_has_the_three_branches() -> None:

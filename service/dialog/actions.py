@@ -95,6 +95,8 @@ def effects_of(state: LearnerState, act: RobotAct) -> tuple[Effect, ...]:
 def is_open(state: LearnerState, rule: Rule, key: tuple[str, str]) -> bool:
     if key in GAME_LEVEL:
         return not state.game_resolved(*key)
+    if key[0] == "property" and key[1] != "as_before" and rule.carries_features():
+        return False  # its features are carried from the first rule
     return not resolved(rule.belief(*key))
 
 
@@ -123,7 +125,7 @@ def _shows_something_new(state: LearnerState, rule: Rule, functions: tuple[Funct
         return _shows_something_new(state, rule, shifts) and bool(denote(state, other)[0])
     boards = denote(state, RequestInfo(player=rule.player, rule=rule.id, functions=functions))[0]
     only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
-    return bool(boards) and (not only_base or Permute() in functions)
+    return bool(boards) and (not only_base or functions == (Permute(),))
 
 
 def _generalising(state: LearnerState, rule: Rule) -> list[Function]:
@@ -153,6 +155,28 @@ def _shared_relevant(state: LearnerState, rule: Rule) -> list[str]:
     return names
 
 
+def _one_feature_settled(state: LearnerState, rule: Rule) -> bool:
+    """Every feature of this rule is settled and exactly one of them matters: then it is
+    worth asking whether any other shared feature wins the same way (shared pieces only)."""
+    spec = state.spec
+    if spec.owner_feature is not None or rule.carries_features():
+        return False
+    values = [rule.belief("property", f.name) for f in spec.piece_features()]
+    return all(resolved(v) for v in values) and sum(believed(v) for v in values) == 1
+
+
+def _may_carry_features(state: LearnerState, rule: Rule) -> bool:
+    """A later rule may take the first rule's features in one question ("does that go
+    for this way to win too?") before any feature of its own is asked."""
+    features = state.spec.piece_features()
+    if rule.id == 1 or not features:
+        return False
+    first = state.rules[0]
+    return all(resolved(first.belief("property", f.name)) for f in features) and not any(
+        resolved(rule.belief("property", f.name)) for f in features
+    )
+
+
 def verbal_candidates(state: LearnerState) -> list[Candidate]:
     found: list[Candidate] = []
     if not state.no_more_rules:
@@ -170,6 +194,10 @@ def verbal_candidates(state: LearnerState) -> list[Candidate]:
     groups.append((Permute(),))
     groups += [(WinProperty(feature=name),) for name in state.spec.property_features]
     groups += [(ReplacePieces(feature=name),) for name in _shared_relevant(state, rule)]
+    if _one_feature_settled(state, rule):
+        groups.append((WinProperty(feature="shared"),))
+    if _may_carry_features(state, rule):
+        groups.append((WinProperty(feature="as_before"),))
     groups += list(combinations(shifts, 2))
     groups += [(AddPiece(), f) for f in shifts]
     for functions in groups:

@@ -37,6 +37,8 @@ from showme.schema.game import GameSpec
 def _clause(spec: GameSpec, f: Function) -> str:
     pieces = spec.piece_word + "s"
     if isinstance(f, Permute):
+        if spec.owner_feature is None:
+            return f"the {pieces} are placed in any order"
         return f"I place my {pieces} in any order"
     if isinstance(f, Translate):
         if f.offset is None:
@@ -47,6 +49,8 @@ def _clause(spec: GameSpec, f: Function) -> str:
             return "I turn it to every angle that fits on the board"
         return f"I turn it by {f.angle} degrees"
     if isinstance(f, AddPiece):
+        if spec.owner_feature is None:  # shared pieces: nobody's own
+            return "another piece is added anywhere" if f.position is None else "one is added there"
         if f.position is None:
             return f"you add one of your {pieces} anywhere"
         return "you add one there"
@@ -63,6 +67,16 @@ def _property_question(spec: GameSpec, feature: str) -> str:
         return f"Is it a win because of the number of {pieces} on the board?"
     if feature == "pattern":
         return f"Is it a win because of the shape my {pieces} make?"
+    if feature == "as_before":
+        return (
+            f"Do the {pieces}' features count here as they did in my first way to win: "
+            "what they share matters, the rest does not?"
+        )
+    if feature == "shared":
+        return (
+            f"If my {pieces} shared another feature instead, the same for all of them, "
+            "would it still be a win?"
+        )
     if feature == "longer":
         return f"If I make the line longer with one more of my {pieces}, is it still a win?"
     return f"Does the {feature} of the {pieces} matter for this win?"

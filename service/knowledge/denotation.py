@@ -9,11 +9,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import lru_cache
-from itertools import product
+from itertools import combinations, product
 
 from showme.schema.acts import Claim, RequestInfo, RequestOtherPlayer, RobotAct
 from showme.schema.board import Board
-from showme.schema.functions import AddPiece, Function, Permute, RemovePiece, Rotate, Translate
+from showme.schema.functions import (
+    AddPiece,
+    Function,
+    Permute,
+    RemovePiece,
+    Rotate,
+    Translate,
+    WinProperty,
+)
 from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import (
@@ -25,6 +33,7 @@ from showme.service.knowledge.geometry import (
 )
 from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.realize import realize, stack_onto
+from showme.service.knowledge.rules import carried_features, rule_features
 
 Denotation = tuple[tuple[Board, ...], Claim]
 
@@ -53,8 +62,13 @@ def additions(spec: GameSpec, board: Board, player: int, cell: int | None = None
     return found
 
 
-def shifted_patterns(spec: GameSpec, base: Pattern, shifts: Sequence[Function]) -> list[Pattern]:
-    """The closure for `All` functions (base included); one moved pattern for a concrete one."""
+def shifted_patterns(
+    spec: GameSpec, base: Pattern, shifts: Sequence[Function], held: Moves = Moves()
+) -> list[Pattern]:
+    """The closure for `All` functions (base included), together with the moves the rule
+    already holds (`held`): exactly what a yes would make it recognise, so a turn asked
+    about a square near the edge also shows the squares it would turn elsewhere. One
+    moved pattern for a concrete function."""
     for f in shifts:
         if isinstance(f, Translate) and f.offset is not None:
             moved = translate(base, f.offset, spec.rows, spec.cols)
@@ -66,6 +80,8 @@ def shifted_patterns(spec: GameSpec, base: Pattern, shifts: Sequence[Function]) 
         translate_all=any(isinstance(f, Translate) for f in shifts),
         rotate_all=any(isinstance(f, Rotate) for f in shifts),
     )
+    if moves.any():
+        moves = moves.union(held)
     members = closure(base, moves, spec.rows, spec.cols)
     return sorted(members, key=lambda m: (m != base, m.key()))
 
@@ -176,7 +192,33 @@ def lengthened(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
     return []
 
 
+def reshared(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[list[Placement]]:
+    """The pattern's cells holding pieces that share one value of another feature and
+    nothing else: what "does that go for every feature?" shows, one board per value."""
+    kept = [f.name for f in spec.piece_features() if f.name not in free]
+    cells = sorted(base.cells)
+    codes = [code for code, _ in spec.supply]
+    found = []
+    for feature in spec.piece_features():
+        if feature.name in kept:
+            continue
+        index = spec.feature_index(feature.name)
+        for value in feature.values:
+            options = [c for c in codes if c[index] == value]
+            for combo in combinations(options, len(cells)):
+                shared = [i for i in range(len(spec.features)) if len({c[i] for c in combo}) == 1]
+                if shared == [index]:
+                    found.append(list(zip(cells, combo, strict=True)))
+                    break
+    return found
+
+
 def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:
+    if feature == "as_before":  # `free`: what the first rule's features say is free here
+        changed = [c for name in sorted(free) for c in varied(spec, base, frozenset(), name)]
+        return tuple(_boards(spec, changed)), "all"
+    if feature == "shared":
+        return tuple(_boards(spec, reshared(spec, base, free))), "all"
     if feature == "longer":
         if spec.owner_feature is None:
             return (), "all"
@@ -189,7 +231,12 @@ def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str)
 
 
 def _request_info(
-    spec: GameSpec, base: Pattern, free: frozenset[str], player: int, act: RequestInfo
+    spec: GameSpec,
+    base: Pattern,
+    free: frozenset[str],
+    player: int,
+    act: RequestInfo,
+    held: Moves,
 ) -> Denotation:
     for f in act.functions:
         if f.kind == "WinProperty":
@@ -197,7 +244,7 @@ def _request_info(
         if f.kind == "ReplacePieces":
             return tuple(_boards(spec, replaced(spec, base, f.feature))), "all"
     shifts = [f for f in act.functions if isinstance(f, Translate | Rotate | Permute)]
-    patterns = shifted_patterns(spec, base, shifts)
+    patterns = shifted_patterns(spec, base, shifts, held)
     claim: Claim = "all"
     boards = _boards(spec, [sorted(p.pieces) for p in patterns])
     for f in act.functions:
@@ -217,17 +264,26 @@ def _denote(
     free: frozenset[str],
     player: int,
     act: RequestInfo | RequestOtherPlayer,
+    held: Moves = Moves(),
 ) -> Denotation:
     spec = game_spec(game)
     if isinstance(act, RequestOtherPlayer):
         board = realize(spec, base.pieces)
         return tuple(additions(spec, board, player) if board else []), "all"
-    return _request_info(spec, base, free, player, act)
+    return _request_info(spec, base, free, player, act, held)
 
 
 def denote(state: LearnerState, act: RobotAct) -> Denotation:
     """The boards and claim of a question; a pure function of the rule it is about, cached."""
     if isinstance(act, RequestOtherPlayer | RequestInfo):
         rule = state.rule(act.rule)
-        return _denote(state.game, rule.base, rule.free_features(state.spec), rule.player, act)
+        asks_transfer = (
+            isinstance(act, RequestInfo) and WinProperty(feature="as_before") in act.functions
+        )
+        free, _ = (
+            carried_features(state.spec, state.rules, rule)
+            if asks_transfer
+            else rule_features(state.spec, state.rules, rule)
+        )
+        return _denote(state.game, rule.base, free, rule.player, act, rule.moves())
     return (), "all"

@@ -37,6 +37,7 @@ GAME_LEVEL = {
     ("property", "quantity"),
     ("property", "pattern"),
     ("property", "longer"),
+    ("property", "shared"),
 }
 
 
@@ -47,6 +48,7 @@ class WinTerms:
     exact: bool = False  # a longer line is no win: its lengthening cells hold none of mine
     guarded: bool = False  # the other player's pieces at those cells spoil it
     fewer: bool = False  # the number does not matter: one piece fewer wins too
+    shared: bool = False  # what one shared feature does, every shared feature does
 
 
 @dataclass(frozen=True)
@@ -98,15 +100,50 @@ class Rule:
             if believed(self.belief("property", f"{f.name}:either"))
         )
 
-    def recognised(self, spec: GameSpec, terms: WinTerms = WinTerms()) -> frozenset[Recognised]:
-        return _recognised(
-            spec.name,
-            self.base,
-            self.moves(),
-            self.free_features(spec),
-            self.either_value(spec),
-            terms,
-        )
+    def recognised(
+        self,
+        spec: GameSpec,
+        terms: WinTerms = WinTerms(),
+        features: tuple[frozenset[str], frozenset[str]] | None = None,
+    ) -> frozenset[Recognised]:
+        """What the rule recognises; `features` (free, either) when carried from another."""
+        free, either = features or (self.free_features(spec), self.either_value(spec))
+        return _recognised(spec.name, self.base, self.moves(), free, either, terms)
+
+    def carries_features(self) -> bool:
+        return self.id > 1 and believed(self.belief("property", "as_before"))
+
+
+def shared_in(spec: GameSpec, base: Pattern) -> frozenset[str]:
+    """The piece features whose value every piece of the pattern shares."""
+    return frozenset(
+        f.name
+        for f in spec.piece_features()
+        if len({code[spec.feature_index(f.name)] for _, code in base.pieces}) == 1
+    )
+
+
+def carried_features(
+    spec: GameSpec, rules: tuple[Rule, ...], rule: Rule
+) -> tuple[frozenset[str], frozenset[str]]:
+    """(free, either) for `rule` as the first rule's features say: what the pieces share
+    matters as it did there (any shared feature, once that is believed), the rest is free."""
+    first = rules[0]
+    names = frozenset(f.name for f in spec.piece_features())
+    any_shared = believed(game_belief(rules, ("property", "shared")))
+    mattered = names - first.free_features(spec)
+    relevant = shared_in(spec, rule.base) & (names if any_shared else mattered)
+    either = relevant if any_shared else first.either_value(spec) & relevant
+    return names - relevant, either
+
+
+def rule_features(
+    spec: GameSpec, rules: tuple[Rule, ...], rule: Rule
+) -> tuple[frozenset[str], frozenset[str]]:
+    """(free, either) of a rule: its own beliefs, or carried from the first rule."""
+    if rule.carries_features():
+        return carried_features(spec, rules, rule)
+    return rule.free_features(spec), rule.either_value(spec)
 
 
 def game_belief(rules: tuple[Rule, ...], key: BeliefKey) -> BeliefValue | None:
@@ -123,7 +160,23 @@ def win_terms(rules: tuple[Rule, ...]) -> WinTerms:
         exact=denied(game_belief(rules, ("property", "longer"))),
         guarded=denied(game_belief(rules, ("other_player", "no_effect"))),
         fewer=denied(game_belief(rules, ("property", "quantity"))),
+        shared=believed(game_belief(rules, ("property", "shared"))),
     )
+
+
+def _every_feature(spec: GameSpec, pattern: Recognised, free: frozenset[str]) -> set[Recognised]:
+    """A pattern that wins by one shared feature, written for every value of every
+    feature (Quarto: all tall wins, so all dark, all round, ... win too)."""
+    if len(free) != len(spec.piece_features()) - 1:
+        return set()
+    width = len(spec.features)
+    found = set()
+    for feature in spec.piece_features():
+        index = spec.feature_index(feature.name)
+        for value in feature.values:
+            code = "".join(value if i == index else WILDCARD for i in range(width))
+            found.add(tuple((cell, code) for cell, _ in pattern))
+    return found
 
 
 def _owner_code(spec: GameSpec, code: str, other: bool) -> str:
@@ -165,6 +218,8 @@ def _recognised(
         for name in sorted(either):
             index = spec.feature_index(name)
             shown |= {with_value(p, index, v) for p in shown for v in spec.feature(name).values}
+        if terms.shared:
+            shown |= {q for p in shown for q in _every_feature(spec, p, free)}
         if terms.fewer and len(member.pieces) > 1:
             shown |= {tuple(q for q in p if q != piece) for p in shown for piece in p}
         extra = _conditions(spec, member, terms)
@@ -193,7 +248,7 @@ def recognised_patterns(spec: GameSpec, rules: tuple[Rule, ...]) -> frozenset[Re
     terms = win_terms(rules)
     found: set[Recognised] = set()
     for rule in rules:
-        found |= rule.recognised(spec, terms)
+        found |= rule.recognised(spec, terms, rule_features(spec, rules, rule))
     return frozenset(found)
 
 

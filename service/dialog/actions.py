@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from itertools import combinations
 
 from showme.schema.acts import RequestInfo, RequestNewWinCondition, RequestOtherPlayer, RobotAct
+from showme.schema.events import BeliefValue
 from showme.schema.functions import (
     ANGLES,
     AddPiece,
@@ -92,12 +93,35 @@ def effects_of(state: LearnerState, act: RobotAct) -> tuple[Effect, ...]:
     return (Effect(act.rule, "other_player", "no_effect", SINGLE_BOARD),)
 
 
+def prior_of(state: LearnerState, component: str, position: str) -> float:
+    """What the robot expects before it asks (`GameSpec.priors`, by function family)."""
+    named = ("quantity", "pattern", "longer")
+    family = {"property": position if position in named else "feature"}.get(component, component)
+    return state.spec.prior(family)
+
+
+def doubtful(state: LearnerState, key: tuple[str, str], value: BeliefValue | None) -> bool:
+    """Worth hearing once more: one answer against what the robot expected, or answers
+    that disagree with no two on one side yet. A teacher may be wrong: a surprise is
+    checked before it changes everything, and a contradiction is settled by a third."""
+    if value is None or not resolved(value):
+        return False
+    if value.yes and value.no:
+        return max(value.yes, value.no) < 2
+    expected = prior_of(state, *key)
+    surprising = (value.no == 1 and expected > 0.5) or (value.yes == 1 and expected < 0.5)
+    return value.yes + value.no == 1 and surprising
+
+
 def is_open(state: LearnerState, rule: Rule, key: tuple[str, str]) -> bool:
     if key in GAME_LEVEL:
-        return not state.game_resolved(*key)
+        holder = state.game_belief_rule(*key)
+        value = holder.belief(*key) if holder else None
+        return not state.game_resolved(*key) or doubtful(state, key, value)
     if key[0] == "property" and key[1] != "as_before" and rule.carries_features():
         return False  # its features are carried from the first rule
-    return not resolved(rule.belief(*key))
+    value = rule.belief(*key)
+    return not resolved(value) or doubtful(state, key, value)
 
 
 def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Candidate | None:

@@ -17,7 +17,12 @@ from dataclasses import replace
 
 from showme.schema.acts import RequestInfo, RequestNewWinCondition
 from showme.schema.events import BeliefValue
-from showme.service.dialog.actions import Candidate, is_open, verbal_candidates, visual_candidates
+from showme.service.dialog.actions import (
+    Candidate,
+    is_open,
+    verbal_candidates,
+    visual_candidates,
+)
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -117,7 +122,7 @@ def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
             settled += RESOLUTION_WEIGHT.get(e.position, 1.0)
     before = len(recognised_patterns(state.spec, state.rules))
     after = len(recognised_patterns(state.spec, _after_yes(state, candidate).rules))
-    gain_yes = (after - before) + settled
+    gain_yes = abs(after - before) + settled  # a yes may also take patterns back
     gain_no = 0.0 if candidate.compound else settled
     return p_yes * gain_yes + (1 - p_yes) * gain_no
 

@@ -36,6 +36,7 @@ from showme.service.knowledge.realize import realize, stack_onto
 from showme.service.knowledge.rules import carried_features, rule_features
 
 Denotation = tuple[tuple[Board, ...], Claim]
+NO_MOVES = Moves()
 
 
 def other_pieces(spec: GameSpec, board: Board, player: int) -> list[str]:
@@ -63,7 +64,7 @@ def additions(spec: GameSpec, board: Board, player: int, cell: int | None = None
 
 
 def shifted_patterns(
-    spec: GameSpec, base: Pattern, shifts: Sequence[Function], held: Moves = Moves()
+    spec: GameSpec, base: Pattern, shifts: Sequence[Function], held: Moves = NO_MOVES
 ) -> list[Pattern]:
     """The closure for `All` functions (base included), together with the moves the rule
     already holds (`held`): exactly what a yes would make it recognise, so a turn asked
@@ -264,7 +265,7 @@ def _denote(
     free: frozenset[str],
     player: int,
     act: RequestInfo | RequestOtherPlayer,
-    held: Moves = Moves(),
+    held: Moves = NO_MOVES,
 ) -> Denotation:
     spec = game_spec(game)
     if isinstance(act, RequestOtherPlayer):

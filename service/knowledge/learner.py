@@ -43,6 +43,9 @@ class LearnerState:
     sessions: int = 0
     asked: frozenset[tuple[int, str]] = frozenset()
     no_more_rules: bool = False
+    #: The teacher said there is no other way to win once, but has contradicted
+    #: themselves before: the robot asks once more before it believes it.
+    doubted_no_more: bool = False
     status: str = "new"
     paused_by: str | None = None
     """Who must come back for a paused session to go on (the `cause` of its pause)."""
@@ -100,11 +103,30 @@ def _exchanged(state: LearnerState, event: TurnExchanged) -> LearnerState:
     rule = getattr(act, "rule", None)
     if rule is not None:
         asked = asked | {(rule, act.formal())}
-    no_more = state.no_more_rules or (
-        isinstance(act, RequestNewWinCondition) and isinstance(event.teacher.act, Negate)
-    )
+    no_more, doubted = state.no_more_rules, state.doubted_no_more
+    if isinstance(act, RequestNewWinCondition) and isinstance(event.teacher.act, Negate):
+        no_more, doubted = _heard_no_more(state)
     status = "finished" if isinstance(act, Finish) else state.status
-    return replace(state, turn=event.turn + 1, asked=asked, no_more_rules=no_more, status=status)
+    return replace(
+        state,
+        turn=event.turn + 1,
+        asked=asked,
+        no_more_rules=no_more,
+        doubted_no_more=doubted,
+        status=status,
+    )
+
+
+def _heard_no_more(state: LearnerState) -> tuple[bool, bool]:
+    """(no more rules, doubted) after "there is no other way to win". With no rule at all
+    it cannot be true (every game has a win); from a teacher who has contradicted
+    themselves it is believed the second time."""
+    if not state.rules:
+        return False, False
+    contradicted = any(v.yes and v.no for r in state.rules for v in r.beliefs.values())
+    if contradicted and not state.doubted_no_more:
+        return False, True
+    return True, state.doubted_no_more
 
 
 def _rule_initialized(state: LearnerState, event: RuleInitialized) -> LearnerState:

@@ -54,6 +54,7 @@ def state_to_json(state: LearnerState) -> dict[str, Any]:
         "sessions": state.sessions,
         "asked": sorted([rule, formal] for rule, formal in state.asked),
         "no_more_rules": state.no_more_rules,
+        "doubted_no_more": state.doubted_no_more,
         "status": state.status,
         "paused_by": state.paused_by,
         "version": state.version,
@@ -78,6 +79,7 @@ def state_from_json(data: dict[str, Any]) -> LearnerState:
         sessions=data["sessions"],
         asked=frozenset((rule, formal) for rule, formal in data["asked"]),
         no_more_rules=data["no_more_rules"],
+        doubted_no_more=data.get("doubted_no_more", False),
         status=data["status"],
         paused_by=data.get("paused_by"),  # absent from snapshots written before pause causes
         version=data["version"],

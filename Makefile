@@ -28,14 +28,20 @@ lint: $(STAMP)
 	for d in schema service clients robotd migrations games; do [ -d $$d ] && ln -s ../../$$d $(TYPECHECK)/showme/$$d || true; done
 	cd $(TYPECHECK) && ../$(BIN)/mypy --config-file ../pyproject.toml -p showme
 
-# The learning figures of the README: every game, every policy, with and without noise.
+# The learning figures of the README: every game and variant, every policy, with the
+# simulated teacher, with it at noise 0.1, and with the yes-sayer.
+SMALL_GAMES := connect4 tictactoe gobblet connect4-straight tictactoe-4x4 connect5
+LARGE_GAMES := quarto quarto-squares gomoku
+LEARN := build/learn
 bench-learn: $(STAMP)
-	for game in connect4 tictactoe gobblet; do \
-	  $(BIN)/showme eval --game $$game --policy all --episodes 100 --seed 1; \
-	  $(BIN)/showme eval --game $$game --policy all --episodes 100 --seed 1 --noise 0.1; \
+	rm -rf $(LEARN) && mkdir -p $(LEARN)
+	for game in $(SMALL_GAMES) $(LARGE_GAMES); do \
+	  n=20; case " $(LARGE_GAMES) " in *" $$game "*) n=10;; esac; \
+	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --json > $(LEARN)/$$game-1-sim.json; \
+	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --noise 0.1 --json > $(LEARN)/$$game-2-noise.json; \
+	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --teacher yes --json > $(LEARN)/$$game-3-yes.json; \
 	done
-	$(BIN)/showme eval --game quarto --policy all --episodes 20 --seed 1
-	$(BIN)/showme eval --game quarto --policy all --episodes 20 --seed 1 --noise 0.1
+	$(BIN)/python tools/learn_table.py $$(ls $(LEARN)/*.json)
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
-from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
 from showme.schema.acts import TeacherAct
 from showme.schema.game import game_spec
 from showme.schema.wire import AskQuestion
@@ -35,6 +35,7 @@ class Case:
     noise: float = 0.0
     script: tuple[tuple[int, ...], ...] = ()
     interruptions: tuple[int, ...] = ()  # stop after this many exchanges, then resume
+    teacher: str = "sim"
 
 
 CASES = (
@@ -45,6 +46,8 @@ CASES = (
     Case("best-quarto", "quarto", "best", 1),
     Case("noisy-semi-random-connect4", "connect4", "semi-random", 4, noise=0.2),
     Case("resumed-twice-connect4", "connect4", "semi-random", 2, interruptions=(3, 4)),
+    Case("best-connect4-straight", "connect4-straight", "best", 1),
+    Case("yes-connect4-straight", "connect4-straight", "best", 1, teacher="yes"),
 )
 
 
@@ -75,7 +78,7 @@ def _run(store: EventStore, case: Case) -> None:
     new engine, as the next process would."""
     spec = game_spec(case.game)
     for stop_after in [*case.interruptions, None]:
-        teacher = SimulatedTeacher(spec, seed=case.seed, noise=case.noise, script=case.script)
+        teacher = simulated_teacher(case.teacher, spec, case.seed, case.noise, case.script)
         with contextlib.suppress(Interrupted):
             run_session(
                 case.game,

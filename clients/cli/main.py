@@ -25,12 +25,8 @@ from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.schema.game_file import GameFileError
 from showme.schema.jsonschema import json_schemas
 from showme.service.dialog.manager import AnswerError
-<<<<<<< HEAD
-from showme.service.dialog.policies import POLICIES, UnknownPolicyError
-from showme.service.sessions.local import SessionRefused
-=======
 from showme.service.dialog.policies import POLICIES, PolicyCannotRunError, UnknownPolicyError
->>>>>>> 3e3296e (A policy that cannot run a game is refused in one line before anything starts (scripted outside Connect Four); dialogd answers a bad game file with an error reply)
+from showme.service.sessions.local import SessionRefused
 from showme.service.store import StoreError
 
 EVAL_POLICIES = ("best", "semi-random", "visual")

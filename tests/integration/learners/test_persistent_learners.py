@@ -7,6 +7,7 @@ import pytest
 
 from showme.clients.cli import main
 from showme.clients.cli.learners import teach_learner
+from showme.clients.presentation.session_report import run_session
 from showme.clients.simulated.measure import knowledge_report
 from showme.service.knowledge.learner import replay
 from showme.service.sessions.learners import load_learner
@@ -22,7 +23,8 @@ def test_a_second_session_starts_from_everything_learned_before(tmp_path: Path) 
     assert len(second.state.rules) >= rules_before
     assert knowledge_report(second.state)["full_knowledge"]
     assert second.state.sessions == 2
-    assert second.question_turns < 5  # it did not start over
+    fresh = run_session("connect4", "best", 3)
+    assert second.question_turns < fresh.question_turns  # it did not start over
 
 
 def test_snapshot_and_full_fold_agree_on_a_real_learner(tmp_path: Path) -> None:

@@ -1,0 +1,45 @@
+"""Print the learning figures of `make bench-learn` as the README's Markdown table.
+
+    python tools/learn_table.py build/learn/*.json
+
+Each file is the JSON list of one `showme eval ... --json` run; rows come out by game,
+then condition (sim, sim with noise, yes), then policy.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+COLUMNS = (
+    "game",
+    "teacher",
+    "noise",
+    "policy",
+    "episodes",
+    "turns_mean",
+    "turns_max",
+    "coverage_mean",
+    "precision_mean",
+    "full_knowledge_rate",
+    "sessions_per_s",
+)
+
+
+def cell(value: object) -> str:
+    if isinstance(value, float):
+        return f"{value:.3f}" if value < 10 else f"{value:.1f}"
+    return str(value)
+
+
+def main(paths: list[str]) -> None:
+    rows = [row for path in paths for row in json.loads(Path(path).read_text())]
+    print("| " + " | ".join(COLUMNS) + " |")
+    print("|" + "---|" * len(COLUMNS))
+    for row in rows:
+        print("| " + " | ".join(cell(row[c]) for c in COLUMNS) + " |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -34,7 +34,9 @@ def test_logs_cover_what_the_suite_promises() -> None:
         "tictactoe",
         "gobblet",
         "quarto",
+        "connect4-straight",  # a variant, with the simulated teacher and the yes-sayer
     }
+    assert {c.teacher for c in CASES} == {"sim", "yes"}
     resumed = (DATA / "resumed-twice-connect4.jsonl").read_text()
     assert resumed.count('"SessionResumed"') == 2
 

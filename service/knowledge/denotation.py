@@ -163,34 +163,37 @@ def replaced(spec: GameSpec, base: Pattern, feature: str) -> list[list[Placement
     ]
 
 
-def _boards(spec: GameSpec, candidates: list[list[Placement]]) -> list[Board]:
-    """The distinct legal boards showing these candidates, in order."""
+def _boards(spec: GameSpec, candidates: list[list[Placement]], spare: int = 0) -> list[Board]:
+    """The distinct legal boards showing these candidates, in order (`spare`: pieces of
+    the other player the question adds to each)."""
     boards: dict[Board, None] = {}
     for pieces in candidates:
-        board = realize(spec, pieces)
+        board = realize(spec, pieces, spare)
         if board is not None:
             boards.setdefault(board)
     return list(boards)
 
 
-def lengthened(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
-    """The line made one longer at either end with one more of the player's pieces, shown
-    where it stands lowest (under gravity the fewest supports to fill) and can grow: a line
-    reaching the edge at both ends is shown moved (an anti-diagonal corner to corner)."""
+def lengthened(spec: GameSpec, base: Pattern) -> list[list[list[Placement]]]:
+    """The line made one longer at either end with one more of the player's pieces, for
+    every place it may stand, lowest first (under gravity the fewest supports to fill):
+    a line reaching the edge at both ends is shown moved (an anti-diagonal corner to
+    corner), and a place whose board cannot be set up gives way to the next."""
     moved = closure(base, Moves(translate_all=True), spec.rows, spec.cols)
 
     def height(member: Pattern) -> int:
         return sum(cell // spec.cols for cell in member.cells) if spec.gravity else 0
 
-    nearest = sorted(
-        moved, key=lambda m: (height(m), m != base, abs(m.pivot - base.pivot), m.key())
-    )
-    for member in nearest:
+    def order(m: Pattern) -> tuple[int, bool, int, tuple[Placement, ...]]:
+        return height(m), m != base, abs(m.pivot - base.pivot), m.key()
+
+    options = []
+    for member in sorted(moved, key=order):
         ends = continuation(member, spec.rows, spec.cols)
         if ends:
             pieces = sorted(member.pieces)
-            return [[*pieces, (end, pieces[0][1])] for end in ends]
-    return []
+            options.append([[*pieces, (end, pieces[0][1])] for end in ends])
+    return options
 
 
 def reshared(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[list[Placement]]:
@@ -223,7 +226,11 @@ def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str)
     if feature == "longer":
         if spec.owner_feature is None:
             return (), "all"
-        return tuple(_boards(spec, lengthened(spec, base))), "all"
+        for candidates in lengthened(spec, base):
+            boards = _boards(spec, candidates)
+            if boards:
+                return tuple(boards), "all"
+        return (), "all"
     if feature == "quantity":
         return tuple(_boards(spec, reduced(base))), "none"
     if feature == "pattern":
@@ -247,7 +254,8 @@ def _request_info(
     shifts = [f for f in act.functions if isinstance(f, Translate | Rotate | Permute)]
     patterns = shifted_patterns(spec, base, shifts, held)
     claim: Claim = "all"
-    boards = _boards(spec, [sorted(p.pieces) for p in patterns])
+    adds = any(isinstance(f, AddPiece) for f in act.functions)
+    boards = _boards(spec, [sorted(p.pieces) for p in patterns], 1 if adds else 0)
     for f in act.functions:
         if isinstance(f, RemovePiece):
             candidates = [r for p in patterns for r in reduced(p, f.position)]
@@ -269,7 +277,7 @@ def _denote(
 ) -> Denotation:
     spec = game_spec(game)
     if isinstance(act, RequestOtherPlayer):
-        board = realize(spec, base.pieces)
+        board = realize(spec, base.pieces, spare=1)
         return tuple(additions(spec, board, player) if board else []), "all"
     return _request_info(spec, base, free, player, act, held)
 

@@ -1,14 +1,17 @@
-"""Turn a pattern into a board a teacher can be shown: physically valid for its game.
+"""Turn a pattern into a board a teacher can be shown: a position of play of its game.
 
 In Connect Four no disc floats, so every empty cell under a pattern disc gets a filler.
 The robot cannot know every win in advance, so it colours fillers so that nothing new
 looks like one: each filler takes the colour that makes the shorter run of equal pieces
 through its cell (the other player's on a tie), and a board where fillers still line up
-three of a kind is not shown at all. The teacher judges the board exactly as shown.
+three of a kind is not shown at all. Then fillers are added until the move counts
+alternate as in play (`_balanced`), placed far from the pattern and never on top of it.
+The teacher judges the board exactly as shown.
 """
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Iterable
 from functools import lru_cache
 
@@ -87,21 +90,109 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
     return tops if fill(0) else None
 
 
+@lru_cache(maxsize=1 << 14)
+def _by_distance(rows: int, cols: int, pattern: frozenset[int]) -> tuple[tuple[int, int], ...]:
+    """Every cell off the pattern with its king distance to it, farthest first."""
+    coords = [divmod(x, cols) for x in pattern]
+
+    def distance(cell: int) -> int:
+        row, col = divmod(cell, cols)
+        return min(max(abs(row - r), abs(col - c)) for r, c in coords)
+
+    ranked = [(cell, distance(cell)) for cell in range(rows * cols) if cell not in pattern]
+    return tuple(sorted(ranked, key=lambda item: (-item[1], item[0])))
+
+
+def _open_cells(
+    spec: GameSpec,
+    tops: dict[int, str],
+    pattern: frozenset[int],
+    order: tuple[tuple[int, int], ...],
+    away: bool,
+) -> Iterable[int]:
+    """Where one more filler may stand: empty, resting on something under gravity, never
+    above the pattern (its last piece was the last move); farthest from the pattern first,
+    and (`away`) not next to it."""
+    columns = {cell % spec.cols for cell in pattern}
+    for cell, distance in order:
+        if away and distance <= 1:
+            break
+        if cell in tops:
+            continue
+        if spec.gravity and cell >= spec.cols and cell - spec.cols not in tops:
+            continue
+        column = cell % spec.cols
+        if (
+            spec.gravity
+            and column in columns
+            and any(c in pattern for c in range(column, cell, spec.cols))
+        ):
+            continue
+        yield cell
+
+
+def _balanced(
+    spec: GameSpec, tops: dict[int, str], pattern: set[int], spare: int
+) -> dict[int, str] | None:
+    """Fillers until the move counts alternate as in play: the pattern's player made the
+    last move, so the first player leads by one, the second by none, once the other
+    player's `spare` pieces a question adds afterwards are on the board. A filler lines
+    up nothing: no three fillers of a kind in a line, none of the player's beside the
+    pattern."""
+    if spec.owner_feature is None or not pattern:
+        return tops
+    index = spec.feature_index(spec.owner_feature)
+    own = tops[min(pattern)][index]
+    other = next(v for v in spec.feature(spec.owner_feature).values if v != own)
+    target = (1 if spec.players[0].owns == own else 0) + spare
+    placed = dict(tops)
+    fillers = set(placed) - pattern
+    order = _by_distance(spec.rows, spec.cols, frozenset(pattern))
+    for _ in range(spec.cells):
+        lead = sum(1 if p[index] == own else -1 for p in placed.values())
+        if lead == target:
+            return placed
+        owner = other if lead > target else own
+        used = Counter(placed.values())
+        codes = [c for c, n in spec.supply if c[index] == owner and used[c] < n]
+        choice = next(
+            (
+                (cell, code)
+                for cell in _open_cells(spec, placed, frozenset(pattern), order, owner == own)
+                for code in codes[:1]
+                if _run_through(spec, placed, cell, code, fillers | {cell}) < FILLER_RUN_LIMIT
+                and _run_through(spec, placed, cell, code, None)
+                < max(FILLER_RUN_LIMIT, len(pattern))
+            ),
+            None,
+        )
+        if choice is None:
+            return None
+        placed[choice[0]] = choice[1]
+        fillers.add(choice[0])
+    return None
+
+
 @lru_cache(maxsize=1 << 16)
-def _realize(spec: GameSpec, pieces: tuple[Placement, ...]) -> Board | None:
+def _realize(spec: GameSpec, pieces: tuple[Placement, ...], spare: int) -> Board | None:
     placed: dict[int, str] = dict(pieces)
     if spec.gravity and placed:
         supported = _support(spec, placed)
         if supported is None:
             return None
         placed = supported
-    board = Board.from_pieces(spec, sorted(placed.items()))
+    balanced = _balanced(spec, placed, {cell for cell, _ in pieces}, spare)
+    if balanced is None:
+        return None
+    board = Board.from_pieces(spec, sorted(balanced.items()))
     return None if board_problems(spec, board) else board
 
 
-def realize(spec: GameSpec, pieces: Iterable[Placement]) -> Board | None:
-    """The board showing these pieces, supported where needed; None when none can be shown."""
-    return _realize(spec, tuple(sorted(pieces)))
+def realize(spec: GameSpec, pieces: Iterable[Placement], spare: int = 0) -> Board | None:
+    """The board showing these pieces as a position of play: supported where needed, the
+    move counts alternating (`spare`: pieces of the other player still to be added by the
+    question); None when none can be shown."""
+    return _realize(spec, tuple(sorted(pieces)), spare)
 
 
 def stack_onto(spec: GameSpec, board: Board, cell: int, piece: str) -> Board | None:

@@ -40,7 +40,10 @@ VERTICAL = [(6, "Y"), (13, "Y"), (20, "Y"), (27, "Y")]
 def test_permute_shows_the_base_itself() -> None:
     boards, claim = _ask(_state("connect4", ROW), Permute())
     assert len(boards) == 1 and claim == "all"
-    assert {c for c, _ in boards[0].tops().items()} == {1, 2, 3, 4}
+    tops = boards[0].tops()
+    assert {c for c, p in tops.items() if p == "Y"} == {1, 2, 3, 4}
+    # a position of play: yellow moved first and last, so red has one disc fewer
+    assert sum(p == "R" for p in tops.values()) == 3
 
 
 def test_translate_all_and_rotate_all_denote_every_valid_move() -> None:
@@ -65,12 +68,16 @@ def test_other_player_adds_one_opposing_piece_elsewhere() -> None:
     """Elsewhere: a win once made ends the game, so no board covers one of its pieces."""
     boards, claim = denote(_state("connect4", ROW), RequestOtherPlayer(rule=1))
     assert claim == "all" and len(boards) == 7  # one per column
-    assert all(sum(p == "R" for p in b.tops().values()) == 1 for b in boards)
+    # positions of play with the added disc: yellow, first and last to move, one ahead
+    assert all(
+        sum(p == "Y" for p in b.tops().values()) - sum(p == "R" for p in b.tops().values()) == 1
+        for b in boards
+    )
     gobblet = _state("gobblet", [(0, "B1"), (1, "B2"), (2, "B3")])
     boards, _ = denote(gobblet, RequestOtherPlayer(rule=1))
     covering = [b for b in boards if any(len(s) == 2 for s in b.cells)]
     assert boards and not covering and all(board_problems(GOBBLET, b) == [] for b in boards)
-    assert len(boards) == 6 * 3  # six empty cells, three sizes of orange
+    assert len(boards) == 5 * 3  # five cells left empty by the filler, three sizes of orange
     on_top, _ = _ask(_state("connect4", ROW), AddPiece(position=9), visual=True)
     assert len(on_top) == 1 and on_top[0].top(9) == "R"  # row 1 above a yellow disc
     floating, _ = _ask(_state("connect4", ROW), AddPiece(position=14), visual=True)

@@ -3,8 +3,8 @@ in a game, and the shown win the only one on the board, for either player."""
 
 import pytest
 
-from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.rules import winning_lines
+from showme.clients.simulated.sessions import run_session
 from showme.schema.board import board_problems
 from showme.schema.events import DemonstrationObserved
 from showme.schema.game import builtin_games, game_spec

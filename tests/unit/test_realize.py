@@ -24,7 +24,10 @@ def test_floating_pattern_gets_supports_that_make_no_line_of_three_fillers() -> 
     assert board is not None
     assert board_problems(CONNECT4, board) == []
     fillers = {c: p for c, p in board.tops().items() if c not in dict(high_row)}
-    assert len(fillers) == 20
+    holes = [r * 7 + c for r in range(5) for c in range(4)]
+    assert all(c in fillers for c in holes)  # every hole under the row is filled
+    yellow = sum(p == "Y" for p in board.tops().values())
+    assert yellow - sum(p == "R" for p in board.tops().values()) == 1  # yellow moved last
     filler_board = Board.from_pieces(CONNECT4, sorted(fillers.items()))
     assert _lines_of_three(filler_board, "R") == 0
     assert _lines_of_three(filler_board, "Y") == 0

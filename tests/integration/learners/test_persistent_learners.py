@@ -7,8 +7,8 @@ import pytest
 
 from showme.clients.cli import main
 from showme.clients.cli.learners import teach_learner
-from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.measure import knowledge_report
+from showme.clients.simulated.sessions import run_session
 from showme.service.knowledge.learner import replay
 from showme.service.sessions.learners import load_learner
 from showme.service.store import open_store

@@ -48,3 +48,22 @@ def test_the_semi_random_seed_that_showed_four_lines_shows_one() -> None:
     assert demos
     for demo in demos:
         assert winning_lines(spec, demo.board, demo.player) == (demo.pattern,)
+
+
+@pytest.mark.parametrize("name", ["connect4", "tictactoe", "gobblet", "connect4-straight"])
+def test_every_board_the_robot_shows_has_alternating_move_counts(name: str) -> None:
+    """The issue counted 73 of 80 `best` boards with more than one disc of difference;
+    now yellow (first to move) is never behind and never more than one ahead."""
+    from showme.schema.notation import parse_board
+
+    spec = game_spec(name)
+    shown = 0
+    for policy in ("best", "semi-random"):
+        for seed in (1, 2):
+            for exchange in run_session(name, policy, seed, max_turns=20).exchanges:
+                for text in exchange.boards:
+                    counts = _counts(spec, parse_board(spec, text))
+                    lead = counts[spec.players[0].owns] - counts[spec.players[1].owns]
+                    assert lead in (0, 1), (exchange.agent.formal, text)
+                    shown += 1
+    assert shown > 50

@@ -20,22 +20,30 @@ from showme.bus import (
 from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.presentation.session_report import SessionResult, print_session
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
-from showme.clients.simulated.teacher import simulated_teacher
+from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
 from showme.clients.teachers.link import (
     Outcome,
     TeacherLink,
     open_session,
     session_events,
 )
+from showme.schema.acts import TeacherAct
 from showme.schema.game import game_spec
-from showme.schema.wire import SessionParams, StartSession
+from showme.schema.wire import AskQuestion, SessionParams, StartSession
 from showme.service.knowledge.learner import replay
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
 
 
-class SpeakingOracle(SimulatedTeacher):
-    """The simulated teacher of `showme simteacher`, which says what happens around it."""
+class SpeakingOracle:
+    """The simulated teacher of `showme simteacher` (sim or yes), which says what happens
+    around it."""
+
+    def __init__(self, oracle: SimulatedTeacher) -> None:
+        self.oracle, self.kind = oracle, oracle.kind
+
+    def answer(self, ask: AskQuestion) -> TeacherAct:
+        return self.oracle.answer(ask)
 
     def notice(self, text: str) -> None:
         print(f"simteacher: {text}", file=sys.stderr, flush=True)
@@ -121,7 +129,9 @@ def cmd_simteacher(args: argparse.Namespace) -> int:
     kind = getattr(args, "teacher", "sim")
     bus, outcome = run_remote(
         args,
-        lambda game: simulated_teacher(kind, game_spec(game), args.seed, args.noise, script),
+        lambda game: SpeakingOracle(
+            simulated_teacher(kind, game_spec(game), args.seed, args.noise, script)
+        ),
         kind,
     )
     return finish(bus, outcome, args.json, args.timings)

@@ -25,6 +25,7 @@ from showme.service.store.errors import (
 from showme.service.store.upcasters import UPCASTERS, Upcaster
 
 _ENVELOPE = frozenset({"type", "schema_version", "session_id"})
+_EXCLUDED = set(_ENVELOPE)
 
 
 @cache
@@ -45,7 +46,14 @@ def current_versions() -> Mapping[str, int]:
 
 def encode(event: Event) -> tuple[str, int, str, dict[str, Any]]:
     """`(type, schema_version, session_id, payload)` of a domain event, as written."""
-    payload = event.model_dump(mode="json", exclude=set(_ENVELOPE))
+    payload = event.model_dump(mode="json", exclude=_EXCLUDED)
+    return event.type, current_versions()[event.type], event.session_id, payload
+
+
+def encode_json(event: Event) -> tuple[str, int, str, str]:
+    """`encode` with the payload as JSON text, serialized by pydantic in one pass: the
+    append hot path. The same JSON value as `encode`'s payload, written compactly."""
+    payload = event.model_dump_json(exclude=_EXCLUDED)
     return event.type, current_versions()[event.type], event.session_id, payload
 
 

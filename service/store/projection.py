@@ -2,11 +2,15 @@
 
 Pure: `project` folds one event into a row. The store applies it inside the very
 transaction that appends the event, so the listing can never disagree with the log.
+Most events (a turn exchange and its belief updates) only count a turn and move the row's
+clock and version: `advances` says so, and the store then runs one small UPDATE of those
+three columns instead of reading, folding and rewriting the whole row.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from datetime import datetime
 
 from showme.schema.events import (
@@ -18,6 +22,36 @@ from showme.schema.events import (
     TurnExchanged,
 )
 from showme.service.store.port import SessionSummary
+
+LIFECYCLE = (SessionStarted, SessionPaused, SessionResumed, SessionFinished)
+"""The events that change more of a row than its turn count, clock and version."""
+Placed = tuple[int, datetime, Event]
+"""An event with the stream version and the time it is stored at."""
+
+
+@dataclass(frozen=True, slots=True)
+class Advance:
+    """What plain events do to their session's existing row: `turns` more turns, and the
+    row stamped with the last one's time and version."""
+
+    session_id: str
+    turns: int
+    at: datetime
+    last_version: int
+
+
+def advances(placed: Sequence[Placed]) -> list[Advance] | None:
+    """The projection of `placed` as advances, one per session in order of appearance;
+    None when one of them is a lifecycle event and needs `project`. Equal to folding the
+    events with `project` wherever the session's row exists already."""
+    found: dict[str, Advance] = {}
+    for version, at, event in placed:
+        if isinstance(event, LIFECYCLE):
+            return None
+        before = found.get(event.session_id)
+        turns = (before.turns if before else 0) + isinstance(event, TurnExchanged)
+        found[event.session_id] = Advance(event.session_id, turns, at, version)
+    return list(found.values())
 
 
 def project(

@@ -1,24 +1,30 @@
 """The event store on SQLAlchemy 2.x Core: SQLite files and PostgreSQL, one code path.
 
-Every write is one transaction on a writer connection (BEGIN IMMEDIATE on SQLite):
-check the stream version, insert the events, fold them into the sessions projection,
-and write a snapshot when the policy says so. Either all of it commits or none of it.
+Every write is one transaction on the store's writer connection (BEGIN IMMEDIATE on
+SQLite), which is opened once and held: check the stream version, insert the events, fold
+them into the sessions projection, and write a snapshot when the policy says so. Either
+all of it commits or none of it. The statements of a plain exchange are built once in
+`append.py`, which on SQLite makes raw `sqlite3` calls for speed (its docstring says
+which and why); the rest is SQLAlchemy Core. Readers take pooled connections of their own.
 """
 
 from __future__ import annotations
 
+import sqlite3
+import threading
 from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from datetime import datetime
 from itertools import groupby
 from typing import Any
 
 from sqlalchemy import Connection, Engine, Row, delete, insert, select, update
-from sqlalchemy.exc import IntegrityError, OperationalError
+from sqlalchemy.exc import OperationalError
 
 from showme.schema.events import Event
 from showme.service.store import leases
 from showme.service.store import tables as t
+from showme.service.store.append import AppendStatements, insert_rows, statements_for
 from showme.service.store.engine import WRITER
 from showme.service.store.errors import ConcurrencyError, DatabaseLockedError
 from showme.service.store.port import (
@@ -31,12 +37,11 @@ from showme.service.store.port import (
     StateSource,
     StoredRecord,
 )
-from showme.service.store.projection import project
+from showme.service.store.projection import Placed, advances, project
 from showme.service.store.rows import (
     READ_COLUMNS,
     decode_record,
     decode_row,
-    record_of,
     row_values,
     session_summary,
     stored_record,
@@ -56,11 +61,16 @@ class SqlAlchemyEventStore(EventStore):
         policy: SnapshotPolicy | None = None,
         clock: Clock = utc_now,
         busy_timeout_s: float = 5.0,
+        statements: AppendStatements | None = None,
     ) -> None:
+        """`statements`: the append hot path; by default the fastest one for the engine."""
         self.engine = engine
         self.policy = policy or SnapshotPolicy()
         self._clock = clock
         self._busy_timeout_s = busy_timeout_s
+        self._hot = statements or statements_for(engine.dialect)
+        self._write_lock = threading.Lock()
+        self._writer_conn: Connection | None = None
 
     # -- writing ---------------------------------------------------------------------
 
@@ -75,14 +85,12 @@ class SqlAlchemyEventStore(EventStore):
         if not events:
             return []
         now = self._clock()
-        records = [
-            record_of(stream_id, expected_version + i, now, e) for i, e in enumerate(events, 1)
-        ]
-        new_version = expected_version + len(records)
+        placed = [(expected_version + i, now, e) for i, e in enumerate(events, 1)]
+        new_version = expected_version + len(events)
         with self._writer() as conn:
             self._check_version(conn, stream_id, expected_version)
-            positions = self._insert(conn, stream_id, expected_version, records)
-            self._project(conn, list(zip(records, events, strict=True)))
+            positions = self._hot.insert(conn, stream_id, expected_version, now, events)
+            self._project(conn, stream_id, placed)
             if state is not None and self.policy.due(expected_version, new_version):
                 self._put_snapshot(conn, stream_id, new_version, state())
         return positions
@@ -98,8 +106,10 @@ class SqlAlchemyEventStore(EventStore):
                 if versions != list(range(first + 1, first + 1 + len(items))):
                     raise ValueError(f"stream {stream_id!r}: versions not contiguous")
                 self._check_version(conn, stream_id, first)
-                positions += self._insert(conn, stream_id, first, [r for r, _ in items])
-                self._project(conn, items)
+                rows = [row_values(r) for r, _ in items]
+                positions += insert_rows(conn, stream_id, first, rows)
+                placed = [(r.stream_version, r.recorded_at, e) for r, e in items]
+                self._project(conn, stream_id, placed)
         return positions
 
     def save_snapshot(self, stream_id: str, version: int, state: JsonObject) -> None:
@@ -107,34 +117,29 @@ class SqlAlchemyEventStore(EventStore):
             self._put_snapshot(conn, stream_id, version, state)
 
     def _check_version(self, conn: Connection, stream_id: str, expected: int) -> None:
-        actual = stream_version_of(conn, stream_id)
+        actual = self._hot.stream_version(conn, stream_id)
         if actual != expected:
             raise ConcurrencyError(stream_id, expected, actual)
 
-    def _insert(
-        self, conn: Connection, stream_id: str, expected: int, records: Sequence[StoredRecord]
-    ) -> list[int]:
-        rows = [row_values(r) for r in records]
-        statement = insert(t.events).returning(t.events.c.position, sort_by_parameter_order=True)
-        try:
-            return [p for (p,) in conn.execute(statement, rows)]
-        except IntegrityError as exc:  # a writer that raced past our version check
-            raise ConcurrencyError(stream_id, expected, None) from exc
+    def _project(self, conn: Connection, stream_id: str, placed: Sequence[Placed]) -> None:
+        """Plain events advance their rows in one small UPDATE each; lifecycle events, and
+        sessions without a row yet, take the full fold of `project`."""
+        plan = advances(placed)
+        if plan is not None:
+            missing = {a.session_id for a in plan if not self._hot.advance(conn, a)}
+            if not missing:
+                return
+            placed = [p for p in placed if p[2].session_id in missing]
+        self._project_rows(conn, stream_id, placed)
 
-    def _project(self, conn: Connection, items: Sequence[tuple[StoredRecord, Event]]) -> None:
-        ids = sorted({r.session_id for r, _ in items})
+    def _project_rows(self, conn: Connection, stream_id: str, placed: Sequence[Placed]) -> None:
+        ids = sorted({event.session_id for _, _, event in placed})
         found = conn.execute(select(t.sessions).where(t.sessions.c.session_id.in_(ids))).all()
         rows: dict[str, SessionSummary | None] = dict.fromkeys(ids)
         rows.update({r.session_id: session_summary(r) for r in found})
         existing = {r.session_id for r in found}
-        for record, event in items:
-            rows[record.session_id] = project(
-                rows[record.session_id],
-                record.stream_id,
-                record.stream_version,
-                record.recorded_at,
-                event,
-            )
+        for version, at, event in placed:
+            rows[event.session_id] = project(rows[event.session_id], stream_id, version, at, event)
         for session_id, summary in rows.items():
             assert summary is not None
             values = vars(summary)
@@ -236,6 +241,8 @@ class SqlAlchemyEventStore(EventStore):
             return leases.live_holder(conn, name, self._clock())
 
     def close(self) -> None:
+        with self._write_lock:
+            self._drop_writer()
         self.engine.dispose()
 
     def migrate(self, upgrade: Callable[[Engine], object]) -> None:
@@ -256,18 +263,32 @@ class SqlAlchemyEventStore(EventStore):
 
     @contextmanager
     def _writer(self) -> Iterator[Connection]:
-        with (
-            self._translate_locks(),
-            self.engine.connect().execution_options(**{WRITER: True}) as conn,
-            conn.begin(),
-        ):
-            yield conn
+        """One transaction on the held writer connection, one thread at a time. A failure
+        other than a version conflict drops the connection: the next write opens a new one."""
+        with self._write_lock, self._translate_locks():
+            if self._writer_conn is None:
+                self._writer_conn = self.engine.connect().execution_options(**{WRITER: True})
+            conn = self._writer_conn
+            try:
+                with conn.begin():
+                    yield conn
+            except ConcurrencyError:
+                raise
+            except BaseException:
+                self._drop_writer()
+                raise
+
+    def _drop_writer(self) -> None:
+        if self._writer_conn is not None:
+            conn, self._writer_conn = self._writer_conn, None
+            with suppress(Exception):  # a broken connection is being thrown away
+                conn.close()
 
     @contextmanager
     def _translate_locks(self) -> Iterator[None]:
         try:
             yield
-        except OperationalError as exc:
+        except (OperationalError, sqlite3.OperationalError) as exc:
             if not _is_lock_error(exc):
                 raise
             url = self.engine.url.render_as_string(hide_password=True)
@@ -277,6 +298,7 @@ class SqlAlchemyEventStore(EventStore):
             ) from exc
 
 
-def _is_lock_error(exc: OperationalError) -> bool:
-    text = str(exc.orig).lower()
-    return "database is locked" in text or getattr(exc.orig, "sqlstate", None) == "55P03"
+def _is_lock_error(exc: OperationalError | sqlite3.OperationalError) -> bool:
+    orig = exc.orig if isinstance(exc, OperationalError) else exc
+    text = str(orig).lower()
+    return "database is locked" in text or getattr(orig, "sqlstate", None) == "55P03"

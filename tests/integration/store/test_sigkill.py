@@ -21,7 +21,7 @@ import pytest
 from appender_child import STREAM
 
 from showme.schema.events import BeliefUpdated, SessionStarted, TurnExchanged
-from showme.service.store import RecordedEvent, open_store, resume
+from showme.service.store import EventStore, RecordedEvent, open_store, resume
 from showme.service.store.synthetic import fold_beliefs, initial_beliefs
 
 CHILD = Path(__file__).with_name("appender_child.py")
@@ -48,6 +48,19 @@ def _run_and_kill(url: str, delay: float, *, wait_for_first_commit: bool) -> lis
     out, err = child.communicate(timeout=30)
     assert child.returncode == -signal.SIGKILL, f"the child died before it was killed: {err}"
     return [int(line) for line in "".join([*first, out]).split()]
+
+
+def _settled_log(store: EventStore) -> list[RecordedEvent]:
+    """The log once the killed child's last transaction is settled. On PostgreSQL a COMMIT
+    the child sent just before it died may still land on the server after the child is
+    gone, between two of our reads; wait until the log stops growing."""
+    recorded = store.read(STREAM)
+    while True:
+        time.sleep(0.1)
+        again = store.read(STREAM)
+        if len(again) == len(recorded):
+            return again
+        recorded = again
 
 
 def _check_whole_exchanges(recorded: list[RecordedEvent]) -> None:
@@ -79,7 +92,7 @@ def test_sigkill_at_random_points_loses_nothing_acknowledged(
         assert during_start_up or len(acks) >= 1
         acknowledged += acks
         store = open_store(url)
-        recorded = store.read(STREAM)
+        recorded = _settled_log(store)
         versions = [r.stream_version for r in recorded]
         assert versions == list(range(1, len(versions) + 1))
         assert set(acknowledged) <= set(versions), "an acknowledged batch was lost"

@@ -2,23 +2,62 @@
 
 from __future__ import annotations
 
+import json
 import sqlite3
 from collections.abc import Iterator
 from contextlib import contextmanager
+from datetime import UTC, datetime
+from pathlib import Path
 
 import pytest
-from store_contract import StoreContract
+from store_contract import LEARNER, StoreContract, session_log
 from store_contract_io import IoContract
 
-from showme.service.store import DatabaseLockedError, open_store
-from showme.service.store.engine import sqlite_path
+from showme.schema.events import SessionFinished
+from showme.service.store import DatabaseLockedError, SqlAlchemyEventStore, open_store
+from showme.service.store.append import CoreStatements, SqliteStatements
+from showme.service.store.engine import create_store_engine, sqlite_path
 from showme.service.store.synthetic import session_started
+
+
+def _dump(url: str) -> tuple[list[tuple[object, ...]], list[tuple[object, ...]]]:
+    """Every event row (its payload as a JSON value) and every session row, as stored."""
+    path = sqlite_path(url)
+    assert path is not None
+    with sqlite3.connect(path) as raw:
+        rows = raw.execute("SELECT * FROM events ORDER BY position").fetchall()
+        sessions = raw.execute("SELECT * FROM sessions ORDER BY session_id").fetchall()
+    return [(*row[:-1], json.loads(row[-1])) for row in rows], sessions
 
 
 class TestSqliteStore(StoreContract, IoContract):
     @pytest.fixture
     def url(self, sqlite_url: str) -> str:
         return sqlite_url
+
+    def test_the_raw_sqlite3_path_writes_the_rows_the_core_path_writes(
+        self, tmp_path: Path
+    ) -> None:
+        log = session_log("s1", turns=300)  # 1501 events: more than one multi-row INSERT
+        dumps = []
+        for name, statements in (("core", CoreStatements()), ("raw", None)):
+            url = f"sqlite:///{tmp_path / name}.db"
+            open_store(url).close()  # migrated
+            moment = datetime(2026, 12, 13, 17, 0, 0, 123456, tzinfo=UTC)
+            store = SqlAlchemyEventStore(
+                create_store_engine(url), clock=lambda m=moment: m, statements=statements
+            )
+            assert isinstance(store._hot, SqliteStatements) == (statements is None)
+            store.append(LEARNER, 0, log[:1])
+            store.append(LEARNER, 1, log[1:6])
+            store.append(LEARNER, 6, log[6:])
+            finished = SessionFinished(session_id="s2", reason="done")
+            store.append("other", 0, [session_started("s2"), finished])
+            assert [r.event for r in store.read(LEARNER)] == log
+            store.close()
+            dumps.append(_dump(url))
+        assert dumps[0] == dumps[1]
+        assert len(dumps[0][0]) == len(log) + 2 and dumps[0][1][0][7] == 300  # turns
 
     @contextmanager
     def hold_write_lock(self, url: str) -> Iterator[None]:

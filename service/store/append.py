@@ -3,20 +3,23 @@
 A plain exchange reads its stream's version (under the write lock), inserts its events in
 one multi-row INSERT, and advances its session's row (turns, clock, version) in one
 UPDATE. Everything rarer (a lifecycle event's full projection, snapshots, imports) stays
-in `sql.py` on SQLAlchemy Core, in the same transaction on the same writer connection.
+in `sql.py` on SQLAlchemy Core, in a transaction SQLAlchemy manages on the same writer
+connection, and may use these statements inside it too.
 
 `CoreStatements` is the path for PostgreSQL (and any other database): SQLAlchemy Core
 statements built once, events inserted as one batch (`insertmanyvalues` with RETURNING).
 
 `SqliteStatements` is for speed, and makes **raw `sqlite3` driver calls** on the DBAPI
-connection under the store's writer, which SQLAlchemy opened, configured (PRAGMAs) and
-began (BEGIN IMMEDIATE), and commits. Per exchange SQLAlchemy's statement building and
-result handling cost about three times what SQLite itself takes, and on SQLite its
-multi-row insert with ordered RETURNING falls back to one statement per row. The
-`sqlite3` module keeps every statement prepared (its cache is keyed by the SQL text),
-datetimes are bound with the very bind processor of the column's SQLAlchemy type, and a
-payload is the JSON pydantic writes in one pass (`mapper.encode_json`): the same rows as
-the Core path writes, the payload text without the blanks `json.dumps` puts in.
+connection under the store's writer, which SQLAlchemy opened and configured (PRAGMAs).
+Per exchange SQLAlchemy's statement building, result handling and transaction events
+cost about three times what SQLite itself takes, and on SQLite its multi-row insert with
+ordered RETURNING falls back to one statement per row. So a plain exchange (no lifecycle
+event, no snapshot due) runs as one raw transaction, `BEGIN IMMEDIATE` to `COMMIT`, in
+`append_plain`; when it finds no session row to advance it rolls back and the store
+takes the general path. The `sqlite3` module keeps every statement prepared (its cache is
+keyed by the SQL text), datetimes are bound with the very bind processor of the column's
+SQLAlchemy type, and a payload is the JSON pydantic writes in one pass
+(`mapper.encode_json`): the same rows as the Core path writes, the payload text compact.
 """
 
 from __future__ import annotations
@@ -24,17 +27,29 @@ from __future__ import annotations
 import sqlite3
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from datetime import datetime
 from functools import lru_cache
 from typing import Any
 
-from sqlalchemy import Connection, Dialect, bindparam, func, insert, select, update
+from sqlalchemy import (
+    ColumnElement,
+    Connection,
+    Dialect,
+    bindparam,
+    delete,
+    func,
+    insert,
+    select,
+    update,
+)
 from sqlalchemy.exc import IntegrityError
 
 from showme.schema.events import Event
 from showme.service.store import mapper
 from showme.service.store import tables as t
 from showme.service.store.errors import ConcurrencyError
+from showme.service.store.port import JsonObject
 from showme.service.store.projection import Advance
 
 _EVENT_COLUMNS = (
@@ -51,6 +66,8 @@ _ROWS_PER_INSERT = 128
 
 
 class AppendStatements(ABC):
+    """The statements of an append, run inside the writer's transaction."""
+
     @abstractmethod
     def stream_version(self, conn: Connection, stream_id: str) -> int:
         """The stream's last version (0: none), read inside the writer's transaction."""
@@ -64,6 +81,35 @@ class AppendStatements(ABC):
     @abstractmethod
     def advance(self, conn: Connection, advance: Advance) -> bool:
         """Apply `advance` to its session's row; False when there is no such row."""
+
+    @abstractmethod
+    def snapshot(self, conn: Connection, stream_id: str, pending: PendingSnapshot) -> None:
+        """Write the snapshot, replacing one of the same version; keep only the newest."""
+
+    def append_plain(
+        self,
+        conn: Connection,
+        stream_id: str,
+        expected: int,
+        at: datetime,
+        events: Sequence[Event],
+        plan: Sequence[Advance],
+        pending: PendingSnapshot | None,
+    ) -> list[int] | None:
+        """A whole plain exchange in a transaction of its own on `conn` (which is in none),
+        or None, having changed nothing, to leave it to the general path."""
+        return None
+
+
+@dataclass(frozen=True, slots=True)
+class PendingSnapshot:
+    """A snapshot to write: the state as of `version`, asked for and stamped when written."""
+
+    version: int
+    state_version: int
+    keep: int
+    state: Callable[[], JsonObject]
+    clock: Callable[[], datetime]
 
 
 _VERSION = select(func.max(t.events.c.stream_version)).where(
@@ -114,6 +160,23 @@ class CoreStatements(AppendStatements):
         }
         return conn.execute(_ADVANCE, params).rowcount == 1
 
+    def snapshot(self, conn: Connection, stream_id: str, pending: PendingSnapshot) -> None:
+        ours = t.snapshots.c.stream_id == stream_id
+        conn.execute(delete(t.snapshots).where(ours, t.snapshots.c.version == pending.version))
+        conn.execute(
+            insert(t.snapshots).values(
+                stream_id=stream_id,
+                version=pending.version,
+                state_version=pending.state_version,
+                taken_at=pending.clock(),
+                state=pending.state(),
+            )
+        )
+        kept = select(t.snapshots.c.version).where(ours).order_by(t.snapshots.c.version.desc())
+        oldest_kept = conn.execute(kept.offset(max(pending.keep, 1) - 1).limit(1)).scalar()
+        if oldest_kept is not None:
+            conn.execute(delete(t.snapshots).where(ours, t.snapshots.c.version < oldest_kept))
+
 
 @lru_cache(maxsize=_ROWS_PER_INSERT)
 def _insert_sql(rows: int) -> str:
@@ -128,13 +191,23 @@ _SQLITE_VERSION = "SELECT max(stream_version) FROM events WHERE stream_id = ?"
 _SQLITE_ADVANCE = (
     "UPDATE sessions SET turns = turns + ?, updated_at = ?, last_version = ? WHERE session_id = ?"
 )
+_SQLITE_SNAPSHOT = (
+    "INSERT INTO snapshots (stream_id, version, state_version, taken_at, state)"
+    " VALUES (?, ?, ?, ?, ?)"
+)
+_SQLITE_SNAPSHOT_DROP = "DELETE FROM snapshots WHERE stream_id = ? AND version = ?"
+_SQLITE_KEPT = (
+    "SELECT version FROM snapshots WHERE stream_id = ? ORDER BY version DESC LIMIT 1 OFFSET ?"
+)
+_SQLITE_SNAPSHOTS_DROP = "DELETE FROM snapshots WHERE stream_id = ? AND version < ?"
 
 
 class SqliteStatements(AppendStatements):
     """Raw `sqlite3` calls on the writer's DBAPI connection (see the module docstring)."""
 
     def __init__(self, dialect: Dialect) -> None:
-        self._datetime: Callable[[datetime], Any] = _bind_processor(dialect)
+        self._datetime: Callable[[datetime], Any] = datetime_binder(dialect)
+        self._json: Callable[[JsonObject], Any] = _binder(t.snapshots.c.state, dialect)
 
     @staticmethod
     def _driver(conn: Connection) -> sqlite3.Connection:
@@ -143,38 +216,95 @@ class SqliteStatements(AppendStatements):
         return driver
 
     def stream_version(self, conn: Connection, stream_id: str) -> int:
-        (found,) = self._driver(conn).execute(_SQLITE_VERSION, (stream_id,)).fetchone()
-        return int(found or 0)
+        return _version(self._driver(conn), stream_id)
 
     def insert(
         self, conn: Connection, stream_id: str, expected: int, at: datetime, events: Sequence[Event]
     ) -> list[int]:
-        stamp = self._datetime(at)
-        values: list[Any] = []
-        for version, event in enumerate(events, expected + 1):
-            event_type, schema_version, session_id, payload = mapper.encode_json(event)
-            values += (stream_id, version, session_id, event_type, schema_version, stamp, payload)
-        driver, width, positions = self._driver(conn), len(_EVENT_COLUMNS), []
-        try:
-            for start in range(0, len(events), _ROWS_PER_INSERT):
-                chunk = values[start * width : (start + _ROWS_PER_INSERT) * width]
-                found = driver.execute(_insert_sql(len(chunk) // width), chunk).fetchall()
-                # RETURNING has no promised order; AUTOINCREMENT positions grow with each row.
-                positions += sorted(p for (p,) in found)
-        except sqlite3.IntegrityError as exc:
-            raise ConcurrencyError(stream_id, expected, None) from exc
-        return positions
+        return _insert(self._driver(conn), stream_id, expected, self._datetime(at), events)
 
     def advance(self, conn: Connection, advance: Advance) -> bool:
-        params = (advance.turns, self._datetime(advance.at), advance.last_version)
-        cursor = self._driver(conn).execute(_SQLITE_ADVANCE, (*params, advance.session_id))
-        return cursor.rowcount == 1
+        return _advance(self._driver(conn), advance, self._datetime(advance.at))
+
+    def snapshot(self, conn: Connection, stream_id: str, pending: PendingSnapshot) -> None:
+        driver, version = self._driver(conn), pending.version
+        driver.execute(_SQLITE_SNAPSHOT_DROP, (stream_id, version))
+        taken_at, state = self._datetime(pending.clock()), self._json(pending.state())
+        driver.execute(
+            _SQLITE_SNAPSHOT, (stream_id, version, pending.state_version, taken_at, state)
+        )
+        found = driver.execute(_SQLITE_KEPT, (stream_id, max(pending.keep, 1) - 1)).fetchone()
+        if found is not None:
+            driver.execute(_SQLITE_SNAPSHOTS_DROP, (stream_id, found[0]))
+
+    def append_plain(
+        self,
+        conn: Connection,
+        stream_id: str,
+        expected: int,
+        at: datetime,
+        events: Sequence[Event],
+        plan: Sequence[Advance],
+        pending: PendingSnapshot | None,
+    ) -> list[int] | None:
+        driver, stamp = self._driver(conn), self._datetime(at)
+        driver.execute("BEGIN IMMEDIATE")
+        try:
+            actual = _version(driver, stream_id)
+            if actual != expected:
+                raise ConcurrencyError(stream_id, expected, actual)
+            positions = _insert(driver, stream_id, expected, stamp, events)
+            for a in plan:
+                if not _advance(driver, a, stamp if a.at is at else self._datetime(a.at)):
+                    driver.execute("ROLLBACK")
+                    return None
+            if pending is not None:
+                self.snapshot(conn, stream_id, pending)
+            driver.execute("COMMIT")
+        except BaseException:
+            if driver.in_transaction:
+                driver.execute("ROLLBACK")
+            raise
+        return positions
 
 
-def _bind_processor(dialect: Dialect) -> Callable[[datetime], Any]:
+def _version(driver: sqlite3.Connection, stream_id: str) -> int:
+    (found,) = driver.execute(_SQLITE_VERSION, (stream_id,)).fetchone()
+    return int(found or 0)
+
+
+def _insert(
+    driver: sqlite3.Connection, stream_id: str, expected: int, stamp: Any, events: Sequence[Event]
+) -> list[int]:
+    values: list[Any] = []
+    for version, event in enumerate(events, expected + 1):
+        event_type, schema_version, session_id, payload = mapper.encode_json(event)
+        values += (stream_id, version, session_id, event_type, schema_version, stamp, payload)
+    width, positions = len(_EVENT_COLUMNS), []
+    try:
+        for start in range(0, len(events), _ROWS_PER_INSERT):
+            chunk = values[start * width : (start + _ROWS_PER_INSERT) * width]
+            found = driver.execute(_insert_sql(len(chunk) // width), chunk).fetchall()
+            # RETURNING has no promised order; AUTOINCREMENT positions grow with each row.
+            positions += sorted(p for (p,) in found)
+    except sqlite3.IntegrityError as exc:
+        raise ConcurrencyError(stream_id, expected, None) from exc
+    return positions
+
+
+def _advance(driver: sqlite3.Connection, advance: Advance, stamp: Any) -> bool:
+    params = (advance.turns, stamp, advance.last_version, advance.session_id)
+    return driver.execute(_SQLITE_ADVANCE, params).rowcount == 1
+
+
+def datetime_binder(dialect: Dialect) -> Callable[[datetime], Any]:
     """How SQLAlchemy's DateTime(timezone=True) binds a datetime on this dialect."""
-    column_type = t.events.c.recorded_at.type.dialect_impl(dialect)
-    process = column_type.bind_processor(dialect)
+    return _binder(t.events.c.recorded_at, dialect)
+
+
+def _binder(column: ColumnElement[Any], dialect: Dialect) -> Callable[[Any], Any]:
+    """The bind processor of the column's SQLAlchemy type on this dialect."""
+    process = column.type.dialect_impl(dialect).bind_processor(dialect)
     return process if process is not None else (lambda value: value)
 
 

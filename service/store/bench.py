@@ -5,6 +5,14 @@ Run as `python -m showme.service.store.bench [--json]`. The learner is a paramet
 stand-ins of `synthetic.py`. Resume is measured at its worst: the last snapshot sits
 as far behind the head as the snapshot policy allows, so its events must be read,
 decoded and folded too.
+
+Append is measured side by side with plain `sqlite3` writing the same rows from the same
+events (`raw_sqlite3_...`), and with plain `sqlite3` given those rows already encoded
+(`raw_sqlite3_preencoded_...`, SQLite's floor); see `plain_writer.py`. They take turns,
+a few exchanges each, so that all see the same machine (others' fsyncs and processes
+come and go), and each reports its median rate over its turns. The learner's fold runs
+before any clock starts; the store's figure includes everything `append` does (version
+check, encoding, positions read back, snapshot dumps).
 """
 
 from __future__ import annotations
@@ -18,11 +26,13 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
+from itertools import accumulate
 from pathlib import Path
 from typing import Any, Generic, TypeVar
 
 from showme.schema.events import Event
 from showme.service.store import SnapshotPolicy, Synchronous, open_store, resume
+from showme.service.store.plain_writer import PlainWriter
 from showme.service.store.port import JsonObject
 from showme.service.store.synthetic import exchange, fold_beliefs, initial_beliefs, session_started
 
@@ -52,7 +62,7 @@ def run_store_bench(
     make_exchange: ExchangeMaker = exchange,
     make_start: StartMaker = session_started,
     lengths: Sequence[int] = (1000, 10000, 100000),
-    append_exchanges: int = 400,
+    append_exchanges: int = 2000,
     snapshot_every: int = 250,
     workdir: Path | None = None,
 ) -> dict[str, Any]:
@@ -62,10 +72,14 @@ def run_store_bench(
         per_exchange = _events_per_exchange(make_exchange)
         result: dict[str, Any] = {"backend": "sqlite", "fold": learner.name}
         result["events_per_exchange"] = per_exchange
+        work = _append_work(learner, make_start, make_exchange, append_exchanges)
         for sync in ("FULL", "NORMAL"):
-            rate = _append_rate(folder, sync, learner, make_start, make_exchange, append_exchanges)
-            result[f"exchanges_per_s_{sync.lower()}"] = round(rate, 1)
-            result[f"events_per_s_{sync.lower()}"] = round(rate * per_exchange, 1)
+            rates, key = _append_side_by_side(folder, sync, learner, work), sync.lower()
+            result[f"exchanges_per_s_{key}"] = round(rates["store"], 1)
+            result[f"events_per_s_{key}"] = round(rates["store"] * per_exchange, 1)
+            result[f"raw_sqlite3_exchanges_per_s_{key}"] = round(rates["plain"], 1)
+            result[f"store_over_raw_{key}"] = round(rates["store"] / rates["plain"], 3)
+            result[f"raw_sqlite3_preencoded_exchanges_per_s_{key}"] = round(rates["floor"], 1)
         result.update(
             _resume_and_replay(folder, learner, make_start, make_exchange, lengths, snapshot_every)
         )
@@ -77,31 +91,63 @@ def _events_per_exchange(make: ExchangeMaker, sample: int = 200) -> float:
     return round(statistics.mean(len(make("s", turn, rng)) for turn in range(1, sample + 1)), 2)
 
 
-def _append_rate(
-    folder: Path,
-    sync: Synchronous,
-    learner: LearnerFold[Any],
-    start: StartMaker,
-    make: ExchangeMaker,
-    count: int,
-) -> float:
-    """Exchanges per second, one transaction each, snapshots on as in production."""
-    store = open_store(f"sqlite:///{folder / f'append-{sync}.db'}", synchronous=sync)
-    stream, rng, state = "bench/append", random.Random(1), learner.initial
-    first = start("s")
-    store.append(stream, 0, [first])
-    state = learner.evolve(state, first)
-    version = 1
-    batches = [make("s", turn, rng) for turn in range(1, count + 1)]
-    started = time.perf_counter()
-    for batch in batches:
+@dataclass(frozen=True)
+class AppendWork:
+    """What both append figures write: one session's start and exchanges, with the
+    learner's state after each exchange (folded before any clock starts)."""
+
+    start: Event
+    batches: list[list[Event]]
+    states: list[Any]
+
+
+def _append_work(
+    learner: LearnerFold[Any], start: StartMaker, make: ExchangeMaker, count: int
+) -> AppendWork:
+    rng, first = random.Random(1), start("s")
+    state = learner.evolve(learner.initial, first)
+    batches, states = [], []
+    for turn in range(1, count + 1):
+        batch = make("s", turn, rng)
         for event in batch:
             state = learner.evolve(state, event)
-        store.append(stream, version, batch, state=partial(learner.dump, state))
-        version += len(batch)
-    elapsed = time.perf_counter() - started
+        batches.append(batch)
+        states.append(state)
+    return AppendWork(first, batches, states)
+
+
+def _append_side_by_side(
+    folder: Path, sync: Synchronous, learner: LearnerFold[Any], work: AppendWork, chunk: int = 25
+) -> dict[str, float]:
+    """Exchanges per second through the store (one transaction each, snapshots on), of
+    plain `sqlite3` writing the same rows from the same events, and of plain `sqlite3`
+    given the rows encoded: `chunk` exchanges of each in turn."""
+    stream = "bench/append"
+    store = open_store(f"sqlite:///{folder / f'append-{sync}.db'}", synchronous=sync)
+    store.append(stream, 0, [work.start])
+    plain = PlainWriter(folder / f"plain-{sync}.db", sync, stream, work.start)
+    versions = list(accumulate((len(b) for b in work.batches[:-1]), initial=1))
+    dumps = [partial(learner.dump, s) for s in work.states]
+    together = zip(versions, work.batches, dumps, strict=True)
+    prepared = [plain.prepare(v, b, d) for v, b, d in together]
+    floor = PlainWriter(folder / f"floor-{sync}.db", sync, stream, work.start)
+    contenders: dict[str, Callable[[int], object]] = {
+        "store": lambda i: store.append(stream, versions[i], work.batches[i], state=dumps[i]),
+        "plain": lambda i: plain.write(prepared[i]),
+        "floor": lambda i: floor.write(prepared[i], encoded=True),
+    }
+    rates: dict[str, list[float]] = {name: [] for name in contenders}
+    for at in range(0, len(work.batches), chunk):
+        part = range(at, min(at + chunk, len(work.batches)))
+        for name, write in contenders.items():
+            started = time.perf_counter()
+            for i in part:
+                write(i)
+            rates[name].append(len(part) / (time.perf_counter() - started))
     store.close()
-    return count / elapsed
+    plain.close()
+    floor.close()
+    return {name: statistics.median(found) for name, found in rates.items()}
 
 
 def _build_log(
@@ -191,6 +237,11 @@ def _print_table(result: dict[str, Any]) -> None:
         print(
             f"  append, synchronous={sync.upper():<6} {result[f'exchanges_per_s_{sync}']:>9} "
             f"exchanges/s  {result[f'events_per_s_{sync}']:>9} events/s"
+        )
+        print(
+            f"    plain sqlite3, same rows {result[f'raw_sqlite3_exchanges_per_s_{sync}']:>9} "
+            f"exchanges/s  store/raw {result[f'store_over_raw_{sync}']}; rows pre-encoded "
+            f"{result[f'raw_sqlite3_preencoded_exchanges_per_s_{sync}']}"
         )
     for length, ms in result["resume_ms"].items():
         print(

@@ -53,7 +53,7 @@ def encode(event: Event) -> tuple[str, int, str, dict[str, Any]]:
 def encode_json(event: Event) -> tuple[str, int, str, str]:
     """`encode` with the payload as JSON text, serialized by pydantic in one pass: the
     append hot path. The same JSON value as `encode`'s payload, written compactly."""
-    payload = event.model_dump_json(exclude=_EXCLUDED)
+    payload = event.__pydantic_serializer__.to_json(event, exclude=_EXCLUDED).decode()
     return event.type, current_versions()[event.type], event.session_id, payload
 
 

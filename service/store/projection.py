@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from datetime import datetime
+from typing import Any
 
 from showme.schema.events import (
     Event,
@@ -44,14 +45,17 @@ def advances(placed: Sequence[Placed]) -> list[Advance] | None:
     """The projection of `placed` as advances, one per session in order of appearance;
     None when one of them is a lifecycle event and needs `project`. Equal to folding the
     events with `project` wherever the session's row exists already."""
-    found: dict[str, Advance] = {}
+    found: dict[str, list[Any]] = {}
     for version, at, event in placed:
         if isinstance(event, LIFECYCLE):
             return None
-        before = found.get(event.session_id)
-        turns = (before.turns if before else 0) + isinstance(event, TurnExchanged)
-        found[event.session_id] = Advance(event.session_id, turns, at, version)
-    return list(found.values())
+        row = found.get(event.session_id)
+        if row is None:
+            found[event.session_id] = [isinstance(event, TurnExchanged), at, version]
+        else:
+            row[0] += isinstance(event, TurnExchanged)
+            row[1], row[2] = at, version
+    return [Advance(s, int(turns), at, v) for s, (turns, at, v) in found.items()]
 
 
 def project(

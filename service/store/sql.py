@@ -18,13 +18,18 @@ from datetime import datetime
 from itertools import groupby
 from typing import Any
 
-from sqlalchemy import Connection, Engine, Row, delete, insert, select, update
+from sqlalchemy import Connection, Engine, Row, insert, select, update
 from sqlalchemy.exc import OperationalError
 
 from showme.schema.events import Event
 from showme.service.store import leases
 from showme.service.store import tables as t
-from showme.service.store.append import AppendStatements, insert_rows, statements_for
+from showme.service.store.append import (
+    AppendStatements,
+    PendingSnapshot,
+    insert_rows,
+    statements_for,
+)
 from showme.service.store.engine import WRITER
 from showme.service.store.errors import ConcurrencyError, DatabaseLockedError
 from showme.service.store.port import (
@@ -87,12 +92,23 @@ class SqlAlchemyEventStore(EventStore):
         now = self._clock()
         placed = [(expected_version + i, now, e) for i, e in enumerate(events, 1)]
         new_version = expected_version + len(events)
+        pending = None
+        if state is not None and self.policy.due(expected_version, new_version):
+            pending = self._pending(new_version, state)
+        plan = advances(placed)
+        if plan is not None:
+            with self._held() as conn:
+                hot = self._hot.append_plain(
+                    conn, stream_id, expected_version, now, events, plan, pending
+                )
+            if hot is not None:
+                return hot
         with self._writer() as conn:
             self._check_version(conn, stream_id, expected_version)
             positions = self._hot.insert(conn, stream_id, expected_version, now, events)
             self._project(conn, stream_id, placed)
-            if state is not None and self.policy.due(expected_version, new_version):
-                self._put_snapshot(conn, stream_id, new_version, state())
+            if pending is not None:
+                self._hot.snapshot(conn, stream_id, pending)
         return positions
 
     def import_records(self, records: Sequence[StoredRecord]) -> list[int]:
@@ -152,21 +168,11 @@ class SqlAlchemyEventStore(EventStore):
     def _put_snapshot(
         self, conn: Connection, stream_id: str, version: int, state: JsonObject
     ) -> None:
-        ours = t.snapshots.c.stream_id == stream_id
-        conn.execute(delete(t.snapshots).where(ours, t.snapshots.c.version == version))
-        conn.execute(
-            insert(t.snapshots).values(
-                stream_id=stream_id,
-                version=version,
-                state_version=self.policy.state_version,
-                taken_at=self._clock(),
-                state=state,
-            )
-        )
-        kept = select(t.snapshots.c.version).where(ours).order_by(t.snapshots.c.version.desc())
-        oldest_kept = conn.execute(kept.offset(max(self.policy.keep, 1) - 1).limit(1)).scalar()
-        if oldest_kept is not None:
-            conn.execute(delete(t.snapshots).where(ours, t.snapshots.c.version < oldest_kept))
+        self._hot.snapshot(conn, stream_id, self._pending(version, lambda: state))
+
+    def _pending(self, version: int, state: StateSource) -> PendingSnapshot:
+        keep, state_version = self.policy.keep, self.policy.state_version
+        return PendingSnapshot(version, state_version, keep, state, self._clock)
 
     # -- reading ---------------------------------------------------------------------
 
@@ -263,15 +269,19 @@ class SqlAlchemyEventStore(EventStore):
 
     @contextmanager
     def _writer(self) -> Iterator[Connection]:
-        """One transaction on the held writer connection, one thread at a time. A failure
-        other than a version conflict drops the connection: the next write opens a new one."""
+        """One transaction on the held writer connection."""
+        with self._held() as conn, conn.begin():
+            yield conn
+
+    @contextmanager
+    def _held(self) -> Iterator[Connection]:
+        """The writer connection, opened once and held, one thread at a time. A failure
+        other than a version conflict drops it: the next write opens a new one."""
         with self._write_lock, self._translate_locks():
             if self._writer_conn is None:
                 self._writer_conn = self.engine.connect().execution_options(**{WRITER: True})
-            conn = self._writer_conn
             try:
-                with conn.begin():
-                    yield conn
+                yield self._writer_conn
             except ConcurrencyError:
                 raise
             except BaseException:

@@ -52,6 +52,11 @@ def stream_version_of(conn: Connection, stream_id: str) -> int:
     return int(conn.execute(query).scalar() or 0)
 
 
+def record_of(stream_id: str, version: int, at: datetime, event: Event) -> StoredRecord:
+    event_type, schema_version, session_id, payload = mapper.encode(event)
+    return StoredRecord(stream_id, version, session_id, event_type, schema_version, at, payload)
+
+
 def row_values(r: StoredRecord) -> dict[str, Any]:
     return {
         "stream_id": r.stream_id,

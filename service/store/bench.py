@@ -162,10 +162,11 @@ def _build_log(
     """A stream of at least `length` events, with a snapshot `tail` events behind its head."""
     store = open_store(url, synchronous="NORMAL", policy=SnapshotPolicy(every=0))
     rng, state, turn = random.Random(length), learner.initial, 0
-    log: list[Event] = [start(stream)]
+    session = stream.replace("/", "-")  # a session id is a plain name; a stream may nest
+    log: list[Event] = [start(session)]
     while len(log) < length:
         turn += 1
-        log += make(stream, turn, rng)
+        log += make(session, turn, rng)
     snap_at = max(1, len(log) - tail)
     for event in log[:snap_at]:
         state = learner.evolve(state, event)

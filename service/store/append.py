@@ -1,24 +1,27 @@
 """The append hot path: the three statements a turn exchange runs, built once per store.
 
 A plain exchange reads its stream's version (under the write lock), inserts its events in
-one multi-row INSERT, and advances its session's row (turns, clock, version) in one
-UPDATE. Everything rarer (a lifecycle event's full projection, snapshots, imports) stays
-in `sql.py` on SQLAlchemy Core, in a transaction SQLAlchemy manages on the same writer
-connection, and may use these statements inside it too.
+one batch, and advances its session's row (turns, clock, version) in one UPDATE.
+Everything rarer (a lifecycle event's full projection, imports) stays in `sql.py` on
+SQLAlchemy Core, in a transaction SQLAlchemy manages on the same writer connection, and
+may use these statements inside it too.
 
 `CoreStatements` is the path for PostgreSQL (and any other database): SQLAlchemy Core
 statements built once, events inserted as one batch (`insertmanyvalues` with RETURNING).
 
 `SqliteStatements` is for speed, and makes **raw `sqlite3` driver calls** on the DBAPI
 connection under the store's writer, which SQLAlchemy opened and configured (PRAGMAs).
-Per exchange SQLAlchemy's statement building, result handling and transaction events
+Per exchange, SQLAlchemy's statement building, result handling and transaction events
 cost about three times what SQLite itself takes, and on SQLite its multi-row insert with
 ordered RETURNING falls back to one statement per row. So a plain exchange (no lifecycle
-event, no snapshot due) runs as one raw transaction, `BEGIN IMMEDIATE` to `COMMIT`, in
-`append_plain`; when it finds no session row to advance it rolls back and the store
-takes the general path. The `sqlite3` module keeps every statement prepared (its cache is
-keyed by the SQL text), datetimes are bound with the very bind processor of the column's
-SQLAlchemy type, and a payload is the JSON pydantic writes in one pass
+event; its snapshot, when one is due, included) runs as one raw transaction, `BEGIN
+IMMEDIATE` to `COMMIT`, in `append_plain`; when it finds no session row to advance it
+rolls back and the store takes the general path. The `sqlite3` module keeps every
+statement prepared (its cache is keyed by the SQL text). The events go in by one
+`executemany`, and their positions follow from `last_insert_rowid()`: AUTOINCREMENT hands
+a writer holding the write lock consecutive positions, and reading them back with
+RETURNING cost more than the inserts. Datetimes are bound with the very bind processor
+of the column's SQLAlchemy type, a payload is the JSON pydantic writes in one pass
 (`mapper.encode_json`): the same rows as the Core path writes, the payload text compact.
 """
 
@@ -29,7 +32,6 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from datetime import datetime
-from functools import lru_cache
 from typing import Any
 
 from sqlalchemy import (
@@ -61,8 +63,6 @@ _EVENT_COLUMNS = (
     "recorded_at",
     "payload",
 )
-_ROWS_PER_INSERT = 128
-"""7 x 128 bound values, under the 999 older SQLite builds allow in one statement."""
 
 
 class AppendStatements(ABC):
@@ -178,15 +178,7 @@ class CoreStatements(AppendStatements):
             conn.execute(delete(t.snapshots).where(ours, t.snapshots.c.version < oldest_kept))
 
 
-@lru_cache(maxsize=_ROWS_PER_INSERT)
-def _insert_sql(rows: int) -> str:
-    one = "(" + ", ".join("?" * len(_EVENT_COLUMNS)) + ")"
-    return (
-        f"INSERT INTO events ({', '.join(_EVENT_COLUMNS)}) "
-        f"VALUES {', '.join([one] * rows)} RETURNING position"
-    )
-
-
+_SQLITE_INSERT = f"INSERT INTO events ({', '.join(_EVENT_COLUMNS)}) VALUES ({', '.join('?' * 7)})"
 _SQLITE_VERSION = "SELECT max(stream_version) FROM events WHERE stream_id = ?"
 _SQLITE_ADVANCE = (
     "UPDATE sessions SET turns = turns + ?, updated_at = ?, last_version = ? WHERE session_id = ?"
@@ -276,20 +268,18 @@ def _version(driver: sqlite3.Connection, stream_id: str) -> int:
 def _insert(
     driver: sqlite3.Connection, stream_id: str, expected: int, stamp: Any, events: Sequence[Event]
 ) -> list[int]:
-    values: list[Any] = []
+    rows = []
     for version, event in enumerate(events, expected + 1):
         event_type, schema_version, session_id, payload = mapper.encode_json(event)
-        values += (stream_id, version, session_id, event_type, schema_version, stamp, payload)
-    width, positions = len(_EVENT_COLUMNS), []
+        rows.append((stream_id, version, session_id, event_type, schema_version, stamp, payload))
     try:
-        for start in range(0, len(events), _ROWS_PER_INSERT):
-            chunk = values[start * width : (start + _ROWS_PER_INSERT) * width]
-            found = driver.execute(_insert_sql(len(chunk) // width), chunk).fetchall()
-            # RETURNING has no promised order; AUTOINCREMENT positions grow with each row.
-            positions += sorted(p for (p,) in found)
+        driver.executemany(_SQLITE_INSERT, rows)
     except sqlite3.IntegrityError as exc:
         raise ConcurrencyError(stream_id, expected, None) from exc
-    return positions
+    # AUTOINCREMENT gives each row the next position, and nobody else writes while we hold
+    # the write lock: the rows took the positions up to the last one, one after another.
+    (last,) = driver.execute("SELECT last_insert_rowid()").fetchone()
+    return list(range(last - len(rows) + 1, last + 1))
 
 
 def _advance(driver: sqlite3.Connection, advance: Advance, stamp: Any) -> bool:
@@ -309,8 +299,7 @@ def _binder(column: ColumnElement[Any], dialect: Dialect) -> Callable[[Any], Any
 
 
 def statements_for(dialect: Dialect) -> AppendStatements:
-    """The raw path on `sqlite3` with RETURNING (SQLite 3.35+), Core everywhere else."""
-    pysqlite = dialect.name == "sqlite" and dialect.driver == "pysqlite"
-    if pysqlite and sqlite3.sqlite_version_info >= (3, 35):
+    """The raw path on `sqlite3`, Core everywhere else."""
+    if dialect.name == "sqlite" and dialect.driver == "pysqlite":
         return SqliteStatements(dialect)
     return CoreStatements()

@@ -9,8 +9,10 @@ decoded and folded too.
 Append is measured side by side with plain `sqlite3` writing the same rows from the same
 events (`raw_sqlite3_...`), and with plain `sqlite3` given those rows already encoded
 (`raw_sqlite3_preencoded_...`, SQLite's floor); see `plain_writer.py`. They take turns,
-a few exchanges each, so that all see the same machine (others' fsyncs and processes
-come and go), and each reports its median rate over its turns. The learner's fold runs
+25 exchanges each, so that all see the same machine, and each reports the rate of its
+fastest turn, as `timeit` takes the best of its repeats: on a shared machine other
+processes and their fsyncs only ever add time, and more often to the longer turns, which
+a median then counts against whoever does more per exchange. The learner's fold runs
 before any clock starts; the store's figure includes everything `append` does (version
 check, encoding, positions read back, snapshot dumps).
 """
@@ -147,7 +149,7 @@ def _append_side_by_side(
     store.close()
     plain.close()
     floor.close()
-    return {name: statistics.median(found) for name, found in rates.items()}
+    return {name: max(found) for name, found in rates.items()}
 
 
 def _build_log(

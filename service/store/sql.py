@@ -1,4 +1,4 @@
-"""The event store on SQLAlchemy 2.x Core: SQLite files and PostgreSQL, one code path.
+"""The event store on SQLAlchemy 2.x Core: SQLite files and PostgreSQL.
 
 Every write is one transaction on the store's writer connection (BEGIN IMMEDIATE on
 SQLite), which is opened once and held: check the stream version, insert the events, fold

@@ -80,7 +80,7 @@ class LearnerState:
         return recognised_patterns(self.spec, self.rules)
 
 
-def _started(state: LearnerState, event: SessionStarted) -> LearnerState:
+def _started(state: LearnerState, event: SessionStarted, version: int) -> LearnerState:
     return replace(
         state,
         learner=event.learner,
@@ -94,10 +94,11 @@ def _started(state: LearnerState, event: SessionStarted) -> LearnerState:
         sessions=state.sessions + 1,
         status="running",
         paused_by=None,
+        version=version,
     )
 
 
-def _exchanged(state: LearnerState, event: TurnExchanged) -> LearnerState:
+def _exchanged(state: LearnerState, event: TurnExchanged, version: int) -> LearnerState:
     act = event.agent.act
     asked = state.asked
     rule = getattr(act, "rule", None)
@@ -114,6 +115,7 @@ def _exchanged(state: LearnerState, event: TurnExchanged) -> LearnerState:
         no_more_rules=no_more,
         doubted_no_more=doubted,
         status=status,
+        version=version,
     )
 
 
@@ -129,40 +131,42 @@ def _heard_no_more(state: LearnerState) -> tuple[bool, bool]:
     return True, state.doubted_no_more
 
 
-def _rule_initialized(state: LearnerState, event: RuleInitialized) -> LearnerState:
+def _rule_initialized(state: LearnerState, event: RuleInitialized, version: int) -> LearnerState:
     rule = Rule(
         id=event.rule,
         player=event.player,
         base=Pattern(pivot=event.pivot, pieces=frozenset(event.pattern)),
     )
-    return replace(state, rules=(*state.rules, rule))
+    return replace(state, rules=(*state.rules, rule), version=version)
 
 
-def _belief_updated(state: LearnerState, event: BeliefUpdated) -> LearnerState:
+def _belief_updated(state: LearnerState, event: BeliefUpdated, version: int) -> LearnerState:
     rules = list(state.rules)
     index = event.rule - 1
     rules[index] = rules[index].with_belief(event.component, event.position, event.after)
-    return replace(state, rules=tuple(rules))
+    return replace(state, rules=tuple(rules), version=version)
 
 
 def evolve(state: LearnerState, event: Event) -> LearnerState:
-    state = replace(state, version=state.version + 1)
+    version = state.version + 1  # set by the one `replace` of each event: a state is big
     if isinstance(event, SessionStarted):
-        return _started(state, event)
+        return _started(state, event, version)
     if isinstance(event, TurnExchanged):
-        return _exchanged(state, event)
+        return _exchanged(state, event, version)
     if isinstance(event, RuleInitialized):
-        return _rule_initialized(state, event)
+        return _rule_initialized(state, event, version)
     if isinstance(event, BeliefUpdated):
-        return _belief_updated(state, event)
+        return _belief_updated(state, event, version)
     if isinstance(event, SessionPaused):
-        return replace(state, status="paused", paused_by=event.cause)
+        return replace(state, status="paused", paused_by=event.cause, version=version)
     if isinstance(event, SessionResumed):
-        return replace(state, status="running", session_id=event.session_id, paused_by=None)
+        return replace(
+            state, status="running", session_id=event.session_id, paused_by=None, version=version
+        )
     if isinstance(event, SessionFinished):
-        return replace(state, status="finished")
+        return replace(state, status="finished", version=version)
     if isinstance(event, DemonstrationObserved):
-        return state
+        return replace(state, version=version)
     raise TypeError(f"no fold for event {type(event).__name__}")
 
 

@@ -64,25 +64,24 @@ def project(
     """The session's row after `event` (stored at `version` of `stream_id`, at `at`)."""
     if row is None:
         row = _opened(stream_id, version, at, event)
-    row = replace(row, updated_at=at, last_version=version)
+    changes: dict[str, object] = {"updated_at": at, "last_version": version}
     if isinstance(event, SessionStarted):
-        return replace(
-            row,
+        changes.update(
             learner=event.learner,
             game=event.game,
             policy=event.policy,
             teacher=event.teacher,
             status="active",
         )
-    if isinstance(event, TurnExchanged):
-        return replace(row, turns=row.turns + 1)
-    if isinstance(event, SessionPaused):
-        return replace(row, status="paused", reason=event.reason)
-    if isinstance(event, SessionResumed):
-        return replace(row, status="active", reason=event.reason)
-    if isinstance(event, SessionFinished):
-        return replace(row, status="finished", finished_at=at, reason=event.reason)
-    return row
+    elif isinstance(event, TurnExchanged):
+        changes["turns"] = row.turns + 1
+    elif isinstance(event, SessionPaused):
+        changes.update(status="paused", reason=event.reason)
+    elif isinstance(event, SessionResumed):
+        changes.update(status="active", reason=event.reason)
+    elif isinstance(event, SessionFinished):
+        changes.update(status="finished", finished_at=at, reason=event.reason)
+    return replace(row, **changes)  # type: ignore[arg-type]
 
 
 def _opened(stream_id: str, version: int, at: datetime, event: Event) -> SessionSummary:

@@ -34,8 +34,10 @@ class LearnerLease:
         self.name, self.holder = learner_lease(learner), this_process("teach")
 
     def renew(self) -> None:
-        other = self.store.claim_lease(self.name, self.holder, LEASE_TTL_S)
-        if other is not None:
+        self._refuse(self.store.claim_lease(self.name, self.holder, LEASE_TTL_S))
+
+    def _refuse(self, other: str | None) -> None:
+        if other is not None and other != self.holder:
             raise LeaseHeldError(
                 f"learner {self.learner!r} is being taught by {other.rsplit(':', 1)[0]}: "
                 "wait for it to finish, or teach another learner"
@@ -43,6 +45,7 @@ class LearnerLease:
 
     def __enter__(self) -> LearnerLease:
         refuse_if_served(self.store, f"teach {self.learner!r}")
+        self._refuse(self.store.lease_holder(self.name))  # a read: never waits on a writer
         self.renew()
         return self
 

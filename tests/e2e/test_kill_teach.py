@@ -100,8 +100,9 @@ def _cpu_hog() -> Iterator[None]:
 def test_two_writers_on_one_learner_the_later_always_loses(tmp_path: Path) -> None:
     """20 races under a CPU hog: the second `teach` starts while the first holds the
     learner; the second always gets the one-line conflict and writes nothing, the first
-    always finishes its session."""
-    slow = [*TEACH, "--max-turns", "12", "--pace", "0.2"]
+    always finishes its session. The first is frozen (SIGSTOP) while the second runs: a
+    live holder that is merely slow, however slow, is never taken over."""
+    slow = [*TEACH, "--max-turns", "8", "--pace", "0.05"]
     with _cpu_hog():
         for race in range(20):
             db = tmp_path / f"race-{race}.db"
@@ -110,10 +111,14 @@ def test_two_writers_on_one_learner_the_later_always_loses(tmp_path: Path) -> No
             )
             deadline = time.monotonic() + 60
             while not _lease_taken(db) and time.monotonic() < deadline:
-                time.sleep(0.05)
-            second = subprocess.run(
-                [*slow, "--db", str(db)], capture_output=True, text=True, timeout=120
-            )
+                time.sleep(0.02)
+            first.send_signal(signal.SIGSTOP)
+            try:
+                second = subprocess.run(
+                    [*slow, "--db", str(db)], capture_output=True, text=True, timeout=120
+                )
+            finally:
+                first.send_signal(signal.SIGCONT)
             out, err = first.communicate(timeout=120)
             assert first.returncode == 0, err
             assert json.loads(out)["turns"][-1]["agent"]["act"] == "Finish"

@@ -13,6 +13,8 @@ import random
 from collections.abc import Iterator
 from typing import Any
 
+from showme.clients.bench.resume import dialogd_resume_ms
+from showme.clients.bench.store_figures import LearnerFold, run_store_bench
 from showme.clients.simulated.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, SessionStarted
@@ -22,7 +24,6 @@ from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.snapshot import SNAPSHOT_VERSION, state_from_json, state_to_json
 from showme.service.sessions.local import open_locally
 from showme.service.sessions.ports import CountingSessionIds
-from showme.service.store.bench import LearnerFold, run_store_bench
 
 LEARNER: LearnerFold[LearnerState] = LearnerFold(
     "learning core", LearnerState(), evolve, state_to_json, state_from_json, SNAPSHOT_VERSION
@@ -33,7 +34,7 @@ PARAMS = {"p_u": 5e-5, "max_turns": 10**7, "noise": 0.1}
 def start(session_id: str) -> Event:
     return SessionStarted(
         session_id=session_id,
-        learner="bench",
+        learner=session_id,  # a learner is its stream: the long logs are named so
         game="connect4",
         policy="semi-random",
         seed=7,
@@ -81,7 +82,23 @@ class RealExchanges:
         return next(self._batches)
 
 
-def run(lengths: tuple[int, ...] = (1000, 10000, 100000)) -> dict[str, Any]:
+def run(
+    lengths: tuple[int, ...] = (1000, 10000, 100000), append_exchanges: int = 2000
+) -> dict[str, Any]:
+    first = start("bench")
+    assert isinstance(first, SessionStarted)
+    command = StartSession(
+        learner=first.learner,
+        game=first.game,
+        policy=first.policy,
+        seed=first.seed,
+        params=first.params,
+    )
     return run_store_bench(
-        learner=LEARNER, make_exchange=RealExchanges(), make_start=start, lengths=lengths
+        learner=LEARNER,
+        make_exchange=RealExchanges(),
+        make_start=start,
+        lengths=lengths,
+        append_exchanges=append_exchanges,
+        on_logs=lambda url, streams: dialogd_resume_ms(url, streams, command),
     )

@@ -166,13 +166,13 @@ def cmd_db_upgrade(args: argparse.Namespace) -> int:
 
 def cmd_bench_store(args: argparse.Namespace) -> int:
     from showme.clients.bench.store import run
-    from showme.service.store.bench import _print_table
+    from showme.clients.bench.store_figures import print_table
 
-    result = run(tuple(args.lengths))
+    result = run(tuple(args.lengths), args.exchanges)
     if args.json:
         print(json.dumps(result))
     else:
-        _print_table(result)
+        print_table(result)
     return 0
 
 
@@ -226,5 +226,8 @@ def register_bench(bench_sub: Any) -> None:
         nargs="+",
         default=[1000, 10000, 100000],
         help="log lengths (events) for the resume figures",
+    )
+    p.add_argument(
+        "--exchanges", type=int, default=2000, help="exchanges appended per durability mode"
     )
     p.set_defaults(run=cmd_bench_store)

@@ -7,6 +7,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import pytest
+from synthetic import exchange, session_started
 
 from showme.schema.events import SessionFinished, TurnExchanged
 from showme.service.store import (
@@ -17,7 +18,6 @@ from showme.service.store import (
     resolve_db_url,
 )
 from showme.service.store.projection import project
-from showme.service.store.synthetic import exchange, session_started
 
 
 def test_the_db_url_comes_from_the_flag_then_the_environment_then_the_data_dir(

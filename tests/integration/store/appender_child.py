@@ -9,9 +9,10 @@ from __future__ import annotations
 import random
 import sys
 
+from synthetic import exchange, fold_beliefs, initial_beliefs
+from synthetic import session_started as started
+
 from showme.service.store import SnapshotPolicy, open_store
-from showme.service.store.synthetic import exchange, fold_beliefs, initial_beliefs
-from showme.service.store.synthetic import session_started as started
 
 STREAM = "learner/killed/connect4"
 

@@ -15,6 +15,12 @@ from pathlib import Path
 
 import pytest
 from sqlalchemy import insert
+from synthetic import (
+    exchange,
+    fold_beliefs,
+    initial_beliefs,
+    session_started,
+)
 
 from showme.schema.events import (
     Event,
@@ -31,12 +37,6 @@ from showme.service.store import (
     UnknownEventTypeError,
     open_store,
     resume,
-)
-from showme.service.store.synthetic import (
-    exchange,
-    fold_beliefs,
-    initial_beliefs,
-    session_started,
 )
 from showme.service.store.tables import events as events_table
 

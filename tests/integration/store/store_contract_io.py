@@ -12,12 +12,12 @@ from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.runtime.migration import MigrationContext
 from sqlalchemy import create_engine, inspect, text
+from synthetic import exchange, session_started
 
 from showme.migrations import alembic_config, current_revision, head_revision
 from showme.schema.events import TurnExchanged
 from showme.service.store import ImportFileError, open_store
 from showme.service.store.jsonl import export_jsonl, import_jsonl
-from showme.service.store.synthetic import exchange, session_started
 from showme.service.store.tables import metadata
 
 LEARNER = "learner/ada/connect4"

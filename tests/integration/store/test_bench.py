@@ -4,14 +4,26 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
+from synthetic import exchange, fold_beliefs, initial_beliefs, session_started
 
-from showme.service.store.bench import main, run_store_bench
+from showme.clients.bench.store_figures import LearnerFold, run_store_bench
+from showme.clients.cli import main
+
+SYNTHETIC: LearnerFold[Any] = LearnerFold("synthetic", initial_beliefs(), fold_beliefs, dict, dict)
 
 
 def test_the_bench_reports_every_figure(tmp_path: Path) -> None:
-    result = run_store_bench(lengths=(300, 600), append_exchanges=60, workdir=tmp_path)
+    result = run_store_bench(
+        learner=SYNTHETIC,
+        make_exchange=exchange,
+        make_start=session_started,
+        lengths=(300, 600),
+        append_exchanges=60,
+        workdir=tmp_path,
+    )
     for key in ("exchanges_per_s_full", "exchanges_per_s_normal", "replay_events_per_s"):
         assert result[key] > 0
     for sync in ("full", "normal"):
@@ -22,6 +34,8 @@ def test_the_bench_reports_every_figure(tmp_path: Path) -> None:
 
 
 def test_the_bench_prints_one_json_object(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["--json", "--lengths", "100"]) == 0
+    """The real learner, and dialogd's resume through the daemon's code path."""
+    assert main(["bench", "store", "--json", "--lengths", "300", "--exchanges", "30"]) == 0
     printed = json.loads(capsys.readouterr().out)
-    assert set(printed["resume_ms"]) == {"100"}
+    assert set(printed["resume_ms"]) == set(printed["dialogd_resume_ms"]) == {"300"}
+    assert printed["dialogd_resume_ms"]["300"] > 0

@@ -19,10 +19,10 @@ from pathlib import Path
 
 import pytest
 from appender_child import STREAM
+from synthetic import fold_beliefs, initial_beliefs
 
 from showme.schema.events import BeliefUpdated, SessionStarted, TurnExchanged
 from showme.service.store import EventStore, RecordedEvent, open_store, resume
-from showme.service.store.synthetic import fold_beliefs, initial_beliefs
 
 CHILD = Path(__file__).with_name("appender_child.py")
 KILLS = 12

@@ -12,12 +12,12 @@ from pathlib import Path
 import pytest
 from store_contract import LEARNER, StoreContract, session_log
 from store_contract_io import IoContract
+from synthetic import session_started
 
 from showme.schema.events import SessionFinished
 from showme.service.store import DatabaseLockedError, SqlAlchemyEventStore, open_store
 from showme.service.store.append import CoreStatements, SqliteStatements
 from showme.service.store.engine import create_store_engine, sqlite_path
-from showme.service.store.synthetic import session_started
 
 
 def _dump(url: str) -> tuple[list[tuple[object, ...]], list[tuple[object, ...]]]:

@@ -1,8 +1,8 @@
 """`showme bench store`: append throughput, resume time and replay speed of the store.
 
-Run as `python -m showme.service.store.bench [--json]`. The learner is a parameter
-(`LearnerFold`): until the learning core is plugged in, exchanges and the fold are the
-stand-ins of `synthetic.py`. Resume is measured at its worst: the last snapshot sits
+`showme bench store` runs it with the real learner (`clients/bench/store.py`); the learner
+is a parameter (`LearnerFold`), so the suite runs it quickly with the stand-ins of
+`tools/synthetic.py`. Resume is measured at its worst: the last snapshot sits
 as far behind the head as the snapshot policy allows, so its events must be read,
 decoded and folded too.
 
@@ -19,8 +19,6 @@ check, encoding, positions read back, snapshot dumps).
 
 from __future__ import annotations
 
-import argparse
-import json
 import random
 import statistics
 import tempfile
@@ -32,11 +30,10 @@ from itertools import accumulate
 from pathlib import Path
 from typing import Any, Generic, TypeVar
 
+from showme.clients.bench.plain_writer import PlainWriter
 from showme.schema.events import Event
 from showme.service.store import SnapshotPolicy, Synchronous, open_store, resume
-from showme.service.store.plain_writer import PlainWriter
 from showme.service.store.port import JsonObject
-from showme.service.store.synthetic import exchange, fold_beliefs, initial_beliefs, session_started
 
 S = TypeVar("S")
 ExchangeMaker = Callable[[str, int, random.Random], list[Event]]
@@ -55,20 +52,19 @@ class LearnerFold(Generic[S]):
     state_version: int = 1
 
 
-SYNTHETIC: LearnerFold[Any] = LearnerFold("synthetic", initial_beliefs(), fold_beliefs, dict, dict)
-
-
 def run_store_bench(
     *,
-    learner: LearnerFold[Any] = SYNTHETIC,
-    make_exchange: ExchangeMaker = exchange,
-    make_start: StartMaker = session_started,
+    learner: LearnerFold[Any],
+    make_exchange: ExchangeMaker,
+    make_start: StartMaker,
     lengths: Sequence[int] = (1000, 10000, 100000),
     append_exchanges: int = 2000,
     snapshot_every: int = 250,
     workdir: Path | None = None,
+    on_logs: Callable[[str, dict[int, str]], dict[str, Any]] | None = None,
 ) -> dict[str, Any]:
-    """Measure the store on SQLite files in `workdir` (a temporary folder by default)."""
+    """Measure the store on SQLite files in `workdir` (a temporary folder by default).
+    `on_logs(url, streams by length)` measures more on the long logs once they are built."""
     with tempfile.TemporaryDirectory(prefix="showme-bench-") as scratch:
         folder = workdir or Path(scratch)
         per_exchange = _events_per_exchange(make_exchange)
@@ -85,6 +81,9 @@ def run_store_bench(
         result.update(
             _resume_and_replay(folder, learner, make_start, make_exchange, lengths, snapshot_every)
         )
+        if on_logs is not None:
+            streams = {length: f"bench-{length}" for length in lengths}
+            result.update(on_logs(f"sqlite:///{folder / 'resume.db'}", streams))
     return result
 
 
@@ -124,7 +123,7 @@ def _append_side_by_side(
     """Exchanges per second through the store (one transaction each, snapshots on), of
     plain `sqlite3` writing the same rows from the same events, and of plain `sqlite3`
     given the rows encoded: `chunk` exchanges of each in turn."""
-    stream = "bench/append"
+    stream = "bench-append"
     store = open_store(f"sqlite:///{folder / f'append-{sync}.db'}", synchronous=sync)
     store.append(stream, 0, [work.start])
     plain = PlainWriter(folder / f"plain-{sync}.db", sync, stream, work.start)
@@ -211,12 +210,12 @@ def _resume_and_replay(
     with_snapshot: dict[str, float] = {}
     without: dict[str, float] = {}
     for length in lengths:
-        _build_log(url, f"bench/{length}", length, tail, learner, start, make)
-        with_snapshot[str(length)] = _resume_ms(url, f"bench/{length}", learner, True)
-        without[str(length)] = _resume_ms(url, f"bench/{length}", learner, False)
+        _build_log(url, f"bench-{length}", length, tail, learner, start, make)
+        with_snapshot[str(length)] = _resume_ms(url, f"bench-{length}", learner, True)
+        without[str(length)] = _resume_ms(url, f"bench-{length}", learner, False)
     store = open_store(url)
     started = time.perf_counter()
-    events = [r.event for r in store.read(f"bench/{max(lengths)}")]
+    events = [r.event for r in store.read(f"bench-{max(lengths)}")]
     read_s = time.perf_counter() - started
     store.close()
     started, state = time.perf_counter(), learner.initial
@@ -233,7 +232,7 @@ def _resume_and_replay(
     }
 
 
-def _print_table(result: dict[str, Any]) -> None:
+def print_table(result: dict[str, Any]) -> None:
     print(f"event store bench ({result['backend']}, fold: {result['fold']})")
     print(f"  events per exchange      {result['events_per_exchange']}")
     for sync in ("full", "normal"):
@@ -254,20 +253,5 @@ def _print_table(result: dict[str, Any]) -> None:
         )
     print(f"  replay (fold)            {result['replay_events_per_s']:>9} events/s")
     print(f"  read + decode            {result['read_decode_events_per_s']:>9} events/s")
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="showme bench store", description=__doc__)
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--lengths", type=int, nargs="+", default=[1000, 10000, 100000])
-    args = parser.parse_args(argv)
-    result = run_store_bench(lengths=args.lengths)
-    if args.json:
-        print(json.dumps(result))
-    else:
-        _print_table(result)
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    for length, ms in result.get("dialogd_resume_ms", {}).items():
+        print(f"  dialogd resume {length:>7} events: start to next question {ms:>8} ms")

@@ -25,6 +25,7 @@ from showme.schema.events import BeliefUpdated, SessionStarted, TurnExchanged
 from showme.service.store import EventStore, RecordedEvent, open_store, resume
 
 CHILD = Path(__file__).with_name("appender_child.py")
+TOOLS = Path(__file__).resolve().parents[3] / "tools"  # the synthetic stand-ins
 KILLS = 12
 
 
@@ -35,7 +36,7 @@ def _run_and_kill(url: str, delay: float, *, wait_for_first_commit: bool) -> lis
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env={**os.environ, "PYTHONPATH": str(CHILD.parent)},
+        env={**os.environ, "PYTHONPATH": os.pathsep.join([str(CHILD.parent), str(TOOLS)])},
     )
     assert child.stdout is not None
     first: list[str] = []

@@ -287,6 +287,9 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
     store_commands.register(sub)
+    from showme.clients.web.command import register as register_web
+
+    register_web(sub)
     from showme.clients.cli.wire_commands import add_wire_commands
 
     bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))

@@ -1,0 +1,119 @@
+"""The web teacher's ASGI app: the page, its static files, and one WebSocket per tab.
+
+The page is served from the package (`static/`): it loads nothing from elsewhere, so it
+works offline. Each WebSocket carries JSON both ways: commands from the page (`op`), and
+what the bridge hears from dialogd (`kind`). Bridge calls block on Zenoh, so they run in a
+worker thread; what Zenoh delivers on its own threads comes back onto the event loop.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+from pathlib import Path
+from typing import Any
+
+import anyio.to_thread
+from starlette.applications import Starlette
+from starlette.requests import Request
+from starlette.responses import FileResponse, Response
+from starlette.routing import Mount, Route, WebSocketRoute
+from starlette.staticfiles import StaticFiles
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from showme.clients.web.bridge import Listener, Refused, WebBridge
+from showme.schema.game import GAMES, UnknownGameError
+from showme.service.dialog.policies import POLICIES, UnknownPolicyError
+
+log = logging.getLogger("web")
+STATIC = Path(__file__).parent / "static"
+
+
+def hello() -> dict[str, Any]:
+    """What the page needs before anything else: the games and policies to choose from."""
+    return {
+        "kind": "hello",
+        "games": [{"name": g.name, "title": g.title} for g in GAMES.values()],
+        "policies": list(POLICIES),
+    }
+
+
+def run_command(bridge: WebBridge, command: dict[str, Any], listener: Listener) -> dict[str, Any]:
+    """One command of the page; the reply goes back to the tab that sent it."""
+    op = command.get("op")
+    session = str(command.get("session", ""))
+    try:
+        if op == "list":
+            return {"kind": "sessions", "sessions": bridge.sessions()}
+        if op == "start":
+            info = bridge.start(
+                str(command.get("learner", "")),
+                str(command.get("game", "connect4")),
+                str(command.get("policy", "best")),
+                int(command.get("seed", 0)),
+            )
+            bridge.watch(info.session_id, listener)
+            return {"kind": "started", "session": info.session_id}
+        if op == "watch":
+            bridge.watch(session, listener)
+            return {"kind": "watching", "session": session}
+        if op == "resume":
+            bridge.resume(session)
+            bridge.watch(session, listener)
+            return {"kind": "watching", "session": session}
+        if op == "pause":
+            bridge.pause(session)
+            return {"kind": "paused", "session": session}
+        if op == "answer":
+            return bridge.answer(session, str(command.get("correlation_id")), command.get("answer"))
+        raise Refused(f"the page sent an unknown command {op!r}")
+    except (Refused, UnknownGameError, UnknownPolicyError, ValueError) as error:
+        return {"kind": "refused", "op": op, "message": str(error)}
+
+
+async def _pump(websocket: WebSocket, outbox: asyncio.Queue[dict[str, Any]]) -> None:
+    while True:
+        await websocket.send_json(await outbox.get())
+
+
+def build_app(bridge: WebBridge) -> Starlette:
+    async def page(_request: Request) -> Response:
+        return FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-cache"})
+
+    async def teacher_socket(websocket: WebSocket) -> None:
+        await websocket.accept()
+        loop = asyncio.get_running_loop()
+        outbox: asyncio.Queue[dict[str, Any]] = asyncio.Queue()
+
+        def listener(payload: dict[str, Any]) -> None:
+            with contextlib.suppress(RuntimeError):  # the loop closed under a late message
+                loop.call_soon_threadsafe(outbox.put_nowait, payload)
+
+        outbox.put_nowait(hello())
+        bridge.join(listener)
+        sender = asyncio.create_task(_pump(websocket, outbox))
+        try:
+            while True:
+                try:
+                    command = await websocket.receive_json()
+                except (ValueError, KeyError):
+                    outbox.put_nowait({"kind": "refused", "message": "the page sent no JSON"})
+                    continue
+                if not isinstance(command, dict):
+                    continue
+                reply = await anyio.to_thread.run_sync(run_command, bridge, command, listener)
+                outbox.put_nowait(reply)
+        except WebSocketDisconnect:
+            pass
+        finally:
+            bridge.leave(listener)
+            sender.cancel()
+
+    return Starlette(
+        routes=[
+            Route("/", page),
+            WebSocketRoute("/ws", teacher_socket),
+            Mount("/static", StaticFiles(directory=STATIC), name="static"),
+        ]
+    )

@@ -1,0 +1,302 @@
+"""The web teacher's side of the wire: dialogd's teacher protocol, shared by browser tabs.
+
+The web server holds one Zenoh session. A tab watches one teaching session; the bridge
+subscribes to that session's questions, status and committed events once, however many tabs
+watch it, and hands every message to each of them, so two tabs on one session always show
+the same question. A tab's commands become the requests every teacher makes
+(`clients/teachers/link.py`): start, resume, pause, the pending question, and the answer,
+with a demonstration dropped onto the robot's board first when dialogd will read it with
+the camera. Nothing here decides anything about the dialog, and nothing times out on the
+person: a question stays on the page until it is answered.
+
+Zenoh calls back on its own threads and the requests block, so the bridge is plain
+threaded code; the ASGI app runs it off its event loop (`clients/web/app.py`).
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from pydantic import TypeAdapter, ValidationError
+
+from showme.bus import Bus, BusError
+from showme.clients.teachers.link import COMMAND_TIMEOUT_S, place_demonstration
+from showme.clients.web.knowledge_view import LearnerView
+from showme.schema.acts import Inform, TeacherAct
+from showme.schema.board import board_problems
+from showme.schema.events import SessionStarted
+from showme.schema.game import game_spec
+from showme.schema.wire import (
+    AnswerAccepted,
+    AnswerQuestion,
+    AskQuestion,
+    CommittedEvent,
+    ErrorReply,
+    GetPending,
+    ListSessions,
+    Message,
+    PauseSession,
+    PendingQuestion,
+    ReadStream,
+    Reset,
+    ResetDone,
+    ResumeSession,
+    SessionInfo,
+    SessionList,
+    SessionStatus,
+    StartSession,
+    StreamEvents,
+)
+
+log = logging.getLogger("web")
+Listener = Callable[[dict[str, Any]], None]
+TEACHER_ACT: TypeAdapter[TeacherAct] = TypeAdapter(TeacherAct)
+
+
+class Refused(ValueError):
+    """A command the page sent that cannot be carried out: the message says why, in one line."""
+
+
+@dataclass
+class Watched:
+    """A session some tab shows: its latest info, question and the learner's fold."""
+
+    info: SessionInfo
+    view: LearnerView
+    listeners: set[Listener] = field(default_factory=set)
+    ask: AskQuestion | None = None
+    placed_for: str | None = None
+    answering: threading.Lock = field(default_factory=threading.Lock)
+
+
+class WebBridge:
+    def __init__(self, bus: Bus) -> None:
+        self.bus = bus
+        self.lock = threading.RLock()
+        self.watched: dict[str, Watched] = {}
+        self.everyone: set[Listener] = set()
+        self.presence = {"dialogd": False, "robotd": False}
+        self.games: dict[str, str] = {}
+
+    # --- presence -------------------------------------------------------------------
+
+    def open(self) -> None:
+        for process in ("dialogd", "robotd"):
+            self.bus.watch_alive(
+                self.bus.keys.alive(process), lambda _k, up, p=process: self._presence(p, up)
+            )
+
+    def _presence(self, process: str, up: bool) -> None:
+        with self.lock:
+            changed = self.presence[process] != up
+            self.presence[process] = up
+            listeners = set(self.everyone)
+        if changed:
+            self._send(listeners, {"kind": "presence", **self.presence})
+        if process == "dialogd" and up and changed:
+            threading.Thread(target=self._refetch_all, daemon=True).start()
+
+    def _refetch_all(self) -> None:
+        """dialogd is back (perhaps restarted from its store): ask it again what it waits on."""
+        for session_id in list(self.watched):
+            try:
+                self._fetch_pending(session_id)
+            except BusError as error:
+                log.warning("pending of %s: %s", session_id, error)
+
+    def join(self, listener: Listener) -> None:
+        with self.lock:
+            self.everyone.add(listener)
+        listener({"kind": "presence", **self.presence})
+
+    def leave(self, listener: Listener) -> None:
+        with self.lock:
+            self.everyone.discard(listener)
+            for watched in self.watched.values():
+                watched.listeners.discard(listener)
+
+    # --- sessions -------------------------------------------------------------------
+
+    def sessions(self) -> list[dict[str, Any]]:
+        listing = self._expect("list", ListSessions(), SessionList)
+        rows = []
+        for info in listing.sessions:
+            row = info.model_dump()
+            row["game"] = info.game or self._game_of(info.learner)
+            rows.append(row)
+        return rows
+
+    def _game_of(self, learner: str) -> str:
+        """dialogd lists sessions it is not driving without their game: read it once."""
+        if learner not in self.games:
+            events = self._expect("stream", ReadStream(learner=learner), StreamEvents).events
+            started = next((e for e in events if isinstance(e, SessionStarted)), None)
+            self.games[learner] = started.game if started else ""
+        return self.games[learner]
+
+    def start(self, learner: str, game: str, policy: str, seed: int) -> SessionInfo:
+        learner = learner.strip()
+        if not learner or any(c in learner for c in "/*$?#: "):
+            raise Refused("a learner's name is one word without / * $ ? # or :")
+        game_spec(game)
+        request = StartSession(learner=learner, game=game, policy=policy, seed=seed, teacher="web")
+        return self._expect("start", request, SessionInfo)
+
+    def resume(self, session_id: str) -> SessionInfo:
+        return self._expect("resume", ResumeSession(session_id=session_id), SessionInfo)
+
+    def pause(self, session_id: str) -> SessionInfo:
+        return self._expect("pause", PauseSession(session_id=session_id), SessionInfo)
+
+    def _expect(self, command: str, message: Any, kind: Any) -> Any:
+        try:
+            return self.bus.expect(self.bus.keys.dialogd(command), message, kind, COMMAND_TIMEOUT_S)
+        except BusError as error:
+            reply = error.reply
+            raise Refused(reply.message if isinstance(reply, ErrorReply) else str(error)) from error
+
+    # --- watching one session ---------------------------------------------------------
+
+    def watch(self, session_id: str, listener: Listener) -> None:
+        """Show `session_id` to `listener`: its info, its knowledge, the question it waits on."""
+        pending = self._expect("pending", GetPending(session_id=session_id), PendingQuestion)
+        with self.lock:
+            for other in self.watched.values():
+                other.listeners.discard(listener)
+            watched = self.watched.get(session_id)
+            if watched is None:
+                watched = self._subscribe(pending.session)
+            watched.listeners.add(listener)
+        self._pending(session_id, pending)
+
+    def _subscribe(self, info: SessionInfo) -> Watched:
+        """Subscribe first, then read the stream: an event committed in between is both read
+        and published, and the fold takes it once."""
+        session_id, learner = info.session_id, info.learner
+        watched = Watched(info=info, view=LearnerView())
+        self.watched[session_id] = watched
+        keys = self.bus.keys
+        self.bus.subscribe(keys.session_all(session_id), lambda _k, m: self._on(session_id, m))
+        self.bus.subscribe(keys.events(learner, session_id), lambda _k, m: self._on(session_id, m))
+        self._reread(watched)
+        return watched
+
+    def _reread(self, watched: Watched) -> None:
+        events = self._expect("stream", ReadStream(learner=watched.info.learner), StreamEvents)
+        watched.view = LearnerView(events.events)
+
+    def _fetch_pending(self, session_id: str) -> None:
+        pending = self._expect("pending", GetPending(session_id=session_id), PendingQuestion)
+        self._pending(session_id, pending)
+
+    def _pending(self, session_id: str, pending: PendingQuestion) -> None:
+        watched = self.watched[session_id]
+        watched.info = pending.session
+        self._fan(session_id, self._session_payload(watched))
+        self._fan(session_id, watched.view.payload())
+        if pending.question is not None:
+            self._on(session_id, pending.question)
+
+    def _session_payload(self, watched: Watched) -> dict[str, Any]:
+        info = watched.info
+        game = info.game or watched.view.state.game or self._game_of(info.learner)
+        spec = game_spec(game).model_dump(mode="json") if game else None
+        return {"kind": "session", "info": info.model_dump(mode="json"), "spec": spec}
+
+    def _on(self, session_id: str, message: Message) -> None:
+        """A message of a watched session, from Zenoh or from a pending-question reply."""
+        watched = self.watched[session_id]
+        if isinstance(message, AskQuestion):
+            with self.lock:
+                if watched.ask is not None and watched.ask.turn > message.turn:
+                    return  # a late copy of a question already answered
+                watched.ask = message
+                watched.info = watched.info.model_copy(
+                    update={"status": "running", "turn": message.turn}
+                )
+            self._fan(session_id, {"kind": "question", "ask": message.model_dump(mode="json")})
+        elif isinstance(message, SessionStatus):
+            watched.info = watched.info.model_copy(
+                update={"status": message.status, "reason": message.reason}
+            )
+            if message.status != "running":
+                watched.ask = None
+            self._fan(session_id, {"kind": "status", **message.model_dump(mode="json")})
+        elif isinstance(message, CommittedEvent):
+            with self.lock:
+                folded = watched.view.add(message.stream_version, message.event)
+            if folded:
+                self._fan(session_id, watched.view.payload())
+            else:  # an event was missed: read the stream again, off the Zenoh thread
+                threading.Thread(target=self._refold, args=(session_id,), daemon=True).start()
+
+    def _refold(self, session_id: str) -> None:
+        watched = self.watched[session_id]
+        try:
+            self._reread(watched)
+        except Refused as error:
+            log.warning("could not re-read %s: %s", watched.info.learner, error)
+            return
+        self._fan(session_id, watched.view.payload())
+
+    def _fan(self, session_id: str, payload: dict[str, Any]) -> None:
+        with self.lock:
+            listeners = set(self.watched[session_id].listeners)
+        self._send(listeners, payload)
+
+    @staticmethod
+    def _send(listeners: set[Listener], payload: dict[str, Any]) -> None:
+        for listener in listeners:
+            listener(payload)
+
+    # --- answering --------------------------------------------------------------------
+
+    def answer(self, session_id: str, correlation_id: str, raw_answer: Any) -> dict[str, Any]:
+        """Send one answer; a wrong one is refused here or by dialogd, in one line."""
+        try:
+            act = TEACHER_ACT.validate_python(raw_answer)
+        except ValidationError as error:
+            raise Refused(f"not an answer: {error.errors()[0]['msg']}") from error
+        watched = self.watched.get(session_id)
+        if watched is None:
+            raise Refused(f"session {session_id} is not open on this page")
+        with watched.answering:
+            ask = watched.ask
+            if ask is None or ask.correlation_id != correlation_id:
+                return {"kind": "accepted", "duplicate": True, "correlation_id": correlation_id}
+            self._check_demonstration(ask, act)
+            if ask.robot_observes and isinstance(act, Inform) and act.demonstration:
+                self._set_up_board(watched, ask, act)
+            request = AnswerQuestion(correlation_id=correlation_id, session_id=session_id, answer=act)
+            reply = self._expect("answer", request, AnswerAccepted)
+        return {"kind": "accepted", "duplicate": reply.duplicate, "correlation_id": correlation_id}
+
+    @staticmethod
+    def _check_demonstration(ask: AskQuestion, act: TeacherAct) -> None:
+        """What the page can say at once, before any disc is dropped on the robot's board."""
+        if not (isinstance(act, Inform) and act.demonstration):
+            return
+        demo = act.demonstration
+        spec = game_spec(ask.game)
+        problems = board_problems(spec, demo.board)
+        if problems:
+            raise Refused("not a legal board: " + "; ".join(problems))
+        if not demo.pattern:
+            raise Refused("mark the pieces that make the win, then press Done")
+        if any(not demo.board.cells[c] for c in demo.pattern if 0 <= c < spec.cells):
+            raise Refused("only pieces on the board can make the win")
+
+    def _set_up_board(self, watched: Watched, ask: AskQuestion, act: Inform) -> None:
+        """The teacher's hand drops the discs; a second try clears the board first."""
+        assert act.demonstration is not None
+        try:
+            if watched.placed_for == ask.correlation_id:
+                self.bus.expect(self.bus.keys.robot("reset"), Reset(), ResetDone)
+            watched.placed_for = ask.correlation_id
+            place_demonstration(self.bus, act.demonstration.board)
+        except BusError as error:
+            raise Refused(f"the robot could not set the board up: {error}") from error

@@ -1,0 +1,178 @@
+// The web teacher: one WebSocket to the showme web server, which speaks to dialogd.
+// The session shown is in the address (#session=ID), so a reload comes back to it and
+// dialogd's pending question; everything shown comes from messages, never from guesses.
+
+import { drawBeliefs, drawTree } from "./knowledge.js";
+import { QuestionPanel } from "./teach.js";
+
+const $ = (id) => document.getElementById(id);
+const state = { socket: null, session: null, spec: null, info: null, presence: {}, clickAt: null };
+// Click-to-next-question times (ms), read by the benchmark and the browser tests.
+window.showme = { timings: [], questions: 0, shown: null };
+
+const panel = new QuestionPanel($("question"), (correlationId, answer) => {
+  state.clickAt = performance.now();
+  send({ op: "answer", session: state.session, correlation_id: correlationId, answer });
+});
+
+function send(command) {
+  if (state.socket && state.socket.readyState === WebSocket.OPEN) state.socket.send(JSON.stringify(command));
+  else panel.refused("not connected to the web server: waiting for it");
+}
+
+function sessionFromAddress() {
+  const match = location.hash.match(/session=([^&]+)/);
+  return match ? decodeURIComponent(match[1]) : null;
+}
+
+function connect() {
+  const socket = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`);
+  state.socket = socket;
+  socket.onopen = () => {
+    banner("web", null);
+    send({ op: "list" });
+    const session = sessionFromAddress();
+    if (session) send({ op: "watch", session });
+  };
+  socket.onmessage = (event) => receive(JSON.parse(event.data));
+  socket.onclose = () => {
+    banner("web", "The web server went away: reconnecting…");
+    setTimeout(connect, 1000);
+  };
+}
+
+function banner(key, text) {
+  const box = $("banners");
+  let line = box.querySelector(`[data-key="${key}"]`);
+  if (!text) { if (line) line.remove(); return; }
+  if (!line) { line = document.createElement("div"); line.dataset.key = key; line.className = "banner"; box.appendChild(line); }
+  line.textContent = text;
+}
+
+const handlers = {
+  hello(m) {
+    $("game").replaceChildren(...m.games.map((g) => new Option(g.title, g.name)));
+    $("policy").replaceChildren(...m.policies.map((p) => new Option(p, p, p === "best", p === "best")));
+  },
+  presence(m) {
+    state.presence = m;
+    for (const process of ["dialogd", "robotd"]) {
+      const pill = $(`alive-${process}`);
+      pill.classList.toggle("up", !!m[process]);
+      pill.title = m[process] ? `${process} is here` : `${process} is away`;
+    }
+    banner("dialogd", m.dialogd ? null : "dialogd is away: the page waits for it to come back.");
+    banner("robotd", m.robotd ? null : "robotd is away: sessions on the robot's board wait for it.");
+    $("question").classList.toggle("offline", !m.dialogd);
+  },
+  sessions(m) { drawSessions(m.sessions); },
+  started(m) { setSession(m.session); send({ op: "list" }); },
+  watching(m) { setSession(m.session); },
+  paused() { send({ op: "list" }); },
+  session(m) {
+    state.info = m.info;
+    state.spec = m.spec;
+    if (m.info.session_id !== state.session) setSession(m.info.session_id);
+    drawHeader();
+    if (m.info.status !== "running") panel.clear(statusText(m.info.status, m.info.reason));
+  },
+  question(m) {
+    if (m.ask.session_id !== state.session || !state.spec) return;
+    state.info = { ...state.info, status: "running", turn: m.ask.turn };
+    drawHeader();
+    if (!panel.show(state.spec, m.ask)) return;
+    window.showme.questions += 1;
+    window.showme.shown = m.ask.correlation_id;
+    const clickAt = state.clickAt;
+    state.clickAt = null;
+    requestAnimationFrame(() => {
+      if (clickAt !== null) window.showme.timings.push(performance.now() - clickAt);
+      document.body.dataset.correlation = m.ask.correlation_id;
+    });
+  },
+  status(m) {
+    if (m.session_id !== state.session) return;
+    state.info = { ...state.info, status: m.status, reason: m.reason };
+    drawHeader();
+    if (m.status !== "running") { state.clickAt = null; panel.clear(statusText(m.status, m.reason)); }
+    send({ op: "list" });
+  },
+  knowledge(m) {
+    drawBeliefs($("beliefs"), m.beliefs);
+    drawTree($("tree"), m.tree_svg);
+    $("known").textContent = m.beliefs.length
+      ? `${m.beliefs.length} rule(s); recognises ${m.recognised} winning pattern(s); ${m.branches} branch(es) in the tree`
+      : "";
+  },
+  accepted(m) {
+    if (m.duplicate) { state.clickAt = null; panel.refused("That question was already answered (in another tab?)."); }
+  },
+  refused(m) { state.clickAt = null; panel.refused(m.message); if (m.op !== "answer") $("form-error").textContent = m.message; },
+};
+
+function receive(message) {
+  const handle = handlers[message.kind];
+  if (handle) handle(message);
+  document.body.dataset.lastMessage = message.kind;
+}
+
+function statusText(status, reason) {
+  if (status === "finished") return `The session is finished${reason ? `: ${reason}` : ""}.`;
+  if (status === "paused") return `The session is paused${reason ? ` (${reason})` : ""}. Resume it to go on.`;
+  return "Waiting for the robot's next question…";
+}
+
+function setSession(sessionId) {
+  if (state.session !== sessionId) {
+    state.session = sessionId;
+    panel.clear("Waiting for the robot's question…");
+  }
+  if (sessionFromAddress() !== sessionId) history.replaceState(null, "", `#session=${encodeURIComponent(sessionId)}`);
+  for (const row of document.querySelectorAll("#sessions tr")) row.classList.toggle("current", row.dataset.session === sessionId);
+}
+
+function drawHeader() {
+  const info = state.info;
+  if (!info) return;
+  $("session-title").textContent = `${info.learner} · ${state.spec ? state.spec.title : info.game} · ${info.policy || ""}`;
+  $("session-status").textContent = `${info.status}, turn ${info.turn}`;
+  $("session-status").dataset.status = info.status;
+  $("pause").hidden = info.status !== "running";
+  $("resume").hidden = info.status !== "paused";
+}
+
+function drawSessions(sessions) {
+  const body = $("sessions");
+  body.replaceChildren();
+  for (const s of [...sessions].reverse()) {
+    const row = document.createElement("tr");
+    row.dataset.session = s.session_id;
+    row.dataset.status = s.status;
+    row.classList.toggle("current", s.session_id === state.session);
+    for (const text of [s.learner, s.game, s.status, s.session_id]) {
+      const cell = document.createElement("td");
+      cell.textContent = text;
+      row.appendChild(cell);
+    }
+    row.addEventListener("click", () => send({ op: "watch", session: s.session_id }));
+    body.appendChild(row);
+  }
+  $("no-sessions").hidden = sessions.length > 0;
+}
+
+$("start-form").addEventListener("submit", (event) => {
+  event.preventDefault();
+  $("form-error").textContent = "";
+  send({
+    op: "start", learner: $("learner").value, game: $("game").value,
+    policy: $("policy").value, seed: Number($("seed").value || 0),
+  });
+});
+$("pause").addEventListener("click", () => send({ op: "pause", session: state.session }));
+$("resume").addEventListener("click", () => send({ op: "resume", session: state.session }));
+$("refresh").addEventListener("click", () => send({ op: "list" }));
+window.addEventListener("hashchange", () => {
+  const session = sessionFromAddress();
+  if (session && session !== state.session) send({ op: "watch", session });
+});
+connect();

@@ -1,0 +1,155 @@
+// Boards drawn as SVG from the game spec alone (rows, cols, gravity, stacking, features,
+// owner feature, players): no game is named here, so a game file works unchanged.
+// Row 0 is at the bottom, cell = row * cols + col, as everywhere in showme.
+
+const SVG = "http://www.w3.org/2000/svg";
+const COLOUR_WORDS = {
+  yellow: "#facc15", red: "#dc2626", blue: "#2563eb", orange: "#f97316", green: "#16a34a",
+  black: "#1f2937", white: "#f8fafc", dark: "#57534e", light: "#e7e5e4", purple: "#9333ea",
+};
+const PALETTE = ["#0891b2", "#c026d3", "#65a30d", "#ea580c", "#4f46e5", "#be123c"];
+const SIZE_WORDS = { small: 0.5, medium: 0.72, large: 0.95, tall: 0.95, short: 0.62 };
+
+export function el(name, attrs = {}, parent = null) {
+  const node = document.createElementNS(SVG, name);
+  for (const [key, value] of Object.entries(attrs)) node.setAttribute(key, String(value));
+  if (parent) parent.appendChild(node);
+  return node;
+}
+
+// Every feature of a piece code as {feature, value, word, index}.
+export function pieceWords(spec, code) {
+  return spec.features.map((feature, i) => {
+    const index = feature.values.indexOf(code[i]);
+    return { feature: feature.name, value: code[i], word: feature.words[index] ?? code[i], index };
+  });
+}
+
+export function describePiece(spec, code) {
+  return pieceWords(spec, code).map((w) => w.word).join(" ") + " " + spec.piece_word;
+}
+
+// One piece centred on (cx, cy) within radius r: colour from the owner or colour feature,
+// size from a size/height word, a square for "square", a hole for "hollow"; a feature the
+// drawing does not know is written on the piece, and single-letter marks are drawn as letters.
+export function drawPiece(parent, spec, code, cx, cy, r) {
+  const g = el("g", { class: "piece", "data-piece": code }, parent);
+  el("title", {}, g).textContent = describePiece(spec, code);
+  let colour = null, scale = 0.9, square = false, hollow = false, letter = null;
+  const labels = [];
+  for (const w of pieceWords(spec, code)) {
+    const name = w.feature.toLowerCase();
+    const word = String(w.word).toLowerCase();
+    if (COLOUR_WORDS[word] && (name === spec.owner_feature || name.startsWith("colo"))) {
+      colour = COLOUR_WORDS[word];
+    } else if (name === spec.owner_feature) {
+      colour = PALETTE[Math.max(0, w.index) % PALETTE.length];
+      if (String(w.word).length <= 2) letter = String(w.word);
+    } else if (SIZE_WORDS[word] !== undefined) {
+      scale = SIZE_WORDS[word];
+    } else if (word === "square" || word === "round") {
+      square = word === "square";
+    } else if (word === "hollow" || word === "solid") {
+      hollow = word === "hollow";
+    } else {
+      labels.push(String(w.value));
+    }
+  }
+  colour = colour ?? "#a8a29e";
+  const size = r * scale;
+  if (letter && !labels.length) {
+    const text = el("text", {
+      x: cx, y: cy + size * 0.38, "text-anchor": "middle", "font-size": size * 1.25,
+      "font-weight": 700, fill: colour, class: "mark",
+    }, g);
+    text.textContent = letter;
+    return g;
+  }
+  const body = square
+    ? el("rect", { x: cx - size, y: cy - size, width: 2 * size, height: 2 * size, rx: size * 0.15 }, g)
+    : el("circle", { cx, cy, r: size }, g);
+  body.setAttribute("fill", colour);
+  body.setAttribute("stroke", "rgba(0,0,0,0.35)");
+  body.setAttribute("stroke-width", Math.max(1, r * 0.06));
+  if (hollow) el("circle", { cx, cy, r: size * 0.38, fill: "#1e293b", opacity: 0.75 }, g);
+  if (labels.length) {
+    const text = el("text", {
+      x: cx, y: cy + r * 0.18, "text-anchor": "middle", "font-size": r * 0.55, fill: "#111",
+    }, g);
+    text.textContent = labels.join("");
+  }
+  return g;
+}
+
+// The whole board. opts: cell (px), marks (Set of cells ringed as the win), highlight
+// (Set), onCell(cell), onColumn(col), labels (row/column numbers).
+export function drawBoard(spec, board, opts = {}) {
+  const cell = opts.cell ?? 40;
+  const pad = opts.labels ? 22 : 6;
+  const width = spec.cols * cell + pad + 6;
+  const height = spec.rows * cell + pad + 6;
+  const svg = el("svg", {
+    width, height, viewBox: `0 0 ${width} ${height}`,
+    class: `board ${spec.gravity ? "gravity" : "flat"}`, role: "img",
+  });
+  el("title", {}, svg).textContent = `${spec.title} board`;
+  const x0 = opts.labels ? pad : 3, y0 = 3;
+  el("rect", {
+    x: x0, y: y0, width: spec.cols * cell, height: spec.rows * cell,
+    rx: cell * 0.12, class: "frame",
+  }, svg);
+  const marks = opts.marks ?? new Set();
+  const highlight = opts.highlight ?? new Set();
+  for (let i = 0; i < spec.rows * spec.cols; i++) {
+    const row = Math.floor(i / spec.cols), col = i % spec.cols;
+    const cx = x0 + col * cell + cell / 2;
+    const cy = y0 + (spec.rows - 1 - row) * cell + cell / 2;
+    const g = el("g", { class: "cell", "data-cell": i, "data-row": row, "data-col": col }, svg);
+    if (spec.gravity) el("circle", { cx, cy, r: cell * 0.42, class: "hole" }, g);
+    else el("rect", {
+      x: cx - cell / 2 + 1, y: cy - cell / 2 + 1, width: cell - 2, height: cell - 2, class: "square",
+    }, g);
+    const stack = board.cells[i] ?? [];
+    if (stack.length) drawPiece(g, spec, stack[stack.length - 1], cx, cy, cell * 0.42);
+    if (stack.length > 1) {
+      el("text", { x: cx + cell * 0.3, y: cy - cell * 0.25, class: "stack", "font-size": cell * 0.26 }, g)
+        .textContent = `${stack.length}`;
+    }
+    if (highlight.has(i)) el("circle", { cx, cy, r: cell * 0.46, class: "highlight" }, g);
+    if (marks.has(i)) el("circle", { cx, cy, r: cell * 0.47, class: "marked" }, g);
+    if (opts.onCell) g.addEventListener("click", () => opts.onCell(i));
+  }
+  if (opts.onColumn && spec.gravity) {
+    for (let col = 0; col < spec.cols; col++) {
+      const hit = el("rect", {
+        x: x0 + col * cell, y: y0, width: cell, height: spec.rows * cell,
+        class: "column", "data-column": col,
+      }, svg);
+      el("title", {}, hit).textContent = `drop into column ${col}`;
+      hit.addEventListener("click", () => opts.onColumn(col));
+    }
+  }
+  if (opts.labels) {
+    for (let col = 0; col < spec.cols; col++) {
+      el("text", { x: x0 + col * cell + cell / 2, y: height - 4, class: "label" }, svg).textContent = col;
+    }
+    for (let row = 0; row < spec.rows; row++) {
+      el("text", { x: pad / 2, y: y0 + (spec.rows - 1 - row) * cell + cell / 2 + 4, class: "label" }, svg)
+        .textContent = row;
+    }
+  }
+  return svg;
+}
+
+// The piece in a gravity column's lowest empty cell, or null when the column is full.
+export function landingCell(spec, board, col) {
+  for (let row = 0; row < spec.rows; row++) {
+    const i = row * spec.cols + col;
+    if (!(board.cells[i] ?? []).length) return i;
+  }
+  return null;
+}
+
+export function emptyBoard(spec) {
+  return { rows: spec.rows, cols: spec.cols, cells: Array.from({ length: spec.rows * spec.cols }, () => []) };
+}

@@ -19,9 +19,10 @@ import logging
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from functools import partial
+from typing import Any, TypeVar
 
-from pydantic import TypeAdapter, ValidationError
+from pydantic import BaseModel, TypeAdapter, ValidationError
 
 from showme.bus import Bus, BusError
 from showme.clients.teachers.link import COMMAND_TIMEOUT_S, place_demonstration
@@ -54,6 +55,7 @@ from showme.schema.wire import (
 
 log = logging.getLogger("web")
 Listener = Callable[[dict[str, Any]], None]
+M = TypeVar("M", bound=BaseModel)
 TEACHER_ACT: TypeAdapter[TeacherAct] = TypeAdapter(TeacherAct)
 
 
@@ -86,9 +88,10 @@ class WebBridge:
 
     def open(self) -> None:
         for process in ("dialogd", "robotd"):
-            self.bus.watch_alive(
-                self.bus.keys.alive(process), lambda _k, up, p=process: self._presence(p, up)
-            )
+            self.bus.watch_alive(self.bus.keys.alive(process), partial(self._token, process))
+
+    def _token(self, process: str, _key: str, up: bool) -> None:
+        self._presence(process, up)
 
     def _presence(self, process: str, up: bool) -> None:
         with self.lock:
@@ -152,7 +155,7 @@ class WebBridge:
     def pause(self, session_id: str) -> SessionInfo:
         return self._expect("pause", PauseSession(session_id=session_id), SessionInfo)
 
-    def _expect(self, command: str, message: Any, kind: Any) -> Any:
+    def _expect(self, command: str, message: BaseModel, kind: type[M]) -> M:
         try:
             return self.bus.expect(self.bus.keys.dialogd(command), message, kind, COMMAND_TIMEOUT_S)
         except BusError as error:
@@ -271,7 +274,9 @@ class WebBridge:
             self._check_demonstration(ask, act)
             if ask.robot_observes and isinstance(act, Inform) and act.demonstration:
                 self._set_up_board(watched, ask, act)
-            request = AnswerQuestion(correlation_id=correlation_id, session_id=session_id, answer=act)
+            request = AnswerQuestion(
+                correlation_id=correlation_id, session_id=session_id, answer=act
+            )
             reply = self._expect("answer", request, AnswerAccepted)
         return {"kind": "accepted", "duplicate": reply.duplicate, "correlation_id": correlation_id}
 

@@ -21,7 +21,9 @@ def http_address(text: str) -> tuple[str, int]:
     """HOST:PORT, checked, so that a typo is one line and not a traceback from uvicorn."""
     host, sep, port = text.rpartition(":")
     if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536:
-        raise argparse.ArgumentTypeError(f"--http wants HOST:PORT, e.g. {DEFAULT_HTTP}, not {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"--http wants HOST:PORT, e.g. {DEFAULT_HTTP}, not {text!r}"
+        )
     return host.strip("[]"), int(port)
 
 
@@ -52,7 +54,9 @@ def cmd_web(args: argparse.Namespace) -> int:
         bridge = WebBridge(bus)
         bridge.open()
         where = ", ".join(args.connect or [DEFAULT_ENDPOINT]) if not args.config else args.config
-        print(f"showme web: http://{host}:{port}/ (dialogd at {where})", file=sys.stderr, flush=True)
+        print(
+            f"showme web: http://{host}:{port}/ (dialogd at {where})", file=sys.stderr, flush=True
+        )
         config = uvicorn.Config(
             build_app(bridge), host=host, port=port, log_level="warning", ws="websockets-sansio"
         )

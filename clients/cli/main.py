@@ -290,6 +290,9 @@ def build_parser() -> argparse.ArgumentParser:
     from showme.clients.web.command import register as register_web
 
     register_web(sub)
+    from showme.clients.plots.command import register as register_plot
+
+    register_plot(sub)
     from showme.clients.cli.wire_commands import add_wire_commands
 
     bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))

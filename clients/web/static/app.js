@@ -8,7 +8,7 @@ import { QuestionPanel } from "./teach.js";
 const $ = (id) => document.getElementById(id);
 const state = { socket: null, session: null, spec: null, info: null, presence: {}, clickAt: null };
 // Click-to-next-question times (ms), read by the benchmark and the browser tests.
-window.showme = { timings: [], questions: 0, shown: null };
+window.showme = { timings: [], questions: 0, shown: null, ask: null };
 
 const panel = new QuestionPanel($("question"), (correlationId, answer) => {
   state.clickAt = performance.now();
@@ -83,6 +83,7 @@ const handlers = {
     if (!panel.show(state.spec, m.ask)) return;
     window.showme.questions += 1;
     window.showme.shown = m.ask.correlation_id;
+    window.showme.ask = m.ask;
     const clickAt = state.clickAt;
     state.clickAt = null;
     requestAnimationFrame(() => {

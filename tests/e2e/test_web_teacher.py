@@ -1,0 +1,196 @@
+"""The web teacher in a real browser: Debian's Chromium, headless, driven by Playwright,
+against real dialogd, robotd and `showme web` processes on loopback.
+
+The page is taught through the way a person would: the test reads the question the page
+shows, asks the oracle what the true rules say, and clicks the page's buttons, pieces and
+cells. Whether the robot ended up knowing everything is judged from dialogd's own event
+stream with the measure against the true rules, not from what the page says.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+from conftest import Processes, until
+
+from showme.bus import Bus
+from showme.clients.bench.web_page import (
+    BrowserMissing,
+    PageTeacher,
+    browser,
+    start_session,
+    wait_for_question,
+)
+from showme.clients.cli.stack import free_port, robotd_cmd, showme_cmd
+from showme.clients.simulated.measure import knowledge_report
+from showme.schema.wire import ReadStream, StreamEvents
+from showme.service.knowledge.learner import replay
+
+STEP_MS = 60_000
+
+
+@pytest.fixture(scope="module")
+def chromium() -> Iterator[Any]:
+    try:
+        with browser() as launched:
+            yield launched
+    except BrowserMissing as error:
+        pytest.skip(f"no browser for the web teacher's tests: {error} (.ci/run installs it)")
+
+
+def start_web(procs: Processes) -> str:
+    port = free_port()
+    procs.start(
+        "web", showme_cmd("web", "--connect", procs.endpoint, "--http", f"127.0.0.1:{port}")
+    )
+    url = f"http://127.0.0.1:{port}/"
+
+    def up() -> bool:
+        try:
+            with urllib.request.urlopen(url, timeout=1) as reply:
+                return bool(reply.status == 200)
+        except OSError:
+            return False
+
+    until(up, what="the web server")
+    return url
+
+
+def open_page(chromium: Any, url: str) -> Any:
+    page = chromium.new_page(viewport={"width": 1400, "height": 950})
+    page.set_default_timeout(STEP_MS)
+    page.goto(url)
+    page.wait_for_selector("#alive-dialogd.up")
+    return page
+
+
+def shots_dir(tmp_path: Path, name: str) -> Path:
+    keep = os.environ.get("SHOWME_SHOTS")
+    return Path(keep) / name if keep else tmp_path / "shots"
+
+
+def test_a_whole_connect_four_session_through_the_page_ends_in_full_knowledge(
+    procs: Processes, client: Bus, chromium: Any, tmp_path: Path
+) -> None:
+    procs.dialogd()
+    procs.start("robotd", robotd_cmd(procs.port))  # the PyBullet Baxter and its camera
+    url = start_web(procs)
+    page = open_page(chromium, url)
+    page.wait_for_selector("#alive-robotd.up", timeout=STEP_MS)
+    shots = shots_dir(tmp_path, "session")
+    start_session(page, "ada")
+    teacher = PageTeacher(page, "connect4", shots=shots)
+    answered = teacher.teach()
+    assert page.text_content("#session-status") is not None
+    assert page.get_attribute("#session-status", "data-status") == "finished"
+    events = client.expect(
+        client.keys.dialogd("stream"), ReadStream(learner="ada"), StreamEvents
+    ).events
+    state = replay(events)
+    report = knowledge_report(state)
+    assert report["full_knowledge"], report
+    assert report["coverage"] == 1.0
+    # The demonstration went through the camera: dialogd learned the board robotd saw.
+    assert any(e.type == "DemonstrationObserved" and e.source == "camera" for e in events)
+    assert answered == sum(1 for e in events if e.type == "TurnExchanged")
+    # The page follows the events: a bar card per rule; Connect Four has 69 lines of four.
+    assert page.locator("#beliefs .rule").count() == len(state.rules)
+    assert page.locator("#tree svg").count() == 1
+    assert "recognises 69 winning pattern(s)" in (page.text_content("#known") or "")
+    pictures = sorted(shots.glob("*.png"))
+    assert len(pictures) >= answered + 1  # one per question shown, and the end
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pictures)
+    timings = page.evaluate("window.showme.timings")
+    assert len(timings) == answered - 1  # every answer but Finish's was followed by a question
+
+
+def test_a_reload_comes_back_to_the_pending_question_and_two_tabs_agree(
+    procs: Processes, chromium: Any, tmp_path: Path
+) -> None:
+    procs.dialogd()
+    procs.robotd()
+    url = start_web(procs)
+    page = open_page(chromium, url)
+    start_session(page, "bo")
+    teacher = PageTeacher(page, "connect4")
+    ask = wait_for_question(page)
+    assert ask is not None
+    teacher.answer(ask)  # Start
+    ask = wait_for_question(page, ask.correlation_id)
+    assert ask is not None
+    teacher.answer(ask)  # the demonstration
+    pending = wait_for_question(page, ask.correlation_id)
+    assert pending is not None and pending.question.act.type == "RequestInfo"
+    page.reload()
+    again = wait_for_question(page)
+    assert again is not None and again.correlation_id == pending.correlation_id
+    assert page.text_content(".question .nl") == pending.nl
+    other = open_page(chromium, page.url)
+    mirrored = wait_for_question(other)
+    assert mirrored is not None and mirrored.correlation_id == pending.correlation_id
+    PageTeacher(other, "connect4").answer(mirrored)  # answered in the second tab ...
+    moved = wait_for_question(page, pending.correlation_id)  # ... the first tab moves on
+    assert moved is not None
+    assert wait_for_question(other, pending.correlation_id) == moved
+    other.close()
+
+
+def test_a_wrong_demonstration_is_refused_on_the_page(
+    procs: Processes, chromium: Any, tmp_path: Path
+) -> None:
+    procs.dialogd()
+    procs.robotd()
+    page = open_page(chromium, start_web(procs))
+    start_session(page, "cy")
+    teacher = PageTeacher(page, "connect4")
+    ask = wait_for_question(page)
+    assert ask is not None
+    teacher.answer(ask)  # Start
+    demo = wait_for_question(page, ask.correlation_id)
+    assert demo is not None and demo.question.act.type == "RequestNewWinCondition"
+    page.click("[data-testid=done]")  # nothing placed yet
+    assert "place the pieces of a win first" in (page.text_content(".question .refusal") or "")
+    teacher.demonstrate({0: "R", 1: "R", 2: "R", 3: "R"}, (0, 1, 2, 3))  # red: not the player
+    page.click("[data-testid=done]")
+    page.wait_for_function(
+        "() => document.querySelector('.question .refusal').textContent.includes('not all yellow')"
+    )
+    page.screenshot(path=str(shots_dir(tmp_path, "refused").with_suffix(".png")))
+    assert page.evaluate("window.showme.shown") == demo.correlation_id  # still the same question
+    page.click("[data-testid=clear]")
+    teacher.demonstrate({0: "Y", 1: "Y", 2: "Y", 3: "Y"}, (0, 1, 2, 3))
+    page.click("[data-testid=done]")
+    assert wait_for_question(page, demo.correlation_id) is not None  # the right one is taken
+
+
+def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
+    procs: Processes, chromium: Any, tmp_path: Path
+) -> None:
+    db = f"sqlite:///{tmp_path / 'web.db'}"
+    dialogd = procs.dialogd("--db", db)
+    robotd = procs.robotd()
+    page = open_page(chromium, start_web(procs))
+    start_session(page, "di")
+    ask = wait_for_question(page)
+    assert ask is not None
+    procs.stop(robotd)
+    page.wait_for_selector("#banners [data-key=robotd]")
+    page.wait_for_selector("#session-status[data-status=paused]")
+    robotd = procs.robotd()
+    resumed = wait_for_question(page, None)
+    page.wait_for_selector("#session-status[data-status=running]")
+    assert resumed is not None and resumed.correlation_id == ask.correlation_id
+    procs.stop(dialogd, signal.SIGKILL)
+    page.wait_for_selector("#banners [data-key=dialogd]")
+    assert "dialogd is away" in (page.text_content("#banners") or "")
+    procs.dialogd("--db", db)
+    page.wait_for_selector("#alive-dialogd.up")
+    page.wait_for_selector("#banners [data-key=dialogd]", state="detached")
+    PageTeacher(page, "connect4").answer(resumed)  # the answer still counts after the restart
+    assert wait_for_question(page, resumed.correlation_id) is not None

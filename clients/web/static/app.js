@@ -150,7 +150,10 @@ function drawSessions(sessions) {
     row.dataset.session = s.session_id;
     row.dataset.status = s.status;
     row.classList.toggle("current", s.session_id === state.session);
-    for (const text of [s.learner, s.game, s.status, s.session_id]) {
+    const who = document.createElement("td");
+    who.append(s.learner, Object.assign(document.createElement("small"), { textContent: s.session_id }));
+    row.appendChild(who);
+    for (const text of [s.game, s.status]) {
       const cell = document.createElement("td");
       cell.textContent = text;
       row.appendChild(cell);

@@ -71,7 +71,7 @@ export function drawPiece(parent, spec, code, cx, cy, r) {
   body.setAttribute("fill", colour);
   body.setAttribute("stroke", "rgba(0,0,0,0.35)");
   body.setAttribute("stroke-width", Math.max(1, r * 0.06));
-  if (hollow) el("circle", { cx, cy, r: size * 0.38, fill: "#1e293b", opacity: 0.75 }, g);
+  if (hollow) el("circle", { cx, cy, r: size * 0.42, fill: "#f8fafc", stroke: "rgba(0,0,0,0.45)" }, g);
   if (labels.length) {
     const text = el("text", {
       x: cx, y: cy + r * 0.18, "text-anchor": "middle", "font-size": r * 0.55, fill: "#111",

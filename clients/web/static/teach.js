@@ -64,7 +64,8 @@ export class QuestionPanel {
     if (boards.length) {
       card.appendChild(node("p", "claim", CLAIMS[ask.question.claim] ?? ask.question.claim));
       const strip = node("div", "boards");
-      for (const board of boards.slice(0, SHOWN_BOARDS)) strip.appendChild(drawBoard(spec, board, { cell: 22 }));
+      const cell = Math.min(36, Math.floor(156 / spec.cols));
+      for (const board of boards.slice(0, SHOWN_BOARDS)) strip.appendChild(drawBoard(spec, board, { cell }));
       card.appendChild(strip);
       const more = boards.length > SHOWN_BOARDS ? `, ${SHOWN_BOARDS} shown` : "";
       card.appendChild(node("p", "count", `${boards.length} board${boards.length === 1 ? "" : "s"} in all${more}`));

@@ -86,10 +86,17 @@ def wait_for_question(page: Any, after: str | None = None) -> AskQuestion | None
 
 
 def start_session(page: Any, learner: str, game: str = "connect4", policy: str = "best") -> None:
+    """Fill the form and press Start; return once the page shows the new session."""
+    before = page.evaluate("location.hash")
     page.fill("#learner", learner)
     page.select_option("#game", game)
     page.select_option("#policy", policy)
     page.click("[data-testid=start]")
+    page.wait_for_function(
+        "(before) => location.hash && location.hash !== before",
+        arg=before,
+        timeout=STEP_TIMEOUT_MS,
+    )
 
 
 class PageTeacher:

@@ -297,6 +297,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))
     store_commands.register_bench(bench)
+    from showme.clients.bench.web import register as register_web_bench
+
+    register_web_bench(bench)
     return parser
 
 

@@ -56,6 +56,7 @@ from showme.schema.wire import (
 log = logging.getLogger("web")
 Listener = Callable[[dict[str, Any]], None]
 M = TypeVar("M", bound=BaseModel)
+FLUSH_S = 0.25
 TEACHER_ACT: TypeAdapter[TeacherAct] = TypeAdapter(TeacherAct)
 
 
@@ -73,6 +74,8 @@ class Watched:
     ask: AskQuestion | None = None
     placed_for: str | None = None
     answering: threading.Lock = field(default_factory=threading.Lock)
+    stale: bool = False
+    timer: threading.Timer | None = None
 
 
 class WebBridge:
@@ -222,6 +225,7 @@ class WebBridge:
                     update={"status": "running", "turn": message.turn}
                 )
             self._fan(session_id, {"kind": "question", "ask": message.model_dump(mode="json")})
+            self._flush(session_id)
         elif isinstance(message, SessionStatus):
             watched.info = watched.info.model_copy(
                 update={"status": message.status, "reason": message.reason}
@@ -229,13 +233,35 @@ class WebBridge:
             if message.status != "running":
                 watched.ask = None
             self._fan(session_id, {"kind": "status", **message.model_dump(mode="json")})
+            self._flush(session_id)
         elif isinstance(message, CommittedEvent):
             with self.lock:
                 folded = watched.view.add(message.stream_version, message.event)
-            if folded:
-                self._fan(session_id, watched.view.payload())
-            else:  # an event was missed: read the stream again, off the Zenoh thread
+                if folded:
+                    self._stale(watched, session_id)
+            if not folded:  # an event was missed: read the stream again, off the Zenoh thread
                 threading.Thread(target=self._refold, args=(session_id,), daemon=True).start()
+
+    def _stale(self, watched: Watched, session_id: str) -> None:
+        """The knowledge changed. dialogd commits an exchange's events, then publishes the
+        next question (or a status): the page gets that first and the pictures once after
+        it, not once per event ahead of it; `FLUSH_S` later if nothing follows."""
+        watched.stale = True
+        if watched.timer is None:
+            watched.timer = threading.Timer(FLUSH_S, self._flush, args=(session_id,))
+            watched.timer.daemon = True
+            watched.timer.start()
+
+    def _flush(self, session_id: str) -> None:
+        with self.lock:
+            watched = self.watched[session_id]
+            if watched.timer is not None:
+                watched.timer.cancel()
+                watched.timer = None
+            if not watched.stale:
+                return
+            watched.stale = False
+        self._fan(session_id, watched.view.payload())
 
     def _refold(self, session_id: str) -> None:
         watched = self.watched[session_id]

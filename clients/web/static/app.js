@@ -6,12 +6,15 @@ import { drawBeliefs, drawTree } from "./knowledge.js";
 import { QuestionPanel } from "./teach.js";
 
 const $ = (id) => document.getElementById(id);
-const state = { socket: null, session: null, spec: null, info: null, presence: {}, clickAt: null };
+const state = { socket: null, session: null, spec: null, info: null, presence: {}, clickAt: null, clickAct: null };
 // Click-to-next-question times (ms), read by the benchmark and the browser tests.
-window.showme = { timings: [], questions: 0, shown: null, ask: null };
+// `samples` also says what was answered: after a demonstration the robot sets the board up
+// and reads it with its camera before the next question can come.
+window.showme = { timings: [], samples: [], questions: 0, shown: null, ask: null };
 
 const panel = new QuestionPanel($("question"), (correlationId, answer) => {
   state.clickAt = performance.now();
+  state.clickAct = panel.ask ? panel.ask.question.act.type : null;
   send({ op: "answer", session: state.session, correlation_id: correlationId, answer });
 });
 
@@ -34,7 +37,7 @@ function connect() {
     const session = sessionFromAddress();
     if (session) send({ op: "watch", session });
   };
-  socket.onmessage = (event) => receive(JSON.parse(event.data));
+  socket.onmessage = (event) => receive({ ...JSON.parse(event.data), receivedAt: performance.now() });
   socket.onclose = () => {
     banner("web", "The web server went away: reconnecting…");
     setTimeout(connect, 1000);
@@ -84,10 +87,15 @@ const handlers = {
     window.showme.questions += 1;
     window.showme.shown = m.ask.correlation_id;
     window.showme.ask = m.ask;
-    const clickAt = state.clickAt;
+    const clickAt = state.clickAt, after = state.clickAct;
+    const received = clickAt === null ? null : m.receivedAt - clickAt;
     state.clickAt = null;
     requestAnimationFrame(() => {
-      if (clickAt !== null) window.showme.timings.push(performance.now() - clickAt);
+      if (clickAt !== null) {
+        const ms = performance.now() - clickAt;
+        window.showme.timings.push(ms);
+        window.showme.samples.push({ ms, after, received });
+      }
       document.body.dataset.correlation = m.ask.correlation_id;
     });
   },
@@ -126,6 +134,10 @@ function statusText(status, reason) {
 function setSession(sessionId) {
   if (state.session !== sessionId) {
     state.session = sessionId;
+    state.clickAt = null;
+    Object.assign(window.showme, { shown: null, ask: null });
+    delete document.body.dataset.correlation;
+    $("session-status").dataset.status = "";
     panel.clear("Waiting for the robot's question…");
   }
   if (sessionFromAddress() !== sessionId) history.replaceState(null, "", `#session=${encodeURIComponent(sessionId)}`);

@@ -22,7 +22,8 @@ from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
-from showme.clients.web.bridge import Listener, Refused, WebBridge
+from showme.clients.web.answering import Refused
+from showme.clients.web.bridge import Listener, WebBridge
 from showme.schema.game import GAMES, UnknownGameError
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
 

@@ -22,13 +22,18 @@ from dataclasses import dataclass, field
 from functools import partial
 from typing import Any, TypeVar
 
-from pydantic import BaseModel, TypeAdapter, ValidationError
+from pydantic import BaseModel
 
 from showme.bus import Bus, BusError
-from showme.clients.teachers.link import COMMAND_TIMEOUT_S, place_demonstration
+from showme.clients.teachers.link import COMMAND_TIMEOUT_S
+from showme.clients.web.answering import (
+    Refused,
+    check_demonstration,
+    parse_answer,
+    set_up_on_robot,
+)
 from showme.clients.web.knowledge_view import LearnerView
-from showme.schema.acts import Inform, TeacherAct
-from showme.schema.board import board_problems
+from showme.schema.acts import Inform
 from showme.schema.events import SessionStarted
 from showme.schema.game import game_spec
 from showme.schema.wire import (
@@ -43,8 +48,6 @@ from showme.schema.wire import (
     PauseSession,
     PendingQuestion,
     ReadStream,
-    Reset,
-    ResetDone,
     ResumeSession,
     SessionInfo,
     SessionList,
@@ -57,11 +60,6 @@ log = logging.getLogger("web")
 Listener = Callable[[dict[str, Any]], None]
 M = TypeVar("M", bound=BaseModel)
 FLUSH_S = 0.25
-TEACHER_ACT: TypeAdapter[TeacherAct] = TypeAdapter(TeacherAct)
-
-
-class Refused(ValueError):
-    """A command the page sent that cannot be carried out: the message says why, in one line."""
 
 
 @dataclass
@@ -286,10 +284,7 @@ class WebBridge:
 
     def answer(self, session_id: str, correlation_id: str, raw_answer: Any) -> dict[str, Any]:
         """Send one answer; a wrong one is refused here or by dialogd, in one line."""
-        try:
-            act = TEACHER_ACT.validate_python(raw_answer)
-        except ValidationError as error:
-            raise Refused(f"not an answer: {error.errors()[0]['msg']}") from error
+        act = parse_answer(raw_answer)
         watched = self.watched.get(session_id)
         if watched is None:
             raise Refused(f"session {session_id} is not open on this page")
@@ -297,37 +292,13 @@ class WebBridge:
             ask = watched.ask
             if ask is None or ask.correlation_id != correlation_id:
                 return {"kind": "accepted", "duplicate": True, "correlation_id": correlation_id}
-            self._check_demonstration(ask, act)
+            check_demonstration(ask, act)
             if ask.robot_observes and isinstance(act, Inform) and act.demonstration:
-                self._set_up_board(watched, ask, act)
+                again = watched.placed_for == correlation_id
+                watched.placed_for = correlation_id
+                set_up_on_robot(self.bus, act.demonstration.board, again)
             request = AnswerQuestion(
                 correlation_id=correlation_id, session_id=session_id, answer=act
             )
             reply = self._expect("answer", request, AnswerAccepted)
         return {"kind": "accepted", "duplicate": reply.duplicate, "correlation_id": correlation_id}
-
-    @staticmethod
-    def _check_demonstration(ask: AskQuestion, act: TeacherAct) -> None:
-        """What the page can say at once, before any disc is dropped on the robot's board."""
-        if not (isinstance(act, Inform) and act.demonstration):
-            return
-        demo = act.demonstration
-        spec = game_spec(ask.game)
-        problems = board_problems(spec, demo.board)
-        if problems:
-            raise Refused("not a legal board: " + "; ".join(problems))
-        if not demo.pattern:
-            raise Refused("mark the pieces that make the win, then press Done")
-        if any(not demo.board.cells[c] for c in demo.pattern if 0 <= c < spec.cells):
-            raise Refused("only pieces on the board can make the win")
-
-    def _set_up_board(self, watched: Watched, ask: AskQuestion, act: Inform) -> None:
-        """The teacher's hand drops the discs; a second try clears the board first."""
-        assert act.demonstration is not None
-        try:
-            if watched.placed_for == ask.correlation_id:
-                self.bus.expect(self.bus.keys.robot("reset"), Reset(), ResetDone)
-            watched.placed_for = ask.correlation_id
-            place_demonstration(self.bus, act.demonstration.board)
-        except BusError as error:
-            raise Refused(f"the robot could not set the board up: {error}") from error

@@ -41,6 +41,8 @@ def chromium() -> Iterator[Any]:
         with browser() as launched:
             yield launched
     except BrowserMissing as error:
+        if os.environ.get("SHOWME_REQUIRE_BROWSER"):
+            pytest.fail(f"the web teacher's tests need a browser: {error}")
         pytest.skip(f"no browser for the web teacher's tests: {error} (.ci/run installs it)")
 
 

@@ -77,6 +77,7 @@ def bench_web(as_json: bool, sessions: int, symbolic: bool, policy: str) -> int:
         "click_to_question_ms": _summary(every),
         "after_yes_no_ms": _summary(other),
         "after_demonstration_ms": _summary(demo),
+        "samples": [[round(float(s["ms"]), 1), s["after"]] for s in samples],
         "sessions": sessions,
         "policy": policy,
         "robot": "symbolic" if symbolic else "PyBullet Baxter + camera",

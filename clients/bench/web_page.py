@@ -115,7 +115,7 @@ class PageTeacher:
             self.page.screenshot(path=str(self.shots / f"{self.steps:02d}-{name}.png"))
 
     def answer(self, ask: AskQuestion) -> None:
-        act = self.oracle.answer(ask.question)
+        act = self.oracle.reply(ask.question)
         self.steps += 1
         self.shoot(f"asked-{ask.question.act.type}")
         self.give(act)

@@ -49,11 +49,13 @@ def check_demonstration(ask: AskQuestion, act: TeacherAct) -> None:
         raise Refused("only pieces on the board can make the win")
 
 
-def set_up_on_robot(bus: Bus, board: Board, again: bool) -> None:
-    """The teacher's hand drops the discs; `again`: clear what an earlier try left first."""
+def set_up_on_robot(bus: Bus, board: Board, question: str, again: bool) -> None:
+    """The teacher's hand drops the discs (robotd clears the board before the first disc
+    for a new question); `again`: a second try at the same question, so clear what the
+    first one left."""
     try:
         if again:
             bus.expect(bus.keys.robot("reset"), Reset(), ResetDone)
-        place_demonstration(bus, board)
+        place_demonstration(bus, board, question)
     except BusError as error:
         raise Refused(f"the robot could not set the board up: {error}") from error

@@ -73,6 +73,7 @@ class Watched:
     placed_for: str | None = None
     answering: threading.Lock = field(default_factory=threading.Lock)
     stale: bool = False
+    refolding: bool = False
     timer: threading.Timer | None = None
 
 
@@ -80,6 +81,7 @@ class WebBridge:
     def __init__(self, bus: Bus) -> None:
         self.bus = bus
         self.lock = threading.RLock()
+        self.watching = threading.Lock()
         self.watched: dict[str, Watched] = {}
         self.everyone: set[Listener] = set()
         self.presence = {"dialogd": False, "robotd": False}
@@ -166,15 +168,18 @@ class WebBridge:
     # --- watching one session ---------------------------------------------------------
 
     def watch(self, session_id: str, listener: Listener) -> None:
-        """Show `session_id` to `listener`: its info, its knowledge, the question it waits on."""
+        """Show `session_id` to `listener`: its info, its knowledge, the question it waits on.
+        No lock is held over a Zenoh request, so Zenoh's callbacks never wait on one."""
         pending = self._expect("pending", GetPending(session_id=session_id), PendingQuestion)
-        with self.lock:
-            for other in self.watched.values():
-                other.listeners.discard(listener)
-            watched = self.watched.get(session_id)
+        with self.watching:  # one watch at a time, so that a session is subscribed once
+            with self.lock:
+                for other in self.watched.values():
+                    other.listeners.discard(listener)
+                watched = self.watched.get(session_id)
             if watched is None:
                 watched = self._subscribe(pending.session)
-            watched.listeners.add(listener)
+            with self.lock:
+                watched.listeners.add(listener)
         self._pending(session_id, pending)
 
     def _subscribe(self, info: SessionInfo) -> Watched:
@@ -182,7 +187,8 @@ class WebBridge:
         and published, and the fold takes it once."""
         session_id, learner = info.session_id, info.learner
         watched = Watched(info=info, view=LearnerView())
-        self.watched[session_id] = watched
+        with self.lock:
+            self.watched[session_id] = watched
         keys = self.bus.keys
         self.bus.subscribe(keys.session_all(session_id), lambda _k, m: self._on(session_id, m))
         self.bus.subscribe(keys.events(learner, session_id), lambda _k, m: self._on(session_id, m))
@@ -191,7 +197,9 @@ class WebBridge:
 
     def _reread(self, watched: Watched) -> None:
         events = self._expect("stream", ReadStream(learner=watched.info.learner), StreamEvents)
-        watched.view = LearnerView(events.events)
+        view = LearnerView(events.events)
+        with self.lock:
+            watched.view = view
 
     def _fetch_pending(self, session_id: str) -> None:
         pending = self._expect("pending", GetPending(session_id=session_id), PendingQuestion)
@@ -237,7 +245,9 @@ class WebBridge:
                 folded = watched.view.add(message.stream_version, message.event)
                 if folded:
                     self._stale(watched, session_id)
-            if not folded:  # an event was missed: read the stream again, off the Zenoh thread
+                refold = not folded and not watched.refolding
+                watched.refolding = watched.refolding or refold
+            if refold:  # an event was missed: read the stream again, off the Zenoh thread
                 threading.Thread(target=self._refold, args=(session_id,), daemon=True).start()
 
     def _stale(self, watched: Watched, session_id: str) -> None:
@@ -268,6 +278,8 @@ class WebBridge:
         except Refused as error:
             log.warning("could not re-read %s: %s", watched.info.learner, error)
             return
+        finally:
+            watched.refolding = False
         self._fan(session_id, watched.view.payload())
 
     def _fan(self, session_id: str, payload: dict[str, Any]) -> None:

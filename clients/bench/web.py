@@ -69,13 +69,13 @@ def bench_web(as_json: bool, sessions: int, symbolic: bool, policy: str) -> int:
                 PageTeacher(page, "connect4", seed=index).teach()
             samples = page.evaluate("window.showme.samples")
     every = [float(s["ms"]) for s in samples]
-    demo = [float(s["ms"]) for s in samples if s["after"] == "RequestNewWinCondition"]
-    other = [float(s["ms"]) for s in samples if s["after"] != "RequestNewWinCondition"]
+    demo = [float(s["ms"]) for s in samples if s["after"] == "demonstration"]
+    other = [float(s["ms"]) for s in samples if s["after"] != "demonstration"]
     received = [float(s["received"]) for s in samples]
     figures = {
         "message_received_ms": _summary(received),
         "click_to_question_ms": _summary(every),
-        "after_yes_no_ms": _summary(other),
+        "after_other_answers_ms": _summary(other),
         "after_demonstration_ms": _summary(demo),
         "samples": [[round(float(s["ms"]), 1), s["after"]] for s in samples],
         "sessions": sessions,

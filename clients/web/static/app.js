@@ -8,13 +8,13 @@ import { QuestionPanel } from "./teach.js";
 const $ = (id) => document.getElementById(id);
 const state = { socket: null, session: null, spec: null, info: null, presence: {}, clickAt: null, clickAct: null };
 // Click-to-next-question times (ms), read by the benchmark and the browser tests.
-// `samples` also says what was answered: after a demonstration the robot sets the board up
+// `samples` also says what the answer was: after a demonstration the robot sets the board up
 // and reads it with its camera before the next question can come.
 window.showme = { timings: [], samples: [], questions: 0, shown: null, ask: null };
 
 const panel = new QuestionPanel($("question"), (correlationId, answer) => {
   state.clickAt = performance.now();
-  state.clickAct = panel.ask ? panel.ask.question.act.type : null;
+  state.clickAct = answer.demonstration ? "demonstration" : answer.type;
   send({ op: "answer", session: state.session, correlation_id: correlationId, answer });
 });
 

@@ -1,0 +1,2 @@
+"""`showme plot`: the paper's figures as files, drawn by matplotlib (`figures.py`) from a
+stored session or from in-process sessions (`command.py`)."""

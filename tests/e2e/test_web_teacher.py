@@ -84,6 +84,9 @@ def test_a_whole_connect_four_session_through_the_page_ends_in_full_knowledge(
     procs.start("robotd", robotd_cmd(procs.port))  # the PyBullet Baxter and its camera
     url = start_web(procs)
     page = open_page(chromium, url)
+    elsewhere: list[str] = []  # the page works offline: nothing is loaded from elsewhere
+    page.on("request", lambda r: None if r.url.startswith(url) else elsewhere.append(r.url))
+    page.reload()
     page.wait_for_selector("#alive-robotd.up", timeout=STEP_MS)
     shots = shots_dir(tmp_path, "session")
     start_session(page, "ada")
@@ -108,6 +111,7 @@ def test_a_whole_connect_four_session_through_the_page_ends_in_full_knowledge(
     pictures = sorted(shots.glob("*.png"))
     assert len(pictures) >= answered + 1  # one per question shown, and the end
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in pictures)
+    assert [u for u in elsewhere if not u.startswith("data:")] == []
     timings = page.evaluate("window.showme.timings")
     assert len(timings) == answered - 1  # every answer but Finish's was followed by a question
 
@@ -140,6 +144,12 @@ def test_a_reload_comes_back_to_the_pending_question_and_two_tabs_agree(
     moved = wait_for_question(page, pending.correlation_id)  # ... the first tab moves on
     assert moved is not None
     assert wait_for_question(other, pending.correlation_id) == moved
+    page.click("[data-testid=pause]")  # paused in one tab: both say so, and resume
+    for tab in (page, other):
+        tab.wait_for_selector("#session-status[data-status=paused]")
+    other.click("[data-testid=resume]")
+    again = wait_for_question(page, None)
+    assert again is not None and again.correlation_id == moved.correlation_id
     other.close()
 
 

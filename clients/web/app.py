@@ -23,7 +23,8 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from showme.clients.web.answering import Refused
-from showme.clients.web.bridge import Listener, WebBridge
+from showme.clients.web.bridge import WebBridge
+from showme.clients.web.watched import Listener
 from showme.schema.game import GAMES, UnknownGameError
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
 

@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import logging
 import threading
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from functools import partial
 from typing import Any, TypeVar
 
@@ -33,9 +31,11 @@ from showme.clients.web.answering import (
     set_up_on_robot,
 )
 from showme.clients.web.knowledge_view import LearnerView
+from showme.clients.web.watched import Listener, Watched
 from showme.schema.acts import Inform
 from showme.schema.events import SessionStarted
 from showme.schema.game import game_spec
+from showme.schema.keys import name_problem
 from showme.schema.wire import (
     AnswerAccepted,
     AnswerQuestion,
@@ -57,24 +57,7 @@ from showme.schema.wire import (
 )
 
 log = logging.getLogger("web")
-Listener = Callable[[dict[str, Any]], None]
 M = TypeVar("M", bound=BaseModel)
-FLUSH_S = 0.25
-
-
-@dataclass
-class Watched:
-    """A session some tab shows: its latest info, question and the learner's fold."""
-
-    info: SessionInfo
-    view: LearnerView
-    listeners: set[Listener] = field(default_factory=set)
-    ask: AskQuestion | None = None
-    placed_for: str | None = None
-    answering: threading.Lock = field(default_factory=threading.Lock)
-    stale: bool = False
-    refolding: bool = False
-    timer: threading.Timer | None = None
 
 
 class WebBridge:
@@ -124,6 +107,14 @@ class WebBridge:
             self.everyone.discard(listener)
             for watched in self.watched.values():
                 watched.listeners.discard(listener)
+        self._present()
+
+    def _present(self) -> None:
+        """A teacher's token for each session some tab shows, and for no other."""
+        with self.lock:
+            wanted = [(w, bool(w.listeners)) for w in self.watched.values()]
+        for watched, shown in wanted:
+            watched.hold_token(self.bus, shown)
 
     # --- sessions -------------------------------------------------------------------
 
@@ -145,9 +136,10 @@ class WebBridge:
         return self.games[learner]
 
     def start(self, learner: str, game: str, policy: str, seed: int) -> SessionInfo:
+        problem = name_problem(learner.strip())
+        if problem:
+            raise Refused(f"learner {problem}")
         learner = learner.strip()
-        if not learner or any(c in learner for c in "/*$?#: "):
-            raise Refused("a learner's name is one word without / * $ ? # or :")
         game_spec(game)
         request = StartSession(learner=learner, game=game, policy=policy, seed=seed, teacher="web")
         return self._expect("start", request, SessionInfo)
@@ -180,6 +172,7 @@ class WebBridge:
                 watched = self._subscribe(pending.session)
             with self.lock:
                 watched.listeners.add(listener)
+            self._present()
         self._pending(session_id, pending)
 
     def _subscribe(self, info: SessionInfo) -> Watched:
@@ -244,31 +237,17 @@ class WebBridge:
             with self.lock:
                 folded = watched.view.add(message.stream_version, message.event)
                 if folded:
-                    self._stale(watched, session_id)
+                    watched.mark_stale(partial(self._flush, session_id))
                 refold = not folded and not watched.refolding
                 watched.refolding = watched.refolding or refold
             if refold:  # an event was missed: read the stream again, off the Zenoh thread
                 threading.Thread(target=self._refold, args=(session_id,), daemon=True).start()
 
-    def _stale(self, watched: Watched, session_id: str) -> None:
-        """The knowledge changed. dialogd commits an exchange's events, then publishes the
-        next question (or a status): the page gets that first and the pictures once after
-        it, not once per event ahead of it; `FLUSH_S` later if nothing follows."""
-        watched.stale = True
-        if watched.timer is None:
-            watched.timer = threading.Timer(FLUSH_S, self._flush, args=(session_id,))
-            watched.timer.daemon = True
-            watched.timer.start()
-
     def _flush(self, session_id: str) -> None:
         with self.lock:
             watched = self.watched[session_id]
-            if watched.timer is not None:
-                watched.timer.cancel()
-                watched.timer = None
-            if not watched.stale:
+            if not watched.take_stale():
                 return
-            watched.stale = False
         self._fan(session_id, watched.view.payload())
 
     def _refold(self, session_id: str) -> None:

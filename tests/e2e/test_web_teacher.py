@@ -29,7 +29,7 @@ from showme.clients.bench.web_page import (
 )
 from showme.clients.cli.stack import free_port, robotd_cmd, showme_cmd
 from showme.clients.simulated.measure import knowledge_report
-from showme.schema.wire import ReadStream, StreamEvents
+from showme.schema.wire import GetPending, PendingQuestion, ReadStream, StreamEvents
 from showme.service.knowledge.learner import replay
 
 STEP_MS = 60_000
@@ -182,7 +182,7 @@ def test_a_wrong_demonstration_is_refused_on_the_page(
 
 
 def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
-    procs: Processes, chromium: Any, tmp_path: Path
+    procs: Processes, client: Bus, chromium: Any, tmp_path: Path
 ) -> None:
     db = f"sqlite:///{tmp_path / 'web.db'}"
     dialogd = procs.dialogd("--db", db)
@@ -201,8 +201,23 @@ def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
     procs.stop(dialogd, signal.SIGKILL)
     page.wait_for_selector("#banners [data-key=dialogd]")
     assert "dialogd is away" in (page.text_content("#banners") or "")
-    procs.dialogd("--db", db)
+    procs.dialogd("--db", db, "--teacher-grace", "1")
     page.wait_for_selector("#alive-dialogd.up")
     page.wait_for_selector("#banners [data-key=dialogd]", state="detached")
     PageTeacher(page, "connect4").answer(resumed)  # the answer still counts after the restart
-    assert wait_for_question(page, resumed.correlation_id) is not None
+    after = wait_for_question(page, resumed.correlation_id)
+    assert after is not None
+    url = page.url
+    page.close()  # the teacher's last tab closes: dialogd sees them go, and pauses
+
+    def status() -> str:
+        pending = GetPending(session_id=after.session_id)
+        return client.expect(
+            client.keys.dialogd("pending"), pending, PendingQuestion
+        ).session.status
+
+    until(lambda: status() == "paused", what="the session to pause without its teacher")
+    page = open_page(chromium, url)  # back: it goes on with the same question
+    back = wait_for_question(page)
+    assert back is not None and back.correlation_id == after.correlation_id
+    assert status() == "running"

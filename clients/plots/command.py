@@ -105,7 +105,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     learning.add_argument("--noise", type=float, default=0.0, help="the teacher's error rate")
     learning.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence per answer")
     learning.add_argument("--episodes", type=int, default=20, help="sessions per policy")
-    learning.add_argument("--seed", type=int, default=1)
+    learning.add_argument("--seed", type=int, default=1, help="episode i runs seed + i")
     for one in kinds.choices.values():
         one.add_argument("-o", "--output", type=_output, required=True, help="the file to write")
         one.add_argument("--dpi", type=int, default=150, help="resolution of a PNG")

@@ -19,7 +19,7 @@ from typing import Any
 import pytest
 from conftest import Processes, until
 
-from showme.bus import Bus
+from showme.bus import Bus, BusError
 from showme.clients.bench.web_page import (
     BrowserMissing,
     PageTeacher,
@@ -211,13 +211,16 @@ def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
     page.close()  # the teacher's last tab closes: dialogd sees them go, and pauses
 
     def status() -> str:
+        """The session's status as dialogd says it ("" while this client reconnects)."""
         pending = GetPending(session_id=after.session_id)
-        return client.expect(
-            client.keys.dialogd("pending"), pending, PendingQuestion
-        ).session.status
+        try:
+            reply = client.expect(client.keys.dialogd("pending"), pending, PendingQuestion)
+        except BusError:
+            return ""
+        return reply.session.status
 
-    until(lambda: status() == "paused", what="the session to pause without its teacher")
+    until(lambda: status() == "paused", 60, "the session to pause without its teacher")
     page = open_page(chromium, url)  # back: it goes on with the same question
     back = wait_for_question(page)
     assert back is not None and back.correlation_id == after.correlation_id
-    assert status() == "running"
+    until(lambda: status() == "running", 60, "the session to go on with its teacher back")

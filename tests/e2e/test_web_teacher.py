@@ -24,11 +24,13 @@ from showme.clients.bench.web_page import (
     BrowserMissing,
     PageTeacher,
     browser,
+    shown_question,
     start_session,
     wait_for_question,
 )
 from showme.clients.cli.stack import free_port, robotd_cmd, showme_cmd
 from showme.clients.simulated.measure import knowledge_report
+from showme.schema.game import game_spec
 from showme.schema.wire import GetPending, PendingQuestion, ReadStream, StreamEvents
 from showme.service.knowledge.learner import replay
 
@@ -224,3 +226,28 @@ def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
     back = wait_for_question(page)
     assert back is not None and back.correlation_id == after.correlation_id
     until(lambda: status() == "running", 60, "the session to go on with its teacher back")
+
+
+def test_the_other_games_are_drawn_from_their_specs_and_taught_by_clicking_cells(
+    procs: Processes, client: Bus, chromium: Any, tmp_path: Path
+) -> None:
+    procs.dialogd()
+    procs.robotd()
+    page = open_page(chromium, start_web(procs))
+    for game in ("tictactoe", "gobblet", "quarto"):
+        spec = game_spec(game)
+        start_session(page, f"web-{game}", game)
+        teacher = PageTeacher(page, game)
+        first = wait_for_question(page)
+        assert first is not None
+        teacher.answer(first)  # Start: next, the demonstration editor
+        assert wait_for_question(page, first.correlation_id) is not None
+        assert page.locator(".demo [data-cell]").count() == spec.cells
+        assert page.locator(".palette button").count() == len(spec.supply)
+        if game == "quarto":
+            continue  # 31 exchanges: its board and 16 pieces are what is checked here
+        teacher.teach(shown_question(page))
+        events = client.expect(
+            client.keys.dialogd("stream"), ReadStream(learner=f"web-{game}"), StreamEvents
+        ).events
+        assert knowledge_report(replay(events))["full_knowledge"], game

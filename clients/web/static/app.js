@@ -127,7 +127,12 @@ function receive(message) {
 
 function statusText(status, reason) {
   if (status === "finished") return `The session is finished${reason ? `: ${reason}` : ""}.`;
-  if (status === "paused") return `The session is paused${reason ? ` (${reason})` : ""}. Resume it to go on.`;
+  if (status === "paused") {
+    const then = state.presence.robotd === false
+      ? "It goes on by itself when robotd is back."
+      : "Resume it to go on.";
+    return `The session is paused${reason ? ` (${reason})` : ""}. ${then}`;
+  }
   return "Waiting for the robot's next question…";
 }
 

@@ -224,7 +224,8 @@ class WebBridge:
                     update={"status": "running", "turn": message.turn}
                 )
             self._fan(session_id, {"kind": "question", "ask": message.model_dump(mode="json")})
-            self._flush(session_id)
+            with self.lock:
+                watched.after_question(partial(self._flush, session_id))
         elif isinstance(message, SessionStatus):
             watched.info = watched.info.model_copy(
                 update={"status": message.status, "reason": message.reason}
@@ -232,7 +233,8 @@ class WebBridge:
             if message.status != "running":
                 watched.ask = None
             self._fan(session_id, {"kind": "status", **message.model_dump(mode="json")})
-            self._flush(session_id)
+            with self.lock:
+                watched.after_question(partial(self._flush, session_id))
         elif isinstance(message, CommittedEvent):
             with self.lock:
                 folded = watched.view.add(message.stream_version, message.event)

@@ -19,6 +19,7 @@ from showme.schema.wire import AskQuestion, SessionInfo
 
 Listener = Callable[[dict[str, Any]], None]
 FLUSH_S = 0.25
+AFTER_QUESTION_S = 0.02
 
 
 @dataclass
@@ -40,9 +41,21 @@ class Watched:
         it, not once per event ahead of it; `FLUSH_S` later if nothing follows."""
         self.stale = True
         if self.timer is None:
-            self.timer = threading.Timer(FLUSH_S, flush)
-            self.timer.daemon = True
-            self.timer.start()
+            self._arm(flush, FLUSH_S)
+
+    def after_question(self, flush: Callable[[], None]) -> None:
+        """A question (or status) went out: the pictures follow `AFTER_QUESTION_S` later,
+        computed on a thread of their own, so that folding them never holds the
+        interpreter while the question is on its way to the page."""
+        if self.stale:
+            if self.timer is not None:
+                self.timer.cancel()
+            self._arm(flush, AFTER_QUESTION_S)
+
+    def _arm(self, flush: Callable[[], None], delay: float) -> None:
+        self.timer = threading.Timer(delay, flush)
+        self.timer.daemon = True
+        self.timer.start()
 
     def take_stale(self) -> bool:
         """Whether the figures are to be sent now (and from now on, they are not stale)."""

@@ -76,8 +76,17 @@ class WebBridge:
         for process in ("dialogd", "robotd"):
             self.bus.watch_alive(self.bus.keys.alive(process), partial(self._token, process))
 
-    def _token(self, process: str, _key: str, up: bool) -> None:
-        self._presence(process, up)
+    def _token(self, process: str, key: str, up: bool) -> None:
+        """A daemon's token came or went. A removal is confirmed first (off the Zenoh
+        thread): a restarted daemon's new token may be seen before its old one's end."""
+        if up:
+            self._presence(process, True)
+        else:
+            threading.Thread(target=self._confirm_gone, args=(process, key), daemon=True).start()
+
+    def _confirm_gone(self, process: str, key: str) -> None:
+        if not self.bus.is_alive(key, timeout=1.0):
+            self._presence(process, False)
 
     def _presence(self, process: str, up: bool) -> None:
         with self.lock:
@@ -94,8 +103,9 @@ class WebBridge:
         for session_id in list(self.watched):
             try:
                 self._fetch_pending(session_id)
-            except BusError as error:
+            except Refused as error:
                 log.warning("pending of %s: %s", session_id, error)
+                self._fan(session_id, {"kind": "refused", "message": f"dialogd: {error}"})
 
     def join(self, listener: Listener) -> None:
         with self.lock:

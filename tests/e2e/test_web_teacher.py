@@ -19,7 +19,7 @@ from typing import Any
 import pytest
 from conftest import Processes, until
 
-from showme.bus import Bus, BusError
+from showme.bus import Bus, BusError, wait_alive
 from showme.clients.bench.web_page import (
     BrowserMissing,
     PageTeacher,
@@ -66,6 +66,14 @@ def start_web(procs: Processes) -> str:
     return url
 
 
+def reading(client: Bus) -> Bus:
+    """The test's own client, once it has found dialogd (it was opened before dialogd)."""
+    assert wait_alive(client, client.keys.alive("dialogd"), 60), (
+        "the test's client found no dialogd"
+    )
+    return client
+
+
 def open_page(chromium: Any, url: str) -> Any:
     page = chromium.new_page(viewport={"width": 1400, "height": 950})
     page.set_default_timeout(STEP_MS)
@@ -96,9 +104,11 @@ def test_a_whole_connect_four_session_through_the_page_ends_in_full_knowledge(
     answered = teacher.teach()
     assert page.text_content("#session-status") is not None
     assert page.get_attribute("#session-status", "data-status") == "finished"
-    events = client.expect(
-        client.keys.dialogd("stream"), ReadStream(learner="ada"), StreamEvents
-    ).events
+    events = (
+        reading(client)
+        .expect(client.keys.dialogd("stream"), ReadStream(learner="ada"), StreamEvents)
+        .events
+    )
     state = replay(events)
     report = knowledge_report(state)
     assert report["full_knowledge"], report
@@ -247,7 +257,6 @@ def test_the_other_games_are_drawn_from_their_specs_and_taught_by_clicking_cells
         if game == "quarto":
             continue  # 31 exchanges: its board and 16 pieces are what is checked here
         teacher.teach(shown_question(page))
-        events = client.expect(
-            client.keys.dialogd("stream"), ReadStream(learner=f"web-{game}"), StreamEvents
-        ).events
+        learner = ReadStream(learner=f"web-{game}")
+        events = reading(client).expect(client.keys.dialogd("stream"), learner, StreamEvents).events
         assert knowledge_report(replay(events))["full_knowledge"], game

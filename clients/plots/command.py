@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from showme.schema.game import GAMES, game_spec
+from showme.schema.game import game_spec
 from showme.service.dialog.policies import POLICIES
 from showme.service.knowledge.learner import LearnerState, evolve
 
@@ -100,7 +100,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         one.add_argument("session", help="a session id (see showme sessions)")
         one.add_argument("--db", help="database URL or SQLite path (default as showme sessions)")
     learning = kinds.add_parser("learning", help="coverage by exchange, one line per policy")
-    learning.add_argument("--game", choices=list(GAMES), default="connect4")
+    learning.add_argument(
+        "--game", default="connect4", help="a shipped game's name or a game file (.toml, .json)"
+    )
     learning.add_argument("--policy", choices=[*POLICIES, "all"], default="all")
     learning.add_argument("--noise", type=float, default=0.0, help="the teacher's error rate")
     learning.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence per answer")

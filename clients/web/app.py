@@ -25,7 +25,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 from showme.clients.web.answering import Refused
 from showme.clients.web.bridge import WebBridge
 from showme.clients.web.watched import Listener
-from showme.schema.game import GAMES, UnknownGameError
+from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
 
 log = logging.getLogger("web")
@@ -36,7 +36,7 @@ def hello() -> dict[str, Any]:
     """What the page needs before anything else: the games and policies to choose from."""
     return {
         "kind": "hello",
-        "games": [{"name": g.name, "title": g.title} for g in GAMES.values()],
+        "games": [{"name": n, "title": game_spec(n).title} for n in builtin_games()],
         "policies": list(POLICIES),
     }
 

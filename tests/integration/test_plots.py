@@ -83,8 +83,8 @@ def test_learning_curve_starts_at_nothing_and_ends_where_eval_scores() -> None:
         assert curve.coverage[0] == 0.0
         assert curve.coverage[-1] == pytest.approx(scored["coverage_mean"])
         assert curve.full_knowledge[-1] == pytest.approx(scored["full_knowledge_rate"])
-    best = learning_curve("connect4", "best", 4, 1)
-    assert len(best.coverage) == 1 + 5  # before any question, then the 5 exchanges of best
+    best, scored = learning_curve("connect4", "best", 4, 1), evaluate("connect4", "best", 4, 1)
+    assert len(best.coverage) == 1 + scored["turns_max"]  # before any question, then each
 
 
 def test_learning_plot_writes_a_png(tmp_path: Path) -> None:

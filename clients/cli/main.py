@@ -287,10 +287,19 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
     store_commands.register(sub)
+    from showme.clients.web.command import register as register_web
+
+    register_web(sub)
+    from showme.clients.plots.command import register as register_plot
+
+    register_plot(sub)
     from showme.clients.cli.wire_commands import add_wire_commands
 
     bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))
     store_commands.register_bench(bench)
+    from showme.clients.bench.web import register as register_web_bench
+
+    register_web_bench(bench)
     return parser
 
 

@@ -210,8 +210,9 @@ class Place(_Wire):
     piece: str
     by: Literal["hand", "arm"] = "hand"
     board_for: str | None = None
-    """The question (correlation id) this disc answers: the first disc for a new question
-    finds the board cleared, so no reset sits on the question's path."""
+    """The set-up this disc belongs to (the question's correlation id and a token of the
+    try): the first disc of a set-up robotd has not seen finds the board cleared, so no
+    reset sits on the question's path."""
 
 
 class Render(_Wire):

@@ -12,6 +12,7 @@ from __future__ import annotations
 import logging
 import queue
 import time
+import uuid
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -68,14 +69,17 @@ def open_session(
 
 
 def place_demonstration(bus: Bus, board: Board, question: str) -> None:
-    """The teacher's hand drops the demonstration's discs, bottom row first. `question`
-    (the correlation id) tells robotd to clear the board before the first disc of it."""
+    """The teacher's hand drops the demonstration's discs, bottom row first. Each set-up
+    is named (the question's correlation id and a fresh token), and robotd clears the board
+    before the first disc of a name it has not seen: a second try at the same question
+    starts from an empty board too."""
+    setup = f"{question}#{uuid.uuid4().hex[:8]}"
     for cell in range(board.rows * board.cols):
         piece = board.top(cell)
         if piece:
             bus.expect(
                 bus.keys.robot("place"),
-                Place(column=cell % board.cols, piece=piece, by="hand", board_for=question),
+                Place(column=cell % board.cols, piece=piece, by="hand", board_for=setup),
                 Placed,
             )
 

@@ -18,7 +18,7 @@ from showme.clients.teachers.link import place_demonstration
 from showme.schema.acts import Inform, TeacherAct
 from showme.schema.board import Board, board_problems
 from showme.schema.game import game_spec
-from showme.schema.wire import AskQuestion, Reset, ResetDone
+from showme.schema.wire import AskQuestion
 
 TEACHER_ACT: TypeAdapter[TeacherAct] = TypeAdapter(TeacherAct)
 
@@ -49,13 +49,10 @@ def check_demonstration(ask: AskQuestion, act: TeacherAct) -> None:
         raise Refused("only pieces on the board can make the win")
 
 
-def set_up_on_robot(bus: Bus, board: Board, question: str, again: bool) -> None:
-    """The teacher's hand drops the discs (robotd clears the board before the first disc
-    for a new question); `again`: a second try at the same question, so clear what the
-    first one left."""
+def set_up_on_robot(bus: Bus, board: Board, question: str) -> None:
+    """The teacher's hand drops the discs; robotd clears the board before the first disc
+    of every set-up (`place_demonstration`), a second try at a question included."""
     try:
-        if again:
-            bus.expect(bus.keys.robot("reset"), Reset(), ResetDone)
         place_demonstration(bus, board, question)
     except BusError as error:
         raise Refused(f"the robot could not set the board up: {error}") from error

@@ -297,9 +297,7 @@ class WebBridge:
                 return {"kind": "accepted", "duplicate": True, "correlation_id": correlation_id}
             check_demonstration(ask, act)
             if ask.robot_observes and isinstance(act, Inform) and act.demonstration:
-                again = watched.placed_for == correlation_id
-                watched.placed_for = correlation_id
-                set_up_on_robot(self.bus, act.demonstration.board, correlation_id, again)
+                set_up_on_robot(self.bus, act.demonstration.board, correlation_id)
             request = AnswerQuestion(
                 correlation_id=correlation_id, session_id=session_id, answer=act
             )

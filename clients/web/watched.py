@@ -28,7 +28,6 @@ class Watched:
     view: LearnerView
     listeners: set[Listener] = field(default_factory=set)
     ask: AskQuestion | None = None
-    placed_for: str | None = None
     answering: threading.Lock = field(default_factory=threading.Lock)
     refolding: bool = False
     stale: bool = False

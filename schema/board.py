@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import itertools
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 
 from pydantic import BaseModel, ConfigDict, model_validator
 
 from showme.schema.game import GameSpec
 
 Cells = tuple[tuple[str, ...], ...]
+_set_slot = object.__setattr__
 
 
 class InvalidBoardError(ValueError):
@@ -60,7 +61,18 @@ class Board(BaseModel):
     def place(self, cell: int, piece: str) -> Board:
         cells = list(self.cells)
         cells[cell] = (*cells[cell], piece)
-        return self.model_copy(update={"cells": tuple(cells)})
+        return self._with_cells(tuple(cells))
+
+    def _with_cells(self, cells: Cells) -> Board:
+        """This board with other cells, as many of them: valid by construction, so built
+        the way `model_construct` builds a model, without its per-field loop. The learner
+        places pieces by the ten thousand; `model_copy` took twice as long."""
+        board = Board.__new__(Board)
+        _set_slot(board, "__dict__", {"rows": self.rows, "cols": self.cols, "cells": cells})
+        _set_slot(board, "__pydantic_fields_set__", {"rows", "cols", "cells"})
+        _set_slot(board, "__pydantic_extra__", None)
+        _set_slot(board, "__pydantic_private__", None)
+        return board
 
     def row_col(self, cell: int) -> tuple[int, int]:
         return divmod(cell, self.cols)
@@ -71,32 +83,44 @@ class Board(BaseModel):
 
 def board_problems(spec: GameSpec, board: Board) -> list[str]:
     """Every reason the board is not physically possible in this game (empty: it is)."""
-    problems: list[str] = []
+    return list(_each_problem(spec, board))
+
+
+def is_possible(spec: GameSpec, board: Board) -> bool:
+    """`not board_problems(spec, board)`, stopping at the first problem (none is worded):
+    the learner asks this of every board it builds, and most Quarto variants fail."""
+    return next(_each_problem(spec, board), None) is None
+
+
+def _each_problem(spec: GameSpec, board: Board) -> Iterator[str]:
     if (board.rows, board.cols) != (spec.rows, spec.cols):
-        return [f"{spec.title} is played on {spec.rows}x{spec.cols}, not {board.rows}x{board.cols}"]
-    codes = set(dict(spec.supply))
+        yield f"{spec.title} is played on {spec.rows}x{spec.cols}, not {board.rows}x{board.cols}"
+        return
+    supply = dict(spec.supply)
+    counts: dict[str, int] = {}
     for cell, stack in enumerate(board.cells):
-        unknown = [p for p in stack if p not in codes]
+        if not stack:
+            continue
+        for piece in stack:
+            counts[piece] = counts.get(piece, 0) + 1
+        unknown = [p for p in stack if p not in supply]
         if unknown:
-            problems.append(f"cell {cell} holds {unknown[0]!r}, which is no {spec.title} piece")
+            yield f"cell {cell} holds {unknown[0]!r}, which is no {spec.title} piece"
         if len(stack) > 1 and not spec.stacking:
-            problems.append(f"cell {cell} holds {len(stack)} pieces; {spec.title} does not stack")
+            yield f"cell {cell} holds {len(stack)} pieces; {spec.title} does not stack"
         if spec.stacking and len(stack) > 1:
             sizes = [p[spec.feature_index("size")] for p in stack]
             if any(a >= b for a, b in itertools.pairwise(sizes)):
-                problems.append(f"cell {cell}: a piece may only cover a smaller one")
-    for piece, count in board.piece_count().items():
-        if piece in codes and count > spec.supply_of(piece):
-            problems.append(
-                f"{count} x {spec.describe_piece(piece)}, but the game has {spec.supply_of(piece)}"
-            )
+                yield f"cell {cell}: a piece may only cover a smaller one"
+    for piece, count in counts.items():
+        if piece in supply and count > supply[piece]:
+            yield f"{count} x {spec.describe_piece(piece)}, but the game has {supply[piece]}"
     if spec.gravity:
         for cell, stack in enumerate(board.cells):
             below = cell - spec.cols
             if stack and below >= 0 and not board.cells[below]:
                 row, col = board.row_col(cell)
-                problems.append(f"the {spec.piece_word} at row {row}, column {col} floats")
-    return problems
+                yield f"the {spec.piece_word} at row {row}, column {col} floats"
 
 
 def require_valid(spec: GameSpec, board: Board) -> Board:

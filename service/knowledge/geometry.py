@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
-from functools import cache
+from functools import lru_cache
 
 Placement = tuple[int, str]
 
@@ -81,7 +81,7 @@ def _ring_step(x: int, y: int, n: int) -> tuple[int, int]:
     return x + 1, y
 
 
-@cache
+@lru_cache(maxsize=1 << 14)
 def rotate_offset(d_row: int, d_col: int, angle: int) -> tuple[int, int]:
     steps = (angle // 45) % 8
     x, y = d_col, d_row
@@ -94,6 +94,39 @@ def rotate_offset(d_row: int, d_col: int, angle: int) -> tuple[int, int]:
 
 
 def rotate(pattern: Pattern, angle: int, rows: int, cols: int) -> Pattern | None:
+    cells = rows * cols
+    pivot = pattern.pivot
+    if not 0 <= pivot < cells or any(not 0 <= cell < cells for cell, _ in pattern.pieces):
+        return _rotate_about(pattern, angle, rows, cols)
+    where = _turned_cells(rows, cols, (angle // 45) % 8)[pivot]
+    turned = []
+    for cell, piece in pattern.pieces:
+        target = where[cell]
+        if target < 0:
+            return None
+        turned.append((target, piece))
+    return Pattern(pivot=pivot, pieces=frozenset(turned))
+
+
+@lru_cache(maxsize=256)
+def _turned_cells(rows: int, cols: int, steps: int) -> tuple[tuple[int, ...], ...]:
+    """Per pivot, per cell: where `steps` eighths of a turn about the pivot take the cell
+    (-1: off the board). Closures rotate thousands of members; this is `_rotate_about`
+    worked out once per board size and angle."""
+    table = []
+    for pivot in range(rows * cols):
+        p_row, p_col = divmod(pivot, cols)
+        row_of = []
+        for cell in range(rows * cols):
+            row, col = divmod(cell, cols)
+            d_row, d_col = rotate_offset(row - p_row, col - p_col, steps * 45)
+            row, col = p_row + d_row, p_col + d_col
+            row_of.append(row * cols + col if 0 <= row < rows and 0 <= col < cols else -1)
+        table.append(tuple(row_of))
+    return tuple(table)
+
+
+def _rotate_about(pattern: Pattern, angle: int, rows: int, cols: int) -> Pattern | None:
     p_row, p_col = divmod(pattern.pivot, cols)
     turned = []
     for cell, piece in pattern.pieces:

@@ -15,31 +15,50 @@ from collections import Counter
 from collections.abc import Iterable
 from functools import lru_cache
 
-from showme.schema.board import Board, board_problems
-from showme.schema.game import GameSpec
+from showme.schema.board import Board, is_possible
+from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.geometry import Placement
 
 _DIRECTIONS = ((0, 1), (1, 0), (1, 1), (1, -1))
 FILLER_RUN_LIMIT = 3
 
 
+@lru_cache(maxsize=64)
+def _rays(rows: int, cols: int) -> tuple[tuple[tuple[tuple[int, ...], ...], ...], ...]:
+    """For every cell, per direction, the cells outward from it on either side: worked out
+    once per board size, since the filler search asks for runs by the hundred thousand."""
+    found = []
+    for cell in range(rows * cols):
+        row, col = divmod(cell, cols)
+        per_direction = []
+        for d_row, d_col in _DIRECTIONS:
+            sides = []
+            for sign in (1, -1):
+                ray, r, c = [], row + sign * d_row, col + sign * d_col
+                while 0 <= r < rows and 0 <= c < cols:
+                    ray.append(r * cols + c)
+                    r, c = r + sign * d_row, c + sign * d_col
+                sides.append(tuple(ray))
+            per_direction.append(tuple(sides))
+        found.append(tuple(per_direction))
+    return tuple(found)
+
+
 def _run_through(
     spec: GameSpec, tops: dict[int, str], cell: int, piece: str, among: set[int] | None
 ) -> int:
-    """The longest line of `piece` through `cell` (counting only cells in `among`, if given)."""
-    row, col = divmod(cell, spec.cols)
+    """The longest line of `piece` through `cell` (counting only cells in `among`, if given;
+    `cell` itself always counts, it is never looked up)."""
     longest = 1
-    for d_row, d_col in _DIRECTIONS:
+    for sides in _rays(spec.rows, spec.cols)[cell]:
         run = 1
-        for sign in (1, -1):
-            r, c = row + sign * d_row, col + sign * d_col
-            while 0 <= r < spec.rows and 0 <= c < spec.cols:
-                other = r * spec.cols + c
+        for ray in sides:
+            for other in ray:
                 if tops.get(other) != piece or (among is not None and other not in among):
                     break
                 run += 1
-                r, c = r + sign * d_row, c + sign * d_col
-        longest = max(longest, run)
+        if run > longest:
+            longest = run
     return longest
 
 
@@ -57,12 +76,16 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
     player_piece = next(iter(pieces.values()))
     fillers = _filler_codes(spec, player_piece)
     limit = max(FILLER_RUN_LIMIT, len(pieces))
-    holes = [
+    highest: dict[int, int] = {}  # column -> the highest row a pattern piece sits in
+    for cell in pieces:
+        row, col = divmod(cell, spec.cols)
+        highest[col] = max(row, highest.get(col, -1))
+    holes = sorted(
         cell
-        for cell in range(spec.cells)
+        for col, top in highest.items()
+        for cell in range(col, top * spec.cols + col, spec.cols)
         if cell not in pieces
-        and any(c in pieces for c in range(cell + spec.cols, spec.cells, spec.cols))
-    ]
+    )
     tops = dict(pieces)
     filled: set[int] = set()
 
@@ -73,10 +96,8 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
         options = []
         for rank, code in enumerate(fillers):
             run = _run_through(spec, tops, cell, code, None)
-            if (
-                run < limit
-                and _run_through(spec, tops, cell, code, filled | {cell}) < FILLER_RUN_LIMIT
-            ):
+            # `filled`, not `filled | {cell}`: a run counts the cell itself, never looks it up
+            if run < limit and _run_through(spec, tops, cell, code, filled) < FILLER_RUN_LIMIT:
                 options.append((run, rank, code))
         for _, _, code in sorted(options):
             tops[cell] = code
@@ -90,16 +111,22 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
     return tops if fill(0) else None
 
 
+@lru_cache(maxsize=64)
+def _king_distances(rows: int, cols: int) -> tuple[tuple[int, ...], ...]:
+    """Per cell, its king distance to every cell: once per board size."""
+    coords = [divmod(cell, cols) for cell in range(rows * cols)]
+    return tuple(tuple(max(abs(r - q), abs(c - d)) for q, d in coords) for r, c in coords)
+
+
 @lru_cache(maxsize=1 << 14)
 def _by_distance(rows: int, cols: int, pattern: frozenset[int]) -> tuple[tuple[int, int], ...]:
     """Every cell off the pattern with its king distance to it, farthest first."""
-    coords = [divmod(x, cols) for x in pattern]
-
-    def distance(cell: int) -> int:
-        row, col = divmod(cell, cols)
-        return min(max(abs(row - r), abs(col - c)) for r, c in coords)
-
-    ranked = [(cell, distance(cell)) for cell in range(rows * cols) if cell not in pattern]
+    table = _king_distances(rows, cols)
+    ranked = [
+        (cell, min(map(table[cell].__getitem__, pattern)))
+        for cell in range(rows * cols)
+        if cell not in pattern
+    ]
     return tuple(sorted(ranked, key=lambda item: (-item[1], item[0])))
 
 
@@ -160,7 +187,7 @@ def _balanced(
                 (cell, code)
                 for cell in _open_cells(spec, placed, frozenset(pattern), order, owner == own)
                 for code in codes[:1]
-                if _run_through(spec, placed, cell, code, fillers | {cell}) < FILLER_RUN_LIMIT
+                if _run_through(spec, placed, cell, code, fillers) < FILLER_RUN_LIMIT
                 and _run_through(spec, placed, cell, code, None)
                 < max(FILLER_RUN_LIMIT, len(pattern))
             ),
@@ -174,7 +201,8 @@ def _balanced(
 
 
 @lru_cache(maxsize=1 << 16)
-def _realize(spec: GameSpec, pieces: tuple[Placement, ...], spare: int) -> Board | None:
+def _realize(game: str | GameSpec, pieces: tuple[Placement, ...], spare: int) -> Board | None:
+    spec = game_spec(game) if isinstance(game, str) else game
     placed: dict[int, str] = dict(pieces)
     if spec.gravity and placed:
         supported = _support(spec, placed)
@@ -185,14 +213,22 @@ def _realize(spec: GameSpec, pieces: tuple[Placement, ...], spare: int) -> Board
     if balanced is None:
         return None
     board = Board.from_pieces(spec, sorted(balanced.items()))
-    return None if board_problems(spec, board) else board
+    return board if is_possible(spec, board) else None
 
 
 def realize(spec: GameSpec, pieces: Iterable[Placement], spare: int = 0) -> Board | None:
     """The board showing these pieces as a position of play: supported where needed, the
     move counts alternating (`spare`: pieces of the other player still to be added by the
     question); None when none can be shown."""
-    return _realize(spec, tuple(sorted(pieces)), spare)
+    return _realize(_cache_key(spec), tuple(sorted(pieces)), spare)
+
+
+def _cache_key(spec: GameSpec) -> str | GameSpec:
+    """A known game by its name, which hashes in no time; a game spec hashes every field."""
+    try:
+        return spec.name if game_spec(spec.name) is spec else spec
+    except ValueError:  # a game of no known name or file (UnknownGameError among them)
+        return spec
 
 
 def stack_onto(spec: GameSpec, board: Board, cell: int, piece: str) -> Board | None:

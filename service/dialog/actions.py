@@ -11,6 +11,7 @@ functions (a natural extension of Table 5); only a "yes" to a compound is inform
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import combinations
 
 from showme.schema.acts import RequestInfo, RequestNewWinCondition, RequestOtherPlayer, RobotAct
@@ -124,14 +125,22 @@ def is_open(state: LearnerState, rule: Rule, key: tuple[str, str]) -> bool:
     return not resolved(value) or doubtful(state, key, value)
 
 
+@lru_cache(maxsize=1 << 12)
+def _request(player: int, rule: int, functions: tuple[Function, ...]) -> RequestInfo:
+    """The same few questions are weighed turn after turn: each built (validated) once."""
+    return RequestInfo(player=player, rule=rule, functions=functions)
+
+
 def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Candidate | None:
-    act = RequestInfo(player=rule.player, rule=rule.id, functions=functions)
+    act = _request(rule.player, rule.id, functions)
     if len(functions) > 1 and (rule.id, act.formal()) in state.asked:
         return None  # a compound is asked once; a single one until its belief is settled
-    if not _shows_something_new(state, rule, functions):
-        return None
+    # Whether the components are open is asked first: it costs nothing, while whether the
+    # question shows anything builds its boards (a settled question's are never needed).
     keys = [_component(f) for f in functions]
     if not all(is_open(state, rule, k) for k in keys):
+        return None
+    if not _shows_something_new(state, rule, functions):
         return None
     effects = effects_of(state, act)
     category = "property" if functions[0].family == "property" else functions[0].family
@@ -147,9 +156,10 @@ def _shows_something_new(state: LearnerState, rule: Rule, functions: tuple[Funct
     if len(shifts) < len(functions) and shifts:
         other = RequestOtherPlayer(player=rule.player, rule=rule.id)
         return _shows_something_new(state, rule, shifts) and bool(denote(state, other)[0])
-    boards = denote(state, RequestInfo(player=rule.player, rule=rule.id, functions=functions))[0]
+    boards = denote(state, _request(rule.player, rule.id, functions))[0]
     only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
-    return bool(boards) and (not only_base or functions == (Permute(),))
+    permute_alone = len(functions) == 1 and isinstance(functions[0], Permute)
+    return bool(boards) and (not only_base or permute_alone)
 
 
 def _generalising(state: LearnerState, rule: Rule) -> list[Function]:
@@ -204,9 +214,10 @@ def _may_carry_features(state: LearnerState, rule: Rule) -> bool:
 def verbal_candidates(state: LearnerState) -> list[Candidate]:
     found: list[Candidate] = []
     if not state.no_more_rules:
-        found.append(
-            Candidate(RequestNewWinCondition(known=tuple(sorted(state.recognised()))), "new_rule")
-        )
+        # Built without validating `known` again: sorted tuples of (cell, code) pairs made
+        # here from the rules; validating thousands of them was a tenth of a Quarto turn.
+        known = tuple(sorted(state.recognised()))
+        found.append(Candidate(RequestNewWinCondition.model_construct(known=known), "new_rule"))
     rule = state.current_rule
     if rule is None:
         return found

@@ -26,7 +26,7 @@ from showme.service.dialog.actions import (
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
-from showme.service.knowledge.rules import recognised_patterns
+from showme.service.knowledge.rules import Rule, recognised_patterns
 
 Policy = Callable[[LearnerState, SeededDraws], Candidate | None]
 
@@ -98,14 +98,15 @@ def _prior(state: LearnerState, component: str, position: str) -> float:
     return state.spec.prior(family)
 
 
-def _after_yes(state: LearnerState, candidate: Candidate) -> LearnerState:
+def _rules_after_yes(state: LearnerState, candidate: Candidate) -> tuple[Rule, ...]:
+    """The rules as a yes would leave them (only the rules: a whole state is not needed)."""
     rules = list(state.rules)
     for e in candidate.effects:
         rule = rules[e.rule - 1]
         old = rule.belief(e.component, e.position)
         new = update(old or BeliefValue(), e.sign > 0, state.p_u * e.weight)
         rules[e.rule - 1] = rule.with_belief(e.component, e.position, new)
-    return replace(state, rules=tuple(rules))
+    return tuple(rules)
 
 
 def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
@@ -121,7 +122,7 @@ def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
             p_yes *= _prior(state, e.component, e.position)
             settled += RESOLUTION_WEIGHT.get(e.position, 1.0)
     before = len(recognised_patterns(state.spec, state.rules))
-    after = len(recognised_patterns(state.spec, _after_yes(state, candidate).rules))
+    after = len(recognised_patterns(state.spec, _rules_after_yes(state, candidate)))
     gain_yes = abs(after - before) + settled  # a yes may also take patterns back
     gain_no = 0.0 if candidate.compound else settled
     return p_yes * gain_yes + (1 - p_yes) * gain_no

@@ -286,8 +286,8 @@ def denote(state: LearnerState, act: RobotAct) -> Denotation:
     """The boards and claim of a question; a pure function of the rule it is about, cached."""
     if isinstance(act, RequestOtherPlayer | RequestInfo):
         rule = state.rule(act.rule)
-        asks_transfer = (
-            isinstance(act, RequestInfo) and WinProperty(feature="as_before") in act.functions
+        asks_transfer = isinstance(act, RequestInfo) and any(
+            isinstance(f, WinProperty) and f.feature == "as_before" for f in act.functions
         )
         free, _ = (
             carried_features(state.spec, state.rules, rule)

@@ -51,6 +51,10 @@ class WinTerms:
     shared: bool = False  # what one shared feature does, every shared feature does
 
 
+#: What a rule's recognised set depends on besides the rule: terms, free and either features.
+RecognisedKey = tuple[WinTerms, frozenset[str], frozenset[str]]
+
+
 @dataclass(frozen=True)
 class Rule:
     id: int
@@ -67,6 +71,20 @@ class Rule:
         return replace(self, beliefs=beliefs)
 
     def moves(self) -> Moves:
+        # What a rule derives from its beliefs is kept on the instance: a rule is a value
+        # (a belief change makes a new one), and the policy asks the same rules again and
+        # again while it weighs every question.
+        found: Moves | None = self.__dict__.get("_moves")
+        if found is None:
+            found = self._moves()
+            self.__dict__["_moves"] = found
+        return found
+
+    def _derived(self, spec: GameSpec, name: str) -> frozenset[str] | None:
+        kept = self.__dict__.get(name)
+        return kept[1] if kept is not None and kept[0] is spec else None
+
+    def _moves(self) -> Moves:
         offsets = set()
         angles = set()
         for (component, position), value in self.beliefs.items():
@@ -85,20 +103,28 @@ class Rule:
         )
 
     def free_features(self, spec: GameSpec) -> frozenset[str]:
-        return frozenset(
-            f.name for f in spec.piece_features() if denied(self.belief("property", f.name))
-        )
+        found = self._derived(spec, "_free")
+        if found is None:
+            found = frozenset(
+                f.name for f in spec.piece_features() if denied(self.belief("property", f.name))
+            )
+            self.__dict__["_free"] = (spec, found)
+        return found
 
     def members(self, spec: GameSpec) -> frozenset[Pattern]:
         return closure(self.base, self.moves(), spec.rows, spec.cols)
 
     def either_value(self, spec: GameSpec) -> frozenset[str]:
         """Features whose value may change, all pieces alike, and still win."""
-        return frozenset(
-            f.name
-            for f in spec.piece_features()
-            if believed(self.belief("property", f"{f.name}:either"))
-        )
+        found = self._derived(spec, "_either")
+        if found is None:
+            found = frozenset(
+                f.name
+                for f in spec.piece_features()
+                if believed(self.belief("property", f"{f.name}:either"))
+            )
+            self.__dict__["_either"] = (spec, found)
+        return found
 
     def recognised(
         self,
@@ -106,9 +132,24 @@ class Rule:
         terms: WinTerms = WinTerms(),
         features: tuple[frozenset[str], frozenset[str]] | None = None,
     ) -> frozenset[Recognised]:
-        """What the rule recognises; `features` (free, either) when carried from another."""
+        """What the rule recognises; `features` (free, either) when carried from another.
+        Kept on the instance per spec, terms and features (a handful at most)."""
         free, either = features or (self.free_features(spec), self.either_value(spec))
-        return _recognised(spec.name, self.base, self.moves(), free, either, terms)
+        kept = self._recognised_by(spec)
+        key = (terms, free, either)
+        found = kept.get(key)
+        if found is None:
+            found = _recognised(spec.name, self.base, self.moves(), free, either, terms)
+            kept[key] = found
+        return found
+
+    def _recognised_by(self, spec: GameSpec) -> dict[RecognisedKey, frozenset[Recognised]]:
+        kept = self.__dict__.get("_recognised")
+        if kept is None or kept[0] is not spec:
+            kept = (spec, {})
+            self.__dict__["_recognised"] = kept
+        found: dict[RecognisedKey, frozenset[Recognised]] = kept[1]
+        return found
 
     def carries_features(self) -> bool:
         return self.id > 1 and believed(self.belief("property", "as_before"))

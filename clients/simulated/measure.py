@@ -14,9 +14,7 @@ from typing import Any
 from showme.clients.simulated.facts import true_properties
 from showme.clients.simulated.rules import (
     NOT,
-    by_cells,
-    covered_by,
-    is_true_win,
+    coverage_counts,
     true_patterns,
 )
 from showme.service.knowledge.beliefs import believed, resolved
@@ -52,10 +50,7 @@ def knowledge_report(state: LearnerState, player: int = 1) -> dict[str, Any]:
     spec = state.spec
     recognised = sorted(state.recognised())
     truths = true_patterns(spec, player)
-    known = by_cells(recognised)
-    covered = sum(covered_by(t, known) for t in truths)
-    truth_index = by_cells(truths)
-    true_claims = sum(is_true_win(r, truth_index) for r in recognised)
+    covered, true_claims = coverage_counts(spec, player, frozenset(recognised))
     properties = property_report(state, player)
     coverage = covered / len(truths)
     precision = true_claims / len(recognised) if recognised else 1.0

@@ -248,3 +248,23 @@ def covered_by(truth: Pattern, known: CellIndex) -> bool:
 def is_true_win(robot: Pattern, truths: CellIndex) -> bool:
     """Every instance of the robot's pattern is a win: some true pattern lies inside it."""
     return any(implies(robot, t) for t in _within(truths, positive_cells(robot)))
+
+
+@lru_cache(maxsize=256)
+def uncovered(spec: GameSpec, player: int, known: tuple[Pattern, ...]) -> tuple[Pattern, ...]:
+    """The true patterns none of `known` covers, in `true_patterns` order: what a teacher
+    may still demonstrate. Cached (bounded): every session of an evaluation asks it of the
+    same few sets of known patterns."""
+    index = by_cells(known)
+    return tuple(t for t in true_patterns(spec, player) if not covered_by(t, index))
+
+
+@lru_cache(maxsize=256)
+def coverage_counts(spec: GameSpec, player: int, recognised: frozenset[Pattern]) -> tuple[int, int]:
+    """(true patterns recognised, recognised patterns that are true wins): the two counts
+    of coverage and precision, cached (bounded) since many sessions end knowing the same."""
+    ordered = sorted(recognised)
+    known = by_cells(ordered)
+    covered = sum(covered_by(t, known) for t in true_patterns(spec, player))
+    truth_index = by_cells(true_patterns(spec, player))
+    return covered, sum(is_true_win(r, truth_index) for r in ordered)

@@ -17,10 +17,8 @@ from collections.abc import Sequence
 from showme.clients.simulated.positions import position_of_play
 from showme.clients.simulated.rules import (
     NOT,
-    by_cells,
     claim_holds,
-    covered_by,
-    true_patterns,
+    uncovered,
     winning_lines,
 )
 from showme.schema.acts import (
@@ -95,8 +93,7 @@ class SimulatedTeacher:
             cells = self.script.pop(0)
             pieces = [(cell, self.spec.player(self.player).owns or "") for cell in cells]
             return Inform(demonstration=self.demonstration(pieces))
-        known = by_cells(act.known)
-        unknown = [t for t in true_patterns(self.spec, self.player) if not covered_by(t, known)]
+        unknown = list(uncovered(self.spec, self.player, tuple(act.known)))
         if not unknown or (self.noise and self.rng.random() < self.noise):
             return Negate()  # with noise, a teacher may also wrongly say that was all
         target = self.rng.choice(unknown)

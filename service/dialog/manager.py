@@ -5,6 +5,7 @@ answer causes. Nothing here touches a clock, a socket or a database.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import lru_cache
 from typing import Literal
 
 from showme.schema.acts import (
@@ -31,6 +32,7 @@ from showme.schema.events import (
     SpokenAct,
     TurnExchanged,
 )
+from showme.schema.game import game_spec
 from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
 from showme.service.dialog.nl import robot_says, teacher_says
@@ -174,6 +176,12 @@ def _belief_events(state: LearnerState, turn: int, act: RobotAct, yes: bool) -> 
     return events
 
 
+@lru_cache(maxsize=1 << 12)
+def _notation(game: str, board: Board) -> str:
+    """A board as an exchange records it; the same boards come back question after question."""
+    return format_board(game_spec(game), board)
+
+
 def decide_answer(
     state: LearnerState,
     question: Question,
@@ -208,7 +216,7 @@ def decide_answer(
         teacher=SpokenAct(
             act=answer, formal=answer.formal(), nl=teacher_says(state.spec, act, answer)
         ),
-        boards=tuple(format_board(state.spec, b) for b in question.boards),
+        boards=tuple(_notation(state.game, b) for b in question.boards),
         claim=question.claim,
         images=images,
         timings=dict(timings or {}),

@@ -86,15 +86,33 @@ def _owners(spec: GameSpec, board: Board) -> dict[int, frozenset[str]]:
     }
 
 
-def _shares(spec: GameSpec, win: WinShape, pieces: list[str]) -> bool:
+def _share_indices(spec: GameSpec, win: WinShape) -> tuple[int, ...]:
+    """The code positions of the features whose sharing makes this win."""
     names = win.features or tuple(f.name for f in spec.piece_features())
-    return any(len({p[spec.feature_index(n)] for p in pieces}) == 1 for n in names)
+    return tuple(spec.feature_index(n) for n in names)
 
 
-def _feature_win(spec: GameSpec, board: Board, win: WinShape, place: Place) -> bool:
-    tops = [board.top(c) for c in place.cells]
-    present = [p for p in tops if p is not None]
-    return len(present) == len(tops) and _shares(spec, win, present)
+def _feature_lines(spec: GameSpec, board: Board) -> set[tuple[int, ...]]:
+    """Every place full of pieces that share a winning feature (shared pieces, Quarto).
+    The judge of every question asks this of every place on every board, so the
+    positions of each win's features are worked out once per call, not once per place."""
+    cells = board.cells
+    indices: dict[int, tuple[int, ...]] = {}
+    found = set()
+    for win, place in game_places(spec):
+        tops = []
+        for cell in place.cells:
+            stack = cells[cell]
+            if not stack:
+                break
+            tops.append(stack[-1])
+        else:
+            shared = indices.get(id(win))
+            if shared is None:
+                shared = indices[id(win)] = _share_indices(spec, win)
+            if any(len({top[i] for top in tops}) == 1 for i in shared):
+                found.add(place.cells)
+    return found
 
 
 def _owner_win(
@@ -115,8 +133,7 @@ def winning_lines(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int,
     """The cells of every win `player` has on `board`, by the true rules."""
     found: set[tuple[int, ...]] = set()
     if spec.owner_feature is None:
-        found = {p.cells for w, p in game_places(spec) if _feature_win(spec, board, w, p)}
-        return tuple(sorted(found))
+        return tuple(sorted(_feature_lines(spec, board)))
     owners = _owners(spec, board)
     own = spec.player(player).owns or ""
     other = spec.opponent(player).owns or ""

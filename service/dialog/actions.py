@@ -32,8 +32,8 @@ from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import offsets, rotate
 from showme.service.knowledge.learner import LearnerState
-from showme.service.knowledge.realize import realize
 from showme.service.knowledge.rules import GAME_LEVEL, Rule
+from showme.service.knowledge.showing import shows_a_board
 
 #: How far one concrete confirmation moves the general belief (visual induction): two
 #: agreeing boards are needed before the robot generalises.
@@ -156,10 +156,9 @@ def _shows_something_new(state: LearnerState, rule: Rule, functions: tuple[Funct
     if len(shifts) < len(functions) and shifts:
         other = RequestOtherPlayer(player=rule.player, rule=rule.id)
         return _shows_something_new(state, rule, shifts) and bool(denote(state, other)[0])
-    boards = denote(state, _request(rule.player, rule.id, functions))[0]
-    only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
     permute_alone = len(functions) == 1 and isinstance(functions[0], Permute)
-    return bool(boards) and (not only_base or permute_alone)
+    act = _request(rule.player, rule.id, functions)
+    return shows_a_board(state, act, other_than_base=not permute_alone)
 
 
 def _generalising(state: LearnerState, rule: Rule) -> list[Function]:

@@ -282,17 +282,25 @@ def _denote(
     return _request_info(spec, base, free, player, act, held)
 
 
+def free_features_of(state: LearnerState, act: RequestInfo | RequestOtherPlayer) -> frozenset[str]:
+    """The features a question about `act.rule` treats as free: the rule's own, or, for
+    "as in my first way to win?", what the first rule's features say is free here."""
+    rule = state.rule(act.rule)
+    asks_transfer = isinstance(act, RequestInfo) and any(
+        isinstance(f, WinProperty) and f.feature == "as_before" for f in act.functions
+    )
+    free, _ = (
+        carried_features(state.spec, state.rules, rule)
+        if asks_transfer
+        else rule_features(state.spec, state.rules, rule)
+    )
+    return free
+
+
 def denote(state: LearnerState, act: RobotAct) -> Denotation:
     """The boards and claim of a question; a pure function of the rule it is about, cached."""
     if isinstance(act, RequestOtherPlayer | RequestInfo):
         rule = state.rule(act.rule)
-        asks_transfer = isinstance(act, RequestInfo) and any(
-            isinstance(f, WinProperty) and f.feature == "as_before" for f in act.functions
-        )
-        free, _ = (
-            carried_features(state.spec, state.rules, rule)
-            if asks_transfer
-            else rule_features(state.spec, state.rules, rule)
-        )
+        free = free_features_of(state, act)
         return _denote(state.game, rule.base, free, rule.player, act, rule.moves())
     return (), "all"

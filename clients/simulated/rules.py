@@ -115,31 +115,28 @@ def _feature_lines(spec: GameSpec, board: Board) -> set[tuple[int, ...]]:
     return found
 
 
-def _owner_win(
-    owners: dict[int, frozenset[str]], own: str, other: str, win: WinShape, place: Place
-) -> bool:
-    empty: frozenset[str] = frozenset()
-    if not all(own in owners.get(c, empty) for c in place.cells):
-        return False
-    if win.exact and any(e is not None and own in owners.get(e, empty) for e in place.ends):
-        return False
-    return not (
-        win.blocked and all(e is not None and other in owners.get(e, empty) for e in place.ends)
-    )
-
-
 @lru_cache(maxsize=1 << 18)
 def winning_lines(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int, ...], ...]:
-    """The cells of every win `player` has on `board`, by the true rules."""
+    """The cells of every win `player` has on `board`, by the true rules: every place all
+    `player`'s, not lengthened by more of theirs (exact), not closed by the other's at both
+    ends (blocked)."""
     found: set[tuple[int, ...]] = set()
     if spec.owner_feature is None:
         return tuple(sorted(_feature_lines(spec, board)))
     owners = _owners(spec, board)
     own = spec.player(player).owns or ""
     other = spec.opponent(player).owns or ""
+    mine = {cell for cell, held in owners.items() if own in held}
+    theirs = {cell for cell, held in owners.items() if other in held}
     for win, place in game_places(spec):
-        if place.cells[0] in owners and _owner_win(owners, own, other, win, place):
-            found.add(place.cells)
+        cells = place.cells
+        if cells[0] not in mine or not mine.issuperset(cells):
+            continue
+        if win.exact and any(e is not None and e in mine for e in place.ends):
+            continue
+        if win.blocked and all(e is not None and e in theirs for e in place.ends):
+            continue
+        found.add(cells)
     return tuple(sorted(found))
 
 

@@ -109,8 +109,12 @@ def _rules_after_yes(state: LearnerState, candidate: Candidate) -> tuple[Rule, .
     return tuple(rules)
 
 
-def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
-    """Expected gain: newly recognised patterns on a yes, plus settled components."""
+def expected_knowledge(
+    state: LearnerState, candidate: Candidate, known_now: int | None = None
+) -> float:
+    """Expected gain: newly recognised patterns on a yes, plus settled components.
+    `known_now`: how many patterns the rules recognise now, when the caller has counted
+    them already (`best` counts once for all its candidates)."""
     if isinstance(candidate.act, RequestNewWinCondition):
         return 1.0 if not state.rules else 0.5
     rule = state.current_rule
@@ -121,7 +125,7 @@ def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
         if is_open(state, rule, (e.component, e.position)):
             p_yes *= _prior(state, e.component, e.position)
             settled += RESOLUTION_WEIGHT.get(e.position, 1.0)
-    before = len(recognised_patterns(state.spec, state.rules))
+    before = len(state.recognised()) if known_now is None else known_now
     after = len(recognised_patterns(state.spec, _rules_after_yes(state, candidate)))
     gain_yes = abs(after - before) + settled  # a yes may also take patterns back
     gain_no = 0.0 if candidate.compound else settled
@@ -129,7 +133,9 @@ def expected_knowledge(state: LearnerState, candidate: Candidate) -> float:
 
 
 def best(state: LearnerState, rng: SeededDraws) -> Candidate | None:
-    scored = [(expected_knowledge(state, c), -i, c) for i, c in enumerate(verbal_candidates(state))]
+    candidates = verbal_candidates(state)
+    known_now = len(state.recognised()) if state.rules else 0
+    scored = [(expected_knowledge(state, c, known_now), -i, c) for i, c in enumerate(candidates)]
     if not scored:
         return None
     value, _, choice = max(scored, key=lambda s: (s[0], s[1]))

@@ -63,8 +63,8 @@ def _property_shows(
     if feature == "longer":
         if spec.owner_feature is None:
             return False
-        for candidates in lengthened(spec, base):
-            boards = _realized(spec, candidates)
+        for group in lengthened(spec, base):
+            boards = _realized(spec, group)
             first = next(boards, None)
             if first is not None:  # the denotation is this group's boards
                 return first != shown or _any_other(boards, shown)

@@ -48,6 +48,21 @@ def _stream(db: Path) -> list:  # type: ignore[type-arg]
     return [r.event for r in recorded]
 
 
+def _wait_for_a_commit(db: Path, had: int, child: subprocess.Popen[bytes]) -> None:
+    """Until the child has committed past `had` events (or ended)."""
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and child.poll() is None:
+        if db.exists():
+            with contextlib.closing(sqlite3.connect(db)) as conn:
+                try:
+                    count = conn.execute("SELECT count(*) FROM events").fetchone()[0]
+                except sqlite3.OperationalError:  # not migrated yet
+                    count = 0
+            if count > had:
+                return
+        time.sleep(0.02)
+
+
 def test_killed_teacher_sessions_lose_nothing_and_resume(tmp_path: Path) -> None:
     db = tmp_path / "kill.db"
     rng = random.Random(2026)
@@ -55,7 +70,8 @@ def test_killed_teacher_sessions_lose_nothing_and_resume(tmp_path: Path) -> None
     kills = 0
     for _ in range(8):
         child = subprocess.Popen([*TEACH, "--db", str(db)], stdout=subprocess.DEVNULL)
-        time.sleep(rng.uniform(0.6, 1.8))
+        _wait_for_a_commit(db, len(before), child)  # start-up is not part of the window
+        time.sleep(rng.uniform(0.05, 0.8))
         if child.poll() is not None:
             break  # it finished before we could kill it
         child.send_signal(signal.SIGKILL)

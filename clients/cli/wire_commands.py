@@ -1,4 +1,4 @@
-"""The `showme` subcommands that speak over Zenoh: simteacher, teacher, router, and the
+"""The `showme` subcommands that speak over Zenoh: simteacher, teacher, router (router.py), and the
 stack behind demo and teach."""
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from showme.bus import (
     add_bus_options,
     bus_from_args,
     wait_alive,
-    wait_for_signal,
 )
+from showme.clients.cli.router import add_router_command
 from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.presentation.session_report import SessionResult, print_session
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
@@ -144,17 +144,6 @@ def cmd_teacher(args: argparse.Namespace) -> int:
     return finish(bus, outcome, args.json, None)
 
 
-def cmd_router(args: argparse.Namespace) -> int:
-    """A Zenoh router in this process: the meeting point of a multi-host deployment."""
-    bus = bus_from_args(args, default_listen="tcp/0.0.0.0:7447", mode="router")
-    print(f"showme router {bus.zid} up", file=sys.stderr, flush=True)
-    try:
-        wait_for_signal()
-    finally:
-        bus.close()
-    return 0
-
-
 def now() -> float:
     return time.perf_counter()
 
@@ -180,9 +169,7 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     person.add_argument("--policy", type=policy_type, default="best")
     person.add_argument("--images", help="folder for the pictures of visual questions")
     person.set_defaults(run=cmd_teacher)
-    router = sub.add_parser("router", help="a Zenoh router for a deployment on several hosts")
-    add_bus_options(router)
-    router.set_defaults(run=cmd_router)
+    add_router_command(sub, add_bus_options)
     bench = sub.add_parser("bench", help="benchmarks that produce the README's figures")
     benches = bench.add_subparsers(dest="bench_command", required=True)
     turn = benches.add_parser("turn", help="turn round trips over Zenoh, and the demo's wall time")

@@ -332,3 +332,16 @@ def test_a_client_without_a_certificate_of_this_ca_is_refused(
         assert wait_alive(ada, ada.keys.alive("dialogd"), 20)
     finally:
         ada.close()
+
+
+def test_a_plain_router_beyond_loopback_refuses_to_start(tmp_path: Path) -> None:
+    for argv in (
+        ["--listen", "tcp/0.0.0.0:0"],
+        ["--config", str(DEPLOY / "zenoh/one-host.json5"), "--listen", "tcp/[::]:0"],
+    ):
+        out = subprocess.run(
+            showme_cmd("router", *argv), capture_output=True, text=True, timeout=30
+        )
+        assert out.returncode == 2
+        assert out.stderr.count("\n") == 1 and "listens beyond loopback without TLS" in out.stderr
+        assert "Traceback" not in out.stderr

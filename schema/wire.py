@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, TypeAdapter
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
 from showme.schema.acts import Question, TeacherAct
 from showme.schema.board import Board
@@ -287,12 +287,23 @@ def encode(message: BaseModel) -> bytes:
     return message.model_dump_json().encode()
 
 
+def _reasons(error: ValidationError) -> str:
+    """Pydantic's reasons on one line, each `field: message` (a reply is one line)."""
+    parts = []
+    for item in error.errors(include_url=False):
+        where = ".".join(str(p) for p in item["loc"]) or "payload"
+        parts.append(f"{where}: {item['msg']}")
+    return "; ".join(parts).replace("\n", " ")
+
+
 def decode(payload: bytes) -> Message:
     """The message in `payload`; `WireError` with pydantic's reason when it is none."""
     try:
         message = MESSAGE.validate_json(payload)
+    except ValidationError as error:
+        raise WireError(f"not a showme message: {_reasons(error)}"[:400]) from error
     except ValueError as error:
-        raise WireError(f"not a showme message: {str(error)[:400]}") from error
+        raise WireError(f"not a showme message: {error}"[:400].replace("\n", " ")) from error
     if message.schema_version > WIRE_VERSION:
         raise WireError(
             f"{message.type} schema_version {message.schema_version} is newer than "

@@ -25,6 +25,8 @@ class _Act(BaseModel):
 
 
 class Start(_Act):
+    """The robot greets the teacher; answered by `TeacherStart`."""
+
     type: Literal["Start"] = "Start"
 
     def formal(self) -> str:
@@ -32,6 +34,8 @@ class Start(_Act):
 
 
 class Finish(_Act):
+    """The robot ends the session; answered by `TeacherFinish`."""
+
     type: Literal["Finish"] = "Finish"
 
     def formal(self) -> str:
@@ -40,16 +44,22 @@ class Finish(_Act):
 
 class RequestNewWinCondition(_Act):
     """Ask for a new win rule; `known` lists what the robot already recognises, so a
-    cooperative teacher can show something new."""
+    cooperative teacher can show something new. Answered by `Inform` with a
+    `demonstration`, or by `Negate` when there is no other way to win."""
 
     type: Literal["RequestNewWinCondition"] = "RequestNewWinCondition"
-    known: tuple[PatternSpec, ...] = ()
+    known: tuple[PatternSpec, ...] = Field(
+        default=(),
+        description="patterns the robot already recognises, each a list of [cell, piece code]",
+    )
 
     def formal(self) -> str:
         return "RequestNewWinCondition()"
 
 
 class RequestOtherPlayer(_Act):
+    """Does the rule win for the other player too? A yes/no question: `Affirm` or `Negate`."""
+
     type: Literal["RequestOtherPlayer"] = "RequestOtherPlayer"
     player: int = 1
     rule: int
@@ -59,6 +69,10 @@ class RequestOtherPlayer(_Act):
 
 
 class RequestInfo(_Act):
+    """A yes/no question about rule `rule` under `functions` (Tables 2-4): answered by
+    `Affirm` (yes) or `Negate` (no); `Question.boards` and `Question.claim` say exactly
+    what is claimed. `visual`: asked about one board shown as a picture."""
+
     type: Literal["RequestInfo"] = "RequestInfo"
     player: int = 1
     rule: int
@@ -83,11 +97,18 @@ class Demonstration(BaseModel):
     model_config = ConfigDict(frozen=True)
 
     board: Board
-    pattern: tuple[int, ...]
-    player: int = 1
+    pattern: tuple[int, ...] = Field(
+        description="the cells that make the win (cell = row * cols + col, row 0 at the bottom)"
+    )
+    player: int = Field(
+        default=1, description="who wins: 1 (yellow, X, blue, first player) or 2 (the other)"
+    )
 
 
 class Inform(_Act):
+    """The teacher shows a way to win (`demonstration`, the answer to
+    RequestNewWinCondition); `value` true/false is a yes/no like Affirm/Negate."""
+
     type: Literal["Inform"] = "Inform"
     value: bool | None = None
     demonstration: Demonstration | None = None
@@ -97,6 +118,8 @@ class Inform(_Act):
 
 
 class Affirm(_Act):
+    """Yes: the claim of the question holds."""
+
     type: Literal["Affirm"] = "Affirm"
 
     def formal(self) -> str:
@@ -104,6 +127,8 @@ class Affirm(_Act):
 
 
 class Negate(_Act):
+    """No: the claim does not hold; to RequestNewWinCondition, there is no other way to win."""
+
     type: Literal["Negate"] = "Negate"
 
     def formal(self) -> str:
@@ -111,6 +136,8 @@ class Negate(_Act):
 
 
 class TeacherStart(_Act):
+    """The teacher's answer to Start."""
+
     type: Literal["TeacherStart"] = "TeacherStart"
 
     def formal(self) -> str:
@@ -118,6 +145,8 @@ class TeacherStart(_Act):
 
 
 class TeacherFinish(_Act):
+    """The teacher's answer to Finish."""
+
     type: Literal["TeacherFinish"] = "TeacherFinish"
 
     def formal(self) -> str:
@@ -136,8 +165,12 @@ class Question(BaseModel):
     model_config = ConfigDict(frozen=True)
 
     act: RobotAct
-    boards: tuple[Board, ...] = ()
-    claim: Claim = "all"
+    boards: tuple[Board, ...] = Field(default=(), description="the boards the question is about")
+    claim: Claim = Field(
+        default="all",
+        description="all: every board is a win for the player; none: none is; not_all: at "
+        "least one is not. Affirm exactly when the claim holds",
+    )
 
 
 def answer_value(act: TeacherStart | TeacherFinish | Inform | Affirm | Negate) -> bool | None:

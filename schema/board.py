@@ -11,7 +11,7 @@ import itertools
 from collections import Counter
 from collections.abc import Iterable
 
-from pydantic import BaseModel, ConfigDict, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from showme.schema.game import GameSpec
 
@@ -22,12 +22,31 @@ class InvalidBoardError(ValueError):
     """A board that cannot stand on the real table: the message says why."""
 
 
+PIECE_CODES = (
+    "Piece codes, one character per feature in the game's feature order: connect4 'Y' "
+    "(yellow, player 1) or 'R' (red, player 2); tictactoe 'X' (player 1) or 'O' (player 2); "
+    "gobblet a colour 'B' (blue, player 1) or 'O' (orange, player 2) then a size '1' small, "
+    "'2' medium, '3' large ('B3' is a large blue piece); quarto four characters, height 'T' "
+    "tall or 'S' short, colour 'D' dark or 'L' light, shape 'R' round or 'Q' square, fill 'F' "
+    "solid or 'H' hollow ('TDRF'), shared by both players. A pattern generalised over a "
+    "feature writes '*' in that feature's place."
+)
+
+
 class Board(BaseModel):
+    """A rows x cols board. `cells` is flat: the cell at row r, column c is
+    `cells[r * cols + c]`, row 0 at the bottom (in Connect Four where discs land first),
+    column 0 on the left. Every cell is a stack of piece codes, bottom first: empty `[]`,
+    one piece `["X"]`; only Gobblet stacks more than one."""
+
     model_config = ConfigDict(frozen=True)
 
-    rows: int
-    cols: int
-    cells: Cells
+    rows: int = Field(description="number of rows (connect4 6, tictactoe 3, gobblet 3, quarto 4)")
+    cols: int = Field(description="number of columns (connect4 7, tictactoe, gobblet 3, quarto 4)")
+    cells: Cells = Field(
+        description="rows * cols stacks of piece codes, cell = row * cols + col, row 0 at the "
+        "bottom; each stack bottom first, [] for an empty cell. " + PIECE_CODES
+    )
 
     @model_validator(mode="after")
     def _size_matches(self) -> Board:

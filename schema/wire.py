@@ -45,14 +45,22 @@ class SessionParams(BaseModel):
 
 
 class StartSession(_Wire):
+    """Start teaching `learner` (sent to `showme/dialogd/<you>/start`); the reply is
+    `SessionInfo`. A learner belongs to the identity that first taught it; a learner with
+    an unfinished session has it superseded by this one."""
+
     type: Literal["StartSession"] = "StartSession"
-    learner: str
-    game: str = "connect4"
-    policy: str = "best"
+    learner: str = Field(description="whose knowledge: 1-64 of A-Z a-z 0-9 . _ -, first not . _ -")
+    game: str = Field(default="connect4", description="connect4, tictactoe, quarto or gobblet")
+    policy: str = Field(default="best", description="best, semi-random, visual or scripted")
     seed: int = 0
-    params: dict[str, Any] = {}
-    teacher: str = "sim"
-    session_id: str | None = None
+    params: dict[str, Any] = Field(
+        default={}, description="SessionParams: p_u, max_turns, noise (at most 4 KiB)"
+    )
+    teacher: str = Field(default="sim", description="what kind of teacher (recorded, <= 64)")
+    session_id: str | None = Field(
+        default=None, description="the new session's id (a name); None: dialogd picks one"
+    )
 
 
 class ResumeSession(_Wire):
@@ -75,7 +83,9 @@ class PauseSession(_Wire):
 
 
 class GetPending(_Wire):
-    """The question a session waits on: a teacher that (re)attaches asks for it."""
+    """The question a session waits on: a teacher that (re)attaches asks for it. Subscribe
+    to `showme/session/<you>/<session>/*` first, then send GetPending, so as not to miss
+    the first question (it may be published between the two)."""
 
     type: Literal["GetPending"] = "GetPending"
     session_id: str
@@ -87,6 +97,9 @@ class ReadStream(_Wire):
 
 
 class SessionInfo(_Wire):
+    """A session as dialogd knows it; `turn` counts the exchanges so far, `reason` says why
+    a session is paused or finished."""
+
     type: Literal["SessionInfo"] = "SessionInfo"
     session_id: str
     learner: str
@@ -112,8 +125,10 @@ class StreamEvents(_Wire):
 
 
 class AskQuestion(_Wire):
-    """One question to the teacher. `robot_observes`: set the demonstration up on the
-    robot's board, then answer; the robot reads it with its camera."""
+    """One question to the teacher, published on `showme/session/<owner>/<session>/question`
+    and returned by GetPending. Answer it with AnswerQuestion under its `correlation_id`.
+    `robot_observes`: set the demonstration up on the robot's board (Place on
+    `showme/robot/place`), then answer; the robot reads it with its camera."""
 
     type: Literal["AskQuestion"] = "AskQuestion"
     correlation_id: str
@@ -130,8 +145,13 @@ class AskQuestion(_Wire):
 
 
 class AnswerQuestion(_Wire):
+    """The teacher's answer (to `showme/dialogd/<you>/answer`): Start -> TeacherStart,
+    Finish -> TeacherFinish, RequestNewWinCondition -> Inform with a demonstration (or
+    Negate: no more), every other question yes/no as Affirm/Negate. The reply is
+    AnswerAccepted (`duplicate` for an answer already applied) or an ErrorReply."""
+
     type: Literal["AnswerQuestion"] = "AnswerQuestion"
-    correlation_id: str
+    correlation_id: str = Field(description="the AskQuestion's correlation id, <session>.<turn>")
     session_id: str
     answer: TeacherAct
 
@@ -190,6 +210,9 @@ ErrorCode = Literal[
 
 
 class ErrorReply(_Wire):
+    """A refused command: nothing was written. `code` is for programs, `message` one line
+    for people (README, "The wire for a third-party client", lists the codes)."""
+
     type: Literal["ErrorReply"] = "ErrorReply"
     code: ErrorCode
     message: str

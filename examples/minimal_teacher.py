@@ -16,6 +16,7 @@ import argparse
 import json
 import queue
 import sys
+import time
 from typing import Any
 
 import zenoh
@@ -62,7 +63,18 @@ def answer_for(question: dict[str, Any], shown: list[bool]) -> dict[str, Any]:
     return {"type": "Affirm"}  # RequestInfo, RequestOtherPlayer: yes to everything
 
 
+def wait_for_dialogd(session: Any, seconds: float = 30.0) -> None:
+    """dialogd holds the liveliness token `showme/alive/dialogd` while it serves."""
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if any(r.ok is not None for r in session.liveliness().get(f"{PREFIX}/alive/dialogd")):
+            return
+        time.sleep(0.2)
+    raise Refused(f"no dialogd within {seconds:g} s")
+
+
 def teach(session: Any, identity: str, learner: str) -> dict[str, Any]:
+    wait_for_dialogd(session)
     start = {
         "type": "StartSession",
         "learner": learner,

@@ -345,3 +345,68 @@ def test_a_plain_router_beyond_loopback_refuses_to_start(tmp_path: Path) -> None
         assert out.returncode == 2
         assert out.stderr.count("\n") == 1 and "listens beyond loopback without TLS" in out.stderr
         assert "Traceback" not in out.stderr
+
+
+@NEEDS_OPENSSL
+def test_the_minimal_teacher_through_the_tls_router(procs: Processes, tmp_path: Path) -> None:
+    """The third-party example, with ada's client config and identity, to a finished session."""
+    config = _configs(tmp_path, procs.port)
+    _router(procs, config)
+    _dialogd(procs, config, "--no-robot")
+    example = Path(__file__).resolve().parents[2] / "examples" / "minimal_teacher.py"
+    cmd = [sys.executable, str(example), "--config", str(config["teacher-ada"])]
+    run = subprocess.run(
+        [*cmd, "--identity", "teacher-ada", "--learner", "ada-min"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["status"] == "finished"
+    wrong = subprocess.run(  # ada's certificate under bob's name gets nothing of bob's
+        [*cmd, "--identity", "teacher-bob", "--learner", "bob-min"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert wrong.returncode == 1 and "nobody answered" in wrong.stderr
+
+
+@NEEDS_OPENSSL
+@pytest.mark.xfail(
+    strict=True,
+    reason="dialogd takes any teacher token naming a session as that session's teacher: "
+    "Dialogd._teacher_changed drops the identity chunk that session_of_teacher returns, so "
+    "bob's token under his own keys resumes ada's session (engine bug, reported)",
+)
+def test_another_teachers_token_does_not_bring_back_a_session(
+    procs: Processes, tmp_path: Path
+) -> None:
+    """ada's teacher goes away, her session pauses (teacher_gone); bob then holds a token
+    on his own keys naming her session: her session must stay paused."""
+    config = _configs(tmp_path, procs.port)
+    _router(procs, config)
+    _dialogd(procs, config, "--no-robot", "--teacher-grace", "1")
+    ada, bob = _bus(config, "teacher-ada"), _bus(config, "teacher-bob")
+    try:
+        assert wait_alive(ada, ada.keys.alive("dialogd"), 20)
+        start = StartSession(learner="ada-away", game="tictactoe", seed=1)
+        info = ada.expect(ada.keys.dialogd("start"), start, SessionInfo)
+        present = _bus(config, "teacher-ada")
+        present.declare_alive(present.keys.teacher_alive(info.session_id, present.zid))
+        time.sleep(1.0)
+        present.close()  # ada's teacher goes away
+
+        def status() -> str:
+            pending = ada.expect(
+                ada.keys.dialogd("pending"), GetPending(session_id=info.session_id), PendingQuestion
+            )
+            return pending.session.status
+
+        until(lambda: status() == "paused", what="ada's session to pause")
+        bob.declare_alive(bob.keys.teacher_alive(info.session_id, bob.zid))
+        time.sleep(DENIED_S)
+        assert status() == "paused"
+    finally:
+        ada.close()
+        bob.close()

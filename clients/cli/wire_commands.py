@@ -92,6 +92,19 @@ def run_remote(args: argparse.Namespace, make_teacher: Any, kind: str) -> tuple[
         print("showme: no robotd yet; dialogd will pause until it comes", file=sys.stderr)
     try:
         info = open_session(bus, start_request(args, kind), args.session, args.learner or "learner")
+    except BusError as error:
+        bus.close()
+        hint = ""
+        if error.reply is None:  # dialogd is there, yet nothing came back: the router's ACL
+            hint = (
+                f" (dialogd is up: under the TLS router, --identity {bus.keys.identity} "
+                "must be the common name of your certificate)"
+            )
+        raise SystemExit(f"showme: {error}{hint}") from error
+    except BaseException:
+        bus.close()
+        raise
+    try:
         teacher = make_teacher(info.game)
         link = TeacherLink(bus, teacher, info)
         link.attach()

@@ -131,3 +131,17 @@ def test_the_minimal_teacher_through_the_tls_router(procs: Processes, tmp_path: 
         timeout=120,
     )
     assert wrong.returncode == 1 and "nobody answered" in wrong.stderr
+
+
+@NEEDS_OPENSSL
+@pytest.mark.parametrize("name", ["bad/name", "-ada", "a*", "x" * 65, "dialogd", "router"])
+def test_make_certs_refuses_a_teacher_name_that_is_no_identity(tmp_path: Path, name: str) -> None:
+    out = subprocess.run(
+        ["sh", str(DEPLOY / "certs/make-certs.sh"), str(tmp_path / "c"), "localhost", name],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and "make-certs.sh:" in out.stderr
+    assert not (tmp_path / "c").exists()  # refused before anything is written

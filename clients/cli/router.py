@@ -75,23 +75,36 @@ def config_refusal(config: Any) -> str | None:
     return router_refusal(listen_endpoints(config), mtls, acl)
 
 
+def _first_line(error: Exception) -> str:
+    return (str(error).splitlines() or [type(error).__name__])[0].split(" at /")[0]
+
+
+def _refuse(reason: str) -> int:
+    print(f"showme router: {reason}", file=sys.stderr)
+    return 2
+
+
 def cmd_router(args: argparse.Namespace) -> int:
     """A Zenoh router in this process: the meeting point of a multi-host deployment."""
     given = args.listen or args.config
     listen = args.listen or ([DEFAULT_LISTEN] if not given else None)
-    config = zenoh_config(
-        listen=listen, connect=args.connect, config_file=args.config, mode="router"
-    )
+    try:
+        config = zenoh_config(
+            listen=listen, connect=args.connect, config_file=args.config, mode="router"
+        )
+    except Exception as error:  # zenoh's own reason: a missing file, an unknown field
+        return _refuse(f"{args.config}: {_first_line(error)}")
     refusal = None if args.trusted_network else config_refusal(config)
     if refusal:
-        print(
-            f"showme router: {refusal}: anyone who reaches it could act as any identity; use "
-            "--config with a TLS router config (deploy/zenoh/router.json5 via "
-            "deploy/certs/make-certs.sh), or --trusted-network if every host on it is trusted",
-            file=sys.stderr,
+        return _refuse(
+            f"{refusal}: anyone who reaches it could act as any identity; use --config with a "
+            "TLS router config (deploy/zenoh/router.json5 via deploy/certs/make-certs.sh), or "
+            "--trusted-network if every host on it is trusted"
         )
-        return 2
-    bus = Bus.open(config, Keys(args.prefix, args.identity))
+    try:
+        bus = Bus.open(config, Keys(args.prefix, args.identity))
+    except Exception as error:  # a port taken, a certificate that cannot be read
+        return _refuse(f"cannot start: {_first_line(error)}")
     print(f"showme router {bus.zid} up", file=sys.stderr, flush=True)
     try:
         wait_for_signal()

@@ -145,3 +145,17 @@ def test_make_certs_refuses_a_teacher_name_that_is_no_identity(tmp_path: Path, n
     assert out.returncode == 2
     assert out.stderr.count("\n") == 1 and "make-certs.sh:" in out.stderr
     assert not (tmp_path / "c").exists()  # refused before anything is written
+
+
+def test_a_router_config_that_zenoh_refuses_is_one_line(tmp_path: Path) -> None:
+    bogus = tmp_path / "bogus.json5"
+    bogus.write_text('{ mode: "router", bogus: 1 }')
+    for config in (tmp_path / "missing.json5", bogus):
+        out = subprocess.run(
+            showme_cmd("router", "--config", str(config)),
+            capture_output=True,
+            text=True,
+            timeout=30,
+        )
+        assert out.returncode == 2 and out.stderr.count("\n") == 1, out.stderr
+        assert out.stderr.startswith(f"showme router: {config}: ")

@@ -28,8 +28,10 @@ PIECE_CODES = (
     "gobblet a colour 'B' (blue, player 1) or 'O' (orange, player 2) then a size '1' small, "
     "'2' medium, '3' large ('B3' is a large blue piece); quarto four characters, height 'T' "
     "tall or 'S' short, colour 'D' dark or 'L' light, shape 'R' round or 'Q' square, fill 'F' "
-    "solid or 'H' hollow ('TDRF'), shared by both players. A pattern generalised over a "
-    "feature writes '*' in that feature's place."
+    "solid or 'H' hollow ('TDRF'), shared by both players; the variants (connect5, "
+    "tictactoe-4x4, ...) as their family, gomoku 'B' (black, 1) or 'W' (white, 2); every "
+    "game's features are in its spec (games/*.toml, `showme games`). A pattern generalised "
+    "over a feature writes '*' in that feature's place."
 )
 
 

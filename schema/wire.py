@@ -51,7 +51,7 @@ class StartSession(_Wire):
 
     type: Literal["StartSession"] = "StartSession"
     learner: str = Field(description="whose knowledge: 1-64 of A-Z a-z 0-9 . _ -, first not . _ -")
-    game: str = Field(default="connect4", description="connect4, tictactoe, quarto or gobblet")
+    game: str = Field(default="connect4", description="a game's name (`showme games`)")
     policy: str = Field(default="best", description="best, semi-random, visual or scripted")
     seed: int = 0
     params: dict[str, Any] = Field(

@@ -1,124 +1,48 @@
-"""The multi-host deployment on loopback: a router with TLS, client certificates and ACL;
-dialogd, robotd and a teacher as its clients; the teacher refused what is not its own."""
+"""The multi-host deployment on loopback (deployment.py sets it up): a whole session through
+the TLS router for teacher-ada, with and without the ACL; what the router refuses outright
+(a teacher at the robot's camera, clients without a certificate of this CA, plain TCP
+beyond loopback); and the third-party example teacher through it."""
 
 from __future__ import annotations
 
 import json
-import shutil
-import socket
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
-from conftest import Processes, until
-
-from showme.bus import Bus, BusError, wait_alive, zenoh_config
-from showme.clients.cli.stack import showme_cmd
-from showme.clients.presentation.session_report import describe
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
-from showme.schema.wire import Observe, Place
-
-DEPLOY = Path(__file__).resolve().parents[2] / "deploy"
-
-
-def _listening(port: int) -> bool:
-    with socket.socket() as s:
-        return s.connect_ex(("127.0.0.1", port)) == 0
-
-
-def _configs(tmp: Path, port: int, acl: bool = True) -> dict[str, Path]:
-    certs = tmp / "certs"
-    subprocess.run(
-        ["sh", str(DEPLOY / "certs/make-certs.sh"), str(certs), "localhost"],
-        check=True,
-        capture_output=True,
-        timeout=60,
-    )
-    out = {}
-    for source in (DEPLOY / "zenoh").glob("*.json5"):
-        text = (
-            source.read_text()
-            .replace("/etc/showme/certs", str(certs))
-            .replace("tls/0.0.0.0:7447", f"tls/127.0.0.1:{port}")
-            .replace("tls/showme-router:7447", f"tls/localhost:{port}")
-        )
-        if not acl:
-            text = text.replace(
-                "enabled: true,\n    default_permission", "enabled: false,\n    default_permission"
-            )
-        (tmp / source.name).write_text(text)
-        out[source.stem] = tmp / source.name
-    return out
-
-
-NEEDS_OPENSSL = pytest.mark.skipif(
-    shutil.which("openssl") is None, reason="needs openssl for the certificates"
+from conftest import Processes
+from deployment import (
+    DEPLOY,
+    NEEDS_OPENSSL,
+    bus_as,
+    deployment_configs,
+    paper_session,
+    refused_by_acl,
+    start_all,
+    start_dialogd,
+    start_router,
 )
 
-
-def _start(procs: Processes, config: dict[str, Path]) -> None:
-    procs.start("router", showme_cmd("router", "--config", str(config["router"])))
-    until(lambda: _listening(procs.port), what="the router")
-    procs.start(
-        "dialogd",
-        [
-            sys.executable,
-            "-m",
-            "showme.service.daemon.dialogd",
-            "--db",
-            "memory:",
-            "--config",
-            str(config["dialogd-client"]),
-        ],
-    )
-    procs.start(
-        "robotd",
-        [
-            sys.executable,
-            "-m",
-            "showme.robotd.cli",
-            "--symbolic",
-            "--config",
-            str(config["robotd-client"]),
-        ],
-    )
-
-
-def _session(config: dict[str, Path], timeout: float = 30) -> None:
-    out = subprocess.run(
-        showme_cmd(
-            "simteacher",
-            "--config",
-            str(config["teacher-client"]),
-            "--learner",
-            "t",
-            "--policy",
-            "scripted",
-            "--script",
-            "paper",
-            "--json",
-            "--wait-robot",
-            "10",
-        ),
-        capture_output=True,
-        check=True,
-        timeout=timeout,
-    ).stdout
-    expected = describe(run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS))
-    assert json.loads(out) == json.loads(json.dumps(expected))
+from showme.bus import Bus, wait_alive, zenoh_config
+from showme.clients.cli.stack import showme_cmd
+from showme.schema.keys import Keys
+from showme.schema.wire import (
+    Observe,
+    Place,
+)
 
 
 @NEEDS_OPENSSL
 def test_acl_refuses_a_teacher_the_robots_camera(procs: Processes, tmp_path: Path) -> None:
-    config = _configs(tmp_path, procs.port)
-    _start(procs, config)
-    teacher = Bus.open(zenoh_config(config_file=str(config["teacher-client"])))
+    config = deployment_configs(tmp_path, procs.port)
+    start_all(procs, config)
+    teacher = bus_as(config, "teacher-ada")
     try:
         assert wait_alive(teacher, teacher.keys.alive("robotd"), 20)
         assert teacher.request(teacher.keys.robot("place"), Place(column=0, piece="Y"))
-        with pytest.raises(BusError):  # a teacher may not look through the robot's camera
-            teacher.request(teacher.keys.robot("observe"), Observe(), timeout=2)
+        # a teacher may not look through the robot's camera
+        assert refused_by_acl(teacher, teacher.keys.robot("observe"), Observe())
     finally:
         teacher.close()
 
@@ -126,6 +50,112 @@ def test_acl_refuses_a_teacher_the_robots_camera(procs: Processes, tmp_path: Pat
 @NEEDS_OPENSSL
 @pytest.mark.parametrize("acl", [True, False], ids=["acl", "no-acl"])
 def test_a_session_through_the_tls_router(procs: Processes, tmp_path: Path, acl: bool) -> None:
-    config = _configs(tmp_path, procs.port, acl=acl)
-    _start(procs, config)
-    _session(config)
+    config = deployment_configs(tmp_path, procs.port, acl=acl)
+    start_all(procs, config)
+    paper_session(config, "teacher-ada", "t")
+
+
+@NEEDS_OPENSSL
+def test_a_client_without_a_certificate_of_this_ca_is_refused(
+    procs: Processes, tmp_path: Path
+) -> None:
+    config = deployment_configs(tmp_path, procs.port)
+    start_router(procs, config)
+    start_dialogd(procs, config)
+    text = config["teacher-ada"].read_text()
+    no_cert = tmp_path / "no-cert.json5"
+    no_cert.write_text(
+        "\n".join(
+            line
+            for line in text.splitlines()
+            if "connect_certificate" not in line and "connect_private_key" not in line
+        )
+    )
+    other_ca = tmp_path / "other"
+    subprocess.run(
+        ["sh", str(DEPLOY / "certs/make-certs.sh"), str(other_ca), "localhost", "teacher-ada"],
+        check=True,
+        capture_output=True,
+        timeout=120,
+    )
+    stranger = tmp_path / "stranger.json5"
+    stranger.write_text(text.replace(f"{tmp_path}/certs/teacher-ada", f"{other_ca}/teacher-ada"))
+    plain = zenoh_config(connect=[f"tcp/127.0.0.1:{procs.port}"], mode="client")
+    for config_of_a_stranger in (
+        zenoh_config(config_file=str(no_cert)),
+        zenoh_config(config_file=str(stranger)),
+        plain,
+    ):
+        with pytest.raises(Exception, match="Unable to connect"):
+            Bus.open(config_of_a_stranger, Keys(identity="teacher-ada")).close()
+    ada = bus_as(config, "teacher-ada")  # the same config with ada's own certificate gets in
+    try:
+        assert wait_alive(ada, ada.keys.alive("dialogd"), 20)
+    finally:
+        ada.close()
+
+
+def test_a_plain_router_beyond_loopback_refuses_to_start(tmp_path: Path) -> None:
+    for argv in (
+        ["--listen", "tcp/0.0.0.0:0"],
+        ["--config", str(DEPLOY / "zenoh/one-host.json5"), "--listen", "tcp/[::]:0"],
+    ):
+        out = subprocess.run(
+            showme_cmd("router", *argv), capture_output=True, text=True, timeout=30
+        )
+        assert out.returncode == 2
+        assert out.stderr.count("\n") == 1 and "listens beyond loopback without TLS" in out.stderr
+        assert "Traceback" not in out.stderr
+
+
+@NEEDS_OPENSSL
+def test_the_minimal_teacher_through_the_tls_router(procs: Processes, tmp_path: Path) -> None:
+    """The third-party example, with ada's client config and identity, to a finished session."""
+    config = deployment_configs(tmp_path, procs.port)
+    start_router(procs, config)
+    start_dialogd(procs, config, "--no-robot")
+    example = Path(__file__).resolve().parents[2] / "examples" / "minimal_teacher.py"
+    cmd = [sys.executable, str(example), "--config", str(config["teacher-ada"])]
+    run = subprocess.run(
+        [*cmd, "--identity", "teacher-ada", "--learner", "ada-min"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["status"] == "finished"
+    wrong = subprocess.run(  # ada's certificate under bob's name gets nothing of bob's
+        [*cmd, "--identity", "teacher-bob", "--learner", "bob-min"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert wrong.returncode == 1 and "nobody answered" in wrong.stderr
+
+
+@NEEDS_OPENSSL
+@pytest.mark.parametrize("name", ["bad/name", "-ada", "a*", "x" * 65, "dialogd", "router"])
+def test_make_certs_refuses_a_teacher_name_that_is_no_identity(tmp_path: Path, name: str) -> None:
+    out = subprocess.run(
+        ["sh", str(DEPLOY / "certs/make-certs.sh"), str(tmp_path / "c"), "localhost", name],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1 and "make-certs.sh:" in out.stderr
+    assert not (tmp_path / "c").exists()  # refused before anything is written
+
+
+def test_a_router_config_that_zenoh_refuses_is_one_line(tmp_path: Path) -> None:
+    bogus = tmp_path / "bogus.json5"
+    bogus.write_text('{ mode: "router", bogus: 1 }')
+    for config in (tmp_path / "missing.json5", bogus):
+        out = subprocess.run(
+            showme_cmd("router", "--config", str(config)),
+            capture_output=True,
+            text=True,
+            timeout=30,
+        )
+        assert out.returncode == 2 and out.stderr.count("\n") == 1, out.stderr
+        assert out.stderr.startswith(f"showme router: {config}: ")

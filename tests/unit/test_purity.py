@@ -1,4 +1,4 @@
-"""The domain stays pure: knowledge and dialog import no I/O, clock or global randomness."""
+"""The domain stays pure: knowledge, dialog and play import no I/O, clock or global randomness."""
 
 import ast
 from pathlib import Path
@@ -30,9 +30,11 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_domain_modules_import_nothing_impure() -> None:
-    files = sorted((ROOT / "service" / "knowledge").glob("*.py")) + sorted(
-        (ROOT / "service" / "dialog").glob("*.py")
-    )
+    files = [
+        path
+        for folder in ("knowledge", "dialog", "play")
+        for path in sorted((ROOT / "service" / folder).glob("*.py"))
+    ]
     assert files
     for path in files:
         bad = _imports(path) & FORBIDDEN

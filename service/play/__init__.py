@@ -1,0 +1,1 @@
+"""Play: search over the game's a-priori move rules with a pluggable win predicate."""

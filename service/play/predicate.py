@@ -1,0 +1,140 @@
+"""A win predicate compiled for search: which patterns win for which player, as bitmasks.
+
+Both the learner's predicate (`learned`) and the reference player's (the true rules, with
+the simulated teacher) are patterns of (cell, piece spec) pairs, the form the robot
+already speaks (`*` for any value of a feature). Compiling them here into masks over a
+`Position` is what lets one search serve both: the only difference between the robot and
+the reference is which patterns go in, and the flags below that its beliefs set.
+
+* `ordered`: the robot believes the order of placement matters, so a pattern wins only
+  when its pieces were placed in the order of its cells (lowest, then leftmost, first).
+* `undoable`: the robot believes the other player can undo a win once it is reached, so
+  a pattern wins only when it still shows after the other player's reply.
+
+The heuristic at the search's horizon uses the same patterns: a line the robot does not
+know is a line it neither builds nor fears.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+
+from showme.service.play.position import MoveRules, Position
+
+SpecPattern = tuple[tuple[int, str], ...]
+#: (cells mask, ((group mask, feature-value keys), ...), cells in placement order)
+Compiled = tuple[int, tuple[tuple[int, tuple[int, ...]], ...], tuple[int, ...]]
+
+#: Weight of an open pattern holding n matching pieces: three of four is worth far more
+#: than three scattered ones.
+_WEIGHT = tuple(0 if n == 0 else 1 << (3 * n) for n in range(17))
+
+
+def compile_pattern(rules: MoveRules, pattern: SpecPattern) -> Compiled:
+    groups: dict[tuple[int, ...], int] = {}
+    for cell, code in pattern:
+        keys = tuple(rules.key_of[(i, v)] for i, v in enumerate(code) if v != "*") or (
+            rules.occupied_key,
+        )
+        groups[keys] = groups.get(keys, 0) | (1 << cell)
+    mask = 0
+    for cell, _ in pattern:
+        mask |= 1 << cell
+    return (
+        mask,
+        tuple((m, k) for k, m in sorted(groups.items())),
+        tuple(sorted(c for c, _ in pattern)),
+    )
+
+
+@dataclass(frozen=True)
+class WinPredicate:
+    rules: MoveRules
+    #: Compiled patterns that win for each player id.
+    patterns: Mapping[int, tuple[Compiled, ...]]
+    ordered: bool = False
+    undoable: bool = False
+    _through: dict[tuple[int, int], tuple[Compiled, ...]] = field(
+        default_factory=dict, compare=False, repr=False
+    )
+
+    def __post_init__(self) -> None:
+        for player, compiled in self.patterns.items():
+            for cell in range(self.rules.cells):
+                bit = 1 << cell
+                self._through[(player, cell)] = tuple(p for p in compiled if p[0] & bit)
+
+    @classmethod
+    def of(
+        cls,
+        rules: MoveRules,
+        patterns: Mapping[int, Iterable[SpecPattern]],
+        *,
+        ordered: bool = False,
+        undoable: bool = False,
+    ) -> WinPredicate:
+        compiled = {
+            player: tuple(compile_pattern(rules, p) for p in sorted(set(found)))
+            for player, found in patterns.items()
+        }
+        return cls(rules=rules, patterns=compiled, ordered=ordered, undoable=undoable)
+
+    def _shows(self, pos: Position, pattern: Compiled) -> bool:
+        masks = pos.masks
+        for group, keys in pattern[1]:
+            for key in keys:
+                if masks[key] & group != group:
+                    return False
+        if self.ordered:
+            placed = pos.placed
+            cells = pattern[2]
+            return all(placed[a] < placed[b] for a, b in itertools.pairwise(cells))
+        return True
+
+    def completed(self, pos: Position, player: int, cell: int) -> bool:
+        """A pattern of `player` through `cell` shows: the move there completed a win."""
+        return any(self._shows(pos, p) for p in self._through.get((player, cell), ()))
+
+    def shows(self, pos: Position, player: int) -> bool:
+        """Some pattern of `player` shows anywhere on the board."""
+        return any(self._shows(pos, p) for p in self.patterns.get(player, ()))
+
+    def winner_after(self, pos: Position, mover: int, cell: int) -> int | None:
+        """Who this predicate says has won, just after `mover` played at `cell`.
+
+        A win is the mover's completed pattern; when wins can be undone it is instead the
+        pattern of the player to move that survived the reply."""
+        if self.undoable:
+            return pos.to_move if self.shows(pos, pos.to_move) else None
+        if cell >= 0 and self.completed(pos, mover, cell):
+            return mover
+        return None
+
+    def heuristic(self, pos: Position, player: int) -> int:
+        """Open patterns of `player` minus the other's, weighted by how full they are."""
+        return self._open(pos, player) - self._open(pos, self.rules.other(player))
+
+    def _open(self, pos: Position, player: int) -> int:
+        masks = pos.masks
+        occupied = masks[self.rules.occupied_key]
+        total = 0
+        for mask, groups, _ in self.patterns.get(player, ()):
+            filled = occupied & mask
+            if not filled:
+                continue
+            fitting = 0
+            for group, keys in groups:
+                fit = group
+                for key in keys:
+                    fit &= masks[key]
+                fitting |= fit
+            if filled == fitting:
+                total += _WEIGHT[fitting.bit_count()]
+        return total
+
+    def cell_weights(self, player: int) -> tuple[int, ...]:
+        """How many of `player`'s patterns pass through each cell: the move order's guide,
+        which in Connect Four is centre first."""
+        return tuple(len(self._through.get((player, c), ())) for c in range(self.rules.cells))

@@ -1,0 +1,69 @@
+"""Many games, colours alternating, summarised as `showme play --json` prints them."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from statistics import median
+from typing import Any
+
+from showme.clients.simulated.referee import GameRecord, play_game
+from showme.schema.game import GameSpec
+from showme.service.play.players import Player
+from showme.service.play.predicate import WinPredicate
+
+
+@dataclass
+class MatchResult:
+    game: str
+    records: list[GameRecord] = field(default_factory=list)
+
+    def count(self, result: str) -> int:
+        return sum(r.result == result for r in self.records)
+
+    @property
+    def score(self) -> float:
+        games = len(self.records)
+        return (self.count("robot") + self.count("draw") / 2) / games if games else 0.0
+
+    def as_json(self) -> dict[str, Any]:
+        times = [ms for r in self.records for ms in r.robot_move_ms]
+        return {
+            "game": self.game,
+            "games": len(self.records),
+            "wins": self.count("robot"),
+            "draws": self.count("draw"),
+            "losses": self.count("opponent"),
+            "score": self.score,
+            "illegal_moves": sum(r.illegal_moves for r in self.records),
+            "move_ms_median": median(times) if times else 0.0,
+            "records": [r.as_json() for r in self.records],
+        }
+
+
+def play_match(
+    spec: GameSpec,
+    robot: Player,
+    opponent: Player,
+    games: int,
+    seed: int,
+    robot_predicate: WinPredicate | None = None,
+    progress: Callable[[], None] | None = None,
+) -> MatchResult:
+    """`games` games; the robot moves first in the even ones (the first game included)."""
+    result = MatchResult(game=spec.name)
+    for index in range(games):
+        result.records.append(
+            play_game(
+                spec,
+                robot,
+                opponent,
+                robot_first=index % 2 == 0,
+                robot_predicate=robot_predicate,
+                seed=seed,
+                index=index,
+            )
+        )
+        if progress:
+            progress()
+    return result

@@ -15,7 +15,7 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from showme.clients.cli import store_commands
+from showme.clients.cli import play_commands, store_commands
 from showme.clients.cli.learners import teach_learner
 from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
@@ -293,6 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
     from showme.clients.plots.command import register as register_plot
 
     register_plot(sub)
+    play_commands.register(sub, _choice, list(GAMES), list(POLICIES))
     from showme.clients.cli.wire_commands import add_wire_commands
 
     bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))
@@ -300,6 +301,7 @@ def build_parser() -> argparse.ArgumentParser:
     from showme.clients.bench.web import register as register_web_bench
 
     register_web_bench(bench)
+    play_commands.register_bench(bench, _choice, list(GAMES))
     return parser
 
 
@@ -316,6 +318,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         AnswerError,
         StoreError,
         SessionRefused,
+        play_commands.PlayError,
     ) as error:
         print(f"showme: {error}", file=sys.stderr)
         return 2

@@ -35,7 +35,7 @@ class MatchResult:
             "draws": self.count("draw"),
             "losses": self.count("opponent"),
             "score": self.score,
-            "illegal_moves": sum(r.illegal_moves for r in self.records),
+            "illegal_moves": sum(r.illegal == "robot" for r in self.records),
             "move_ms_median": median(times) if times else 0.0,
             "records": [r.as_json() for r in self.records],
         }

@@ -35,7 +35,8 @@ class GameRecord:
     moves: list[Any] = field(default_factory=list)
     result: Result = "draw"
     robot_move_ms: list[float] = field(default_factory=list)
-    illegal_moves: int = 0
+    #: Who made an illegal move, which ended the game against them (None: nobody did).
+    illegal: Literal["robot", "opponent"] | None = None
     #: The robot's claims of a win, each with whether the true rules agree.
     claims: list[bool] = field(default_factory=list)
     #: The opponent truly won and the robot's predicate did not see it.
@@ -103,7 +104,7 @@ def play_game(
             record.robot_move_ms.append((time.perf_counter() - started) * 1e3)
         record.moves.append(rules.label(move))
         if _problem(spec, rules, board, mover, move, given) is not None:
-            record.illegal_moves += mover == robot_id
+            record.illegal = "robot" if mover == robot_id else "opponent"
             record.result = "opponent" if mover == robot_id else "robot"
             return record
         cell, piece, give = move

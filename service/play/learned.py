@@ -10,8 +10,9 @@
   (quantity denied), a pattern short of one piece also wins for it.
 * Order: when it has been told that the order matters (any-order denied), a pattern wins
   only when built in the order of its cells.
-* Other player: when it has been told that the other player can undo a win, a pattern
-  wins only once it has survived the other player's reply.
+* Other player: when it has been told that the other player has no effect on a win, its
+  pieces count even once covered (only Gobblet covers pieces); told that the other
+  player can undo a win, or never asked, it reads what the board shows on top.
 
 A belief never asked about keeps the reading of the demonstration as shown: full
 patterns, any order, final once reached.
@@ -20,7 +21,7 @@ patterns, any order, final once reached.
 from __future__ import annotations
 
 from showme.schema.game import GameSpec
-from showme.service.knowledge.beliefs import denied
+from showme.service.knowledge.beliefs import believed, denied, resolved
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.position import MoveRules
 from showme.service.play.predicate import SpecPattern, WinPredicate
@@ -29,6 +30,15 @@ from showme.service.play.predicate import SpecPattern, WinPredicate
 def _game_denied(state: LearnerState, component: str, position: str) -> bool:
     rule = state.game_belief_rule(component, position)
     return rule is not None and denied(rule.belief(component, position))
+
+
+def _game_believed(state: LearnerState, component: str, position: str) -> bool:
+    rule = state.game_belief_rule(component, position)
+    return (
+        rule is not None
+        and resolved(rule.belief(component, position))
+        and believed(rule.belief(component, position))
+    )
 
 
 def mirrored(spec: GameSpec, pattern: SpecPattern) -> SpecPattern:
@@ -82,5 +92,5 @@ def learned_predicate(state: LearnerState, rules: MoveRules | None = None) -> Wi
         rules,
         patterns_by_player(spec, learned_patterns(state)),
         ordered=_game_denied(state, "permute", "any_order"),
-        undoable=_game_denied(state, "other_player", "no_effect"),
+        reads_covered=spec.stacking and _game_believed(state, "other_player", "no_effect"),
     )

@@ -8,8 +8,9 @@ the reference is which patterns go in, and the flags below that its beliefs set.
 
 * `ordered`: the robot believes the order of placement matters, so a pattern wins only
   when its pieces were placed in the order of its cells (lowest, then leftmost, first).
-* `undoable`: the robot believes the other player can undo a win once it is reached, so
-  a pattern wins only when it still shows after the other player's reply.
+* `reads_covered`: the robot believes that the other player has no effect on a win, so
+  in a game where pieces cover pieces (Gobblet) its pieces count even when covered.
+  Where nothing stacks this changes nothing, which is also what the belief says.
 
 The heuristic at the search's horizon uses the same patterns: a line the robot does not
 know is a line it neither builds nor fears.
@@ -55,13 +56,32 @@ class WinPredicate:
     #: Compiled patterns that win for each player id.
     patterns: Mapping[int, tuple[Compiled, ...]]
     ordered: bool = False
-    undoable: bool = False
+    reads_covered: bool = False
     _through: dict[tuple[int, int], tuple[Compiled, ...]] = field(
+        default_factory=dict, compare=False, repr=False
+    )
+
+    _simple: dict[int, tuple[tuple[int, tuple[int, ...]], ...]] = field(
+        default_factory=dict, compare=False, repr=False
+    )
+    _general: dict[int, tuple[Compiled, ...]] = field(
         default_factory=dict, compare=False, repr=False
     )
 
     def __post_init__(self) -> None:
         for player, compiled in self.patterns.items():
+            # Patterns that ask one feature value of every cell (Connect Four's lines) are
+            # scored by a fast path at the horizon, grouped by that value.
+            simple: dict[int, list[int]] = {}
+            general = []
+            for pattern in compiled:
+                groups = pattern[1]
+                if len(groups) == 1 and len(groups[0][1]) == 1:
+                    simple.setdefault(groups[0][1][0], []).append(pattern[0])
+                else:
+                    general.append(pattern)
+            self._simple[player] = tuple((k, tuple(m)) for k, m in sorted(simple.items()))
+            self._general[player] = tuple(general)
             for cell in range(self.rules.cells):
                 bit = 1 << cell
                 self._through[(player, cell)] = tuple(p for p in compiled if p[0] & bit)
@@ -73,16 +93,19 @@ class WinPredicate:
         patterns: Mapping[int, Iterable[SpecPattern]],
         *,
         ordered: bool = False,
-        undoable: bool = False,
+        reads_covered: bool = False,
     ) -> WinPredicate:
         compiled = {
             player: tuple(compile_pattern(rules, p) for p in sorted(set(found)))
             for player, found in patterns.items()
         }
-        return cls(rules=rules, patterns=compiled, ordered=ordered, undoable=undoable)
+        return cls(rules=rules, patterns=compiled, ordered=ordered, reads_covered=reads_covered)
+
+    def _masks(self, pos: Position) -> tuple[int, ...]:
+        return pos.stacked if self.reads_covered else pos.masks
 
     def _shows(self, pos: Position, pattern: Compiled) -> bool:
-        masks = pos.masks
+        masks = self._masks(pos)
         for group, keys in pattern[1]:
             for key in keys:
                 if masks[key] & group != group:
@@ -102,12 +125,8 @@ class WinPredicate:
         return any(self._shows(pos, p) for p in self.patterns.get(player, ()))
 
     def winner_after(self, pos: Position, mover: int, cell: int) -> int | None:
-        """Who this predicate says has won, just after `mover` played at `cell`.
-
-        A win is the mover's completed pattern; when wins can be undone it is instead the
-        pattern of the player to move that survived the reply."""
-        if self.undoable:
-            return pos.to_move if self.shows(pos, pos.to_move) else None
+        """Who this predicate says has won, just after `mover` played at `cell`: the mover,
+        when a pattern of theirs through that cell now shows."""
         if cell >= 0 and self.completed(pos, mover, cell):
             return mover
         return None
@@ -117,10 +136,16 @@ class WinPredicate:
         return self._open(pos, player) - self._open(pos, self.rules.other(player))
 
     def _open(self, pos: Position, player: int) -> int:
-        masks = pos.masks
+        masks = self._masks(pos)
         occupied = masks[self.rules.occupied_key]
         total = 0
-        for mask, groups, _ in self.patterns.get(player, ()):
+        for key, simple in self._simple.get(player, ()):
+            fits = masks[key]
+            spoilt = occupied & ~fits
+            for mask in simple:
+                if mask & spoilt == 0:
+                    total += _WEIGHT[(mask & fits).bit_count()]
+        for mask, groups, _ in self._general.get(player, ()):
             filled = occupied & mask
             if not filled:
                 continue

@@ -1,0 +1,187 @@
+"""`showme play`: the robot plays what it learned, against random, reference or another
+learner, and `showme bench play`: how fast its search is.
+
+The robot's knowledge comes from a learner in the event store (`--learner L [--db URL]`)
+or from a fresh learner taught in this process by the simulated teacher first
+(`--policy P --seed S`). Either way it is the fold of the learner's events.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from rich.console import Console
+from rich.progress import Progress
+from rich.table import Table
+
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.simulated.match import MatchResult, play_match
+from showme.clients.simulated.measure import knowledge_report
+from showme.clients.simulated.reference import reference_player
+from showme.schema.game import GameSpec, game_spec
+from showme.service.knowledge.learner import LearnerState, replay
+from showme.service.play.learned import learned_predicate
+from showme.service.play.players import Player, RandomPlayer, SearchPlayer
+from showme.service.play.position import MoveRules
+
+OPPONENTS = ("random", "reference", "terminal", "learner:NAME")
+
+
+class PlayError(ValueError):
+    """A play request that cannot be served: the message says why, in one line."""
+
+
+def stored_learner(name: str, game: str, db: str | None) -> LearnerState:
+    """The learner's state, folded from its events in the store."""
+    from showme.service.store import open_store, resolve_db_url
+
+    store = open_store(resolve_db_url(db))
+    try:
+        state = replay(r.event for r in store.read(name))
+    finally:
+        store.close()
+    if not state.game:
+        raise PlayError(f"no learner {name!r} in the store")
+    if state.game != game:
+        raise PlayError(f"learner {name!r} learned {state.game}, not {game}")
+    return state
+
+
+def robot_knowledge(args: argparse.Namespace) -> LearnerState:
+    """The robot's knowledge: a stored learner, or one taught here first. `scripted` is
+    the paper's dialog (section 4.3): its demonstrations are Connect Four's."""
+    if args.learner:
+        return stored_learner(args.learner, args.game, args.db)
+    if args.policy == "scripted":
+        if args.game != "connect4":
+            raise PlayError("the scripted policy is the paper's Connect Four dialog")
+        return run_session(args.game, "scripted", args.seed, script=PAPER_DEMONSTRATIONS).state
+    return run_session(args.game, args.policy, args.seed).state
+
+
+def opponent_for(args: argparse.Namespace, spec: GameSpec, rules: MoveRules) -> Player:
+    kind: str = args.opponent
+    if kind == "random":
+        return RandomPlayer("random", rules)
+    if kind == "reference":
+        return reference_player(spec, args.depth)
+    if kind.startswith("learner:") and kind != "learner:":
+        name = kind.split(":", 1)[1]
+        state = stored_learner(name, spec.name, args.db)
+        return SearchPlayer.of(name, rules, learned_predicate(state, rules), args.depth)
+    if kind == "terminal":
+        raise PlayError("--opponent terminal is not built yet: play random, reference or a learner")
+    raise PlayError(f"unknown opponent {kind!r}: choose one of {', '.join(OPPONENTS)}")
+
+
+def cmd_play(args: argparse.Namespace) -> int:
+    if args.robot:
+        raise PlayError("--robot is not built yet: the games are played on the referee's board")
+    if args.games < 1 or args.depth < 1:
+        raise PlayError("--games and --depth must be at least 1")
+    if args.learner is None and args.policy is None:
+        raise PlayError("say whose knowledge plays: --learner NAME, or --policy P to teach one")
+    spec = game_spec(args.game)
+    rules = MoveRules(spec)
+    state = robot_knowledge(args)
+    predicate = learned_predicate(state, rules)
+    robot = SearchPlayer.of("robot", rules, predicate, args.depth)
+    opponent = opponent_for(args, spec, rules)
+    with Progress(disable=args.json, transient=True) as progress:
+        task = progress.add_task(f"{spec.name}: robot v {args.opponent}", total=args.games)
+        result = play_match(
+            spec,
+            robot,
+            opponent,
+            args.games,
+            args.seed,
+            robot_predicate=predicate,
+            progress=lambda: progress.advance(task),
+        )
+    if args.json:
+        print(json.dumps(result.as_json()))
+        return 0
+    print_match(result, state, args)
+    return 0
+
+
+def print_match(result: MatchResult, state: LearnerState, args: argparse.Namespace) -> None:
+    summary = result.as_json()
+    report = knowledge_report(state)
+    table = Table(title=f"{summary['game']}: robot v {args.opponent}, depth {args.depth}")
+    for column in ("games", "wins", "draws", "losses", "score", "illegal_moves", "move_ms_median"):
+        table.add_column(column, justify="right")
+    table.add_row(
+        *(
+            f"{summary[c]:.3f}" if isinstance(summary[c], float) else str(summary[c])
+            for c in (
+                "games",
+                "wins",
+                "draws",
+                "losses",
+                "score",
+                "illegal_moves",
+                "move_ms_median",
+            )
+        )
+    )
+    Console().print(table)
+    claims = [c for r in result.records for c in r.claims]
+    unseen = sum(r.unseen_loss for r in result.records)
+    print(
+        f"knowledge: coverage {report['coverage']:.3f}, precision {report['precision']:.3f}; "
+        f"claimed wins {len(claims)} ({claims.count(False)} denied); "
+        f"losses the robot did not see coming {unseen}"
+    )
+
+
+def register(sub: Any, choice: Any, games: list[str], policies: list[str]) -> None:
+    p = sub.add_parser("play", help="the robot plays what it learned")
+    p.add_argument("--game", type=choice(games, "game"), default="connect4", help=", ".join(games))
+    p.add_argument("--learner", help="a learner in the event store plays")
+    p.add_argument("--db", help="the event store (default: $SHOWME_DB, then the user data dir)")
+    p.add_argument(
+        "--policy",
+        type=choice(policies, "policy"),
+        help="teach a fresh learner with this policy first (in this process, simulated teacher)",
+    )
+    p.add_argument("--opponent", default="reference", help=", ".join(OPPONENTS))
+    p.add_argument("--games", type=int, default=10)
+    p.add_argument("--depth", type=int, default=4, help="plies the search looks ahead")
+    p.add_argument("--seed", type=int, default=0, help="seeds the teaching and the tie breaks")
+    p.add_argument("--robot", action="store_true", help="Baxter places the robot's pieces")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=cmd_play)
+
+
+def cmd_bench_play(args: argparse.Namespace) -> int:
+    from showme.clients.bench.play import bench_play
+
+    if args.max_depth < 1 or args.positions < 1:
+        raise PlayError("--max-depth and --positions must be at least 1")
+    figures = bench_play(args.game, args.max_depth, args.positions, args.seed)
+    if args.json:
+        print(json.dumps(figures))
+        return 0
+    table = Table(title=f"{figures['game']}: search on {figures['positions']} positions")
+    columns = ("depth", "move_ms_median", "move_ms_max", "nodes_per_move_mean", "nodes_per_s")
+    for column in columns:
+        table.add_column(column, justify="right")
+    for row in figures["depths"]:
+        table.add_row(
+            *(f"{row[c]:.1f}" if isinstance(row[c], float) else str(row[c]) for c in columns)
+        )
+    Console().print(table)
+    return 0
+
+
+def register_bench(bench_sub: Any, choice: Any, games: list[str]) -> None:
+    p = bench_sub.add_parser("play", help="search speed by depth: move time and nodes per second")
+    p.add_argument("--game", type=choice(games, "game"), default="connect4", help=", ".join(games))
+    p.add_argument("--max-depth", type=int, default=8, help="deepest search measured")
+    p.add_argument("--positions", type=int, default=20, help="positions from seeded random games")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=cmd_bench_play)

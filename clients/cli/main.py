@@ -90,6 +90,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
     policies = EVAL_POLICIES if args.policy == "all" else (args.policy,)
     for policy in policies:
         check_policy_runs(args.game, policy, args.seed)
+    if args.play < 0 or args.depth < 1:
+        raise SystemExit("showme eval: --play must be 0 or more and --depth at least 1")
     rows: list[dict[str, Any]] = []
     with Progress(disable=args.json, transient=True) as progress:
         for policy in policies:
@@ -105,6 +107,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
                     p_u=args.pu,
                     teacher=args.teacher,
                     progress=partial(progress.advance, task),
+                    play=args.play,
+                    play_depth=args.depth,
                 )
             )
     if args.json:
@@ -122,6 +126,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
         "precision_mean",
         "full_knowledge_rate",
         "sessions_per_s",
+        *(("play_score",) if args.play else ()),
     )
     for column in columns:
         table.add_column(column, justify="right")
@@ -279,6 +284,13 @@ def build_parser() -> argparse.ArgumentParser:
         choices=("sim", "yes"),
         help="sim: the oracle; yes: demonstrates like sim, says yes to every yes/no question",
     )
+    ev.add_argument(
+        "--play",
+        type=int,
+        default=0,
+        help="also play N games against the reference (colours alternating): play_score",
+    )
+    ev.add_argument("--depth", type=int, default=4, help="--play: plies both players search")
     ev.set_defaults(run=cmd_eval)
     games = sub.add_parser("games", help="the games showme ships, and what each one is")
     games.add_argument("--json", action="store_true", help="print a JSON list")

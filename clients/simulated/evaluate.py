@@ -7,8 +7,11 @@ from collections.abc import Callable
 from statistics import mean
 from typing import Any
 
+from showme.clients.simulated.match import play_score
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
+from showme.schema.game import game_spec
+from showme.service.knowledge.learner import LearnerState
 
 
 def evaluate(
@@ -21,8 +24,13 @@ def evaluate(
     p_u: float = 1.0,
     teacher: str = "sim",
     progress: Callable[[], None] | None = None,
+    play: int = 0,
+    play_depth: int = 4,
 ) -> dict[str, Any]:
+    """The policy's learning figures; with `play`, also its `play_score` against the
+    reference (`match.play_score`), which is not part of `sessions_per_s`."""
     turns: list[int] = []
+    learners: list[LearnerState] = []
     coverage: list[float] = []
     precision: list[float] = []
     full = 0
@@ -37,6 +45,7 @@ def evaluate(
             max_turns=max_turns,
             p_u=p_u,
         )
+        learners.append(result.state)
         report = knowledge_report(result.state)
         turns.append(result.question_turns)
         coverage.append(report["coverage"])
@@ -45,7 +54,7 @@ def evaluate(
         if progress:
             progress()
     elapsed = time.perf_counter() - started
-    return {
+    row: dict[str, Any] = {
         "game": game,
         "policy": policy,
         "teacher": teacher,
@@ -59,3 +68,7 @@ def evaluate(
         "full_knowledge_rate": full / episodes,
         "sessions_per_s": episodes / elapsed if elapsed > 0 else float("inf"),
     }
+    if play:
+        spec = game_spec(game)
+        row["play_score"] = play_score(spec, learners, play, play_depth, seed)
+    return row

@@ -8,8 +8,12 @@ from statistics import median
 from typing import Any
 
 from showme.clients.simulated.referee import GameRecord, play_game
+from showme.clients.simulated.reference import reference_player
 from showme.schema.game import GameSpec
-from showme.service.play.players import Player
+from showme.service.knowledge.learner import LearnerState
+from showme.service.play.learned import learned_predicate
+from showme.service.play.players import Player, SearchPlayer
+from showme.service.play.position import MoveRules
 from showme.service.play.predicate import WinPredicate
 
 
@@ -67,3 +71,32 @@ def play_match(
         if progress:
             progress()
     return result
+
+
+def play_score(
+    spec: GameSpec, learners: list[LearnerState], games: int, depth: int, seed: int
+) -> float:
+    """Learning judged by play: `games` games against the reference at equal depth, the
+    robot's colour alternating; game i is played by learner i modulo their number."""
+    rules = MoveRules(spec)
+    reference = reference_player(spec, depth)
+    players: dict[int, SearchPlayer] = {}
+    result = MatchResult(game=spec.name)
+    for index in range(games):
+        which = index % len(learners)
+        if which not in players:
+            predicate = learned_predicate(learners[which], rules)
+            players[which] = SearchPlayer.of("robot", rules, predicate, depth)
+        robot = players[which]
+        result.records.append(
+            play_game(
+                spec,
+                robot,
+                reference,
+                robot_first=index % 2 == 0,
+                robot_predicate=robot.predicate,
+                seed=seed,
+                index=index,
+            )
+        )
+    return result.score

@@ -16,12 +16,12 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.match import MatchResult, play_match
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.reference import reference_player
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.game import GameSpec, game_spec
-from showme.service.knowledge.learner import LearnerState, replay
+from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate
 from showme.service.play.players import Player, RandomPlayer, SearchPlayer
 from showme.service.play.position import MoveRules
@@ -35,11 +35,12 @@ class PlayError(ValueError):
 
 def stored_learner(name: str, game: str, db: str | None) -> LearnerState:
     """The learner's state, folded from its events in the store."""
+    from showme.service.sessions.learners import load_learner
     from showme.service.store import open_store, resolve_db_url
 
     store = open_store(resolve_db_url(db))
     try:
-        state = replay(r.event for r in store.read(name))
+        state = load_learner(store, name)
     finally:
         store.close()
     if not state.game:

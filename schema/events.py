@@ -119,6 +119,55 @@ class SessionFinished(_Event):
     reason: str
 
 
+class Lesson(BaseModel):
+    """What a game taught the robot it does not know: a win it claimed that the teacher
+    denied, or a win of the opponent that it did not see. `cells` are the pattern's
+    (the robot's claimed one, or the opponent's true line), `board` the board at the end
+    in the game's notation; a learning turn asks about it."""
+
+    model_config = ConfigDict(frozen=True)
+
+    kind: Literal["denied_claim", "unseen_loss"]
+    cells: tuple[int, ...]
+    player: int
+    board: str
+
+
+class GameStarted(_Event):
+    """A game of the robot against an opponent; `session_id` is the game's id, so a game
+    is an interval of the learner's stream like a session."""
+
+    type: Literal["GameStarted"] = "GameStarted"
+    game: str
+    index: int
+    robot_player: int
+    opponent: str
+    depth: int
+    seed: int
+
+
+class MovePlayed(_Event):
+    """One move as the referee's board took it: `cell` -1 and `piece` None when nothing
+    was placed (Quarto's opening hand-over). `claim`: the robot said this move won, and
+    the teacher confirmed (True) or denied (False) it; None: nobody claimed anything."""
+
+    type: Literal["MovePlayed"] = "MovePlayed"
+    ply: int
+    player: int
+    by: Literal["robot", "opponent"]
+    cell: int
+    piece: str | None = None
+    give: str | None = None
+    claim: bool | None = None
+
+
+class GameEnded(_Event):
+    type: Literal["GameEnded"] = "GameEnded"
+    result: Literal["robot", "opponent", "draw"]
+    reason: str
+    lesson: Lesson | None = None
+
+
 Event = Annotated[
     SessionStarted
     | TurnExchanged
@@ -127,6 +176,9 @@ Event = Annotated[
     | BeliefUpdated
     | SessionPaused
     | SessionResumed
-    | SessionFinished,
+    | SessionFinished
+    | GameStarted
+    | MovePlayed
+    | GameEnded,
     Field(discriminator="type"),
 ]

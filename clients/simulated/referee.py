@@ -14,16 +14,19 @@ is noted too. These are what learning from play starts from.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 from showme.clients.simulated.legality import can_move, give_problem, move_problem
-from showme.clients.simulated.rules import is_win
+from showme.clients.simulated.rules import is_win, winning_lines
 from showme.schema.board import Board
+from showme.schema.events import Lesson
 from showme.schema.game import GameSpec
+from showme.schema.notation import format_board
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.play.players import Player
-from showme.service.play.position import NO_PIECE, Move, MoveRules
+from showme.service.play.position import NO_PIECE, Move, MoveRules, Position
 from showme.service.play.predicate import WinPredicate
 
 Result = Literal["robot", "opponent", "draw"]
@@ -39,8 +42,15 @@ class GameRecord:
     illegal: Literal["robot", "opponent"] | None = None
     #: The robot's claims of a win, each with whether the true rules agree.
     claims: list[bool] = field(default_factory=list)
-    #: The opponent truly won and the robot's predicate did not see it.
-    unseen_loss: bool = False
+    #: Whether the robot's predicate saw the opponent's last move as a win.
+    seen_loss: bool = False
+    reason: str = ""
+    #: What the game taught: the first denied claim, or the opponent's unseen win.
+    lesson: Lesson | None = None
+
+    @property
+    def unseen_loss(self) -> bool:
+        return self.lesson is not None and self.lesson.kind == "unseen_loss"
 
     def as_json(self) -> dict[str, Any]:
         return {"robot_first": self.robot_first, "moves": self.moves, "result": self.result}
@@ -75,6 +85,42 @@ def _goes_on(spec: GameSpec, board: Board, player: int, given: str | None) -> bo
     return can_move(spec, board, player, given)
 
 
+@dataclass(frozen=True)
+class Played:
+    """One move the referee took: what a recorder commits as `MovePlayed`."""
+
+    ply: int
+    player: int
+    by: Literal["robot", "opponent"]
+    move: Move
+    claim: bool | None
+
+
+@dataclass
+class _Table:
+    """The referee's side of a game in progress: its board and the players' position."""
+
+    spec: GameSpec
+    rules: MoveRules
+    pos: Position
+    board: Board
+    given: str | None = None
+
+    def apply(self, move: Move) -> None:
+        cell, piece, give = move
+        if cell != NO_PIECE:
+            self.board = self.board.place(cell, self.rules.pieces[piece])
+        self.given = _piece(self.rules, give)
+        self.pos = self.rules.play(self.pos, move)
+
+
+def _lesson(
+    table: _Table, kind: Literal["denied_claim", "unseen_loss"], cells: tuple[int, ...], player: int
+) -> Lesson:
+    board = format_board(table.spec, table.board)
+    return Lesson(kind=kind, cells=cells, player=player, board=board)
+
+
 def play_game(
     spec: GameSpec,
     robot: Player,
@@ -84,43 +130,73 @@ def play_game(
     robot_predicate: WinPredicate | None,
     seed: int,
     index: int,
+    start: Sequence[Move] = (),
+    on_move: Callable[[Played], None] | None = None,
 ) -> GameRecord:
-    """One game to its end; choices are seeded by `seed` and the game's `index`."""
+    """One game to its end. `start` are moves already played (a game taken up after a
+    crash): they are applied, not asked again. Each choice is seeded by `seed`, the game's
+    `index` and the ply, so a game taken up goes on exactly as it would have."""
     rules = MoveRules(spec)
     record = GameRecord(robot_first=robot_first)
-    first, second = rules.player_ids
-    robot_id = first if robot_first else second
-    choosers = {
-        robot_id: SeededDraws("play", "robot", seed, index),
-        rules.other(robot_id): SeededDraws("play", "opponent", seed, index),
-    }
-    pos, board, given = rules.initial(), Board.empty(spec), None
-    while _goes_on(spec, board, pos.to_move, given):
-        mover = pos.to_move
-        player = robot if mover == robot_id else opponent
+    robot_id = rules.player_ids[0] if robot_first else rules.player_ids[1]
+    table = _Table(spec, rules, rules.initial(), Board.empty(spec))
+    for move in start:
+        record.moves.append(rules.label(move))
+        table.apply(move)
+    if start and is_win(spec, table.board, rules.other(table.pos.to_move)):
+        record.result = "robot" if rules.other(table.pos.to_move) == robot_id else "opponent"
+        return record
+    while _goes_on(spec, table.board, table.pos.to_move, table.given):
+        mover, pos = table.pos.to_move, table.pos
+        by: Literal["robot", "opponent"] = "robot" if mover == robot_id else "opponent"
+        chooser = SeededDraws("play", by, seed, index, pos.ply)
         started = time.perf_counter()
-        move = player.move(pos, choosers[mover])
-        if mover == robot_id:
+        move = (robot if by == "robot" else opponent).move(pos, chooser)
+        if by == "robot":
             record.robot_move_ms.append((time.perf_counter() - started) * 1e3)
         record.moves.append(rules.label(move))
-        if _problem(spec, rules, board, mover, move, given) is not None:
-            record.illegal = "robot" if mover == robot_id else "opponent"
-            record.result = "opponent" if mover == robot_id else "robot"
+        if _problem(spec, rules, table.board, mover, move, table.given) is not None:
+            record.illegal = by
+            record.result = "opponent" if by == "robot" else "robot"
+            record.reason = f"illegal move by the {by}"
             return record
-        cell, piece, give = move
-        if cell != NO_PIECE:
-            board = board.place(cell, rules.pieces[piece])
-        given = _piece(rules, give)
-        pos = rules.play(pos, move)
-        truly = is_win(spec, board, mover)
-        if robot_predicate is not None:
-            seen = robot_predicate.winner_after(pos, mover, cell)
-            if mover == robot_id and seen == robot_id:
-                record.claims.append(truly)
-            if truly and mover != robot_id and seen != mover:
-                record.unseen_loss = True
+        table.apply(move)
+        truly = is_win(spec, table.board, mover)
+        claim = _judge(table, record, robot_predicate, by, mover, move[0], truly)
+        if on_move:
+            on_move(Played(pos.ply, mover, by, move, claim))
         if truly:
-            record.result = "robot" if mover == robot_id else "opponent"
+            record.result = by
+            record.reason = f"the {by} made a line"
+            if by == "opponent" and record.lesson is None and not record.seen_loss:
+                line = winning_lines(spec, table.board, mover)[0]
+                record.lesson = _lesson(table, "unseen_loss", line, mover)
             return record
     record.result = "draw"
+    record.reason = "no move left"
     return record
+
+
+def _judge(
+    table: _Table,
+    record: GameRecord,
+    predicate: WinPredicate | None,
+    by: str,
+    mover: int,
+    cell: int,
+    truly: bool,
+) -> bool | None:
+    """The robot's claim, if its predicate says it just won, as the teacher judged it; and
+    whether the robot saw the opponent's win. Returns the claim (None: no claim)."""
+    if predicate is None:
+        return None
+    cells = predicate.completed_cells(table.pos, mover, cell)
+    if by == "opponent":
+        record.seen_loss = cells is not None
+        return None
+    if cells is None:
+        return None
+    record.claims.append(truly)
+    if not truly and record.lesson is None:
+        record.lesson = _lesson(table, "denied_claim", cells, mover)
+    return truly

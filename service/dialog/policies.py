@@ -8,6 +8,7 @@
   on concrete boards, generalising by induction, at most 11 of them.
 * `best`: the question with the most expected knowledge, compound ones included; stops
   when nothing is left to learn or a turn costs more than it can teach.
+* `play`: the one learning turn a game left behind (`lessons`).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from showme.service.dialog.actions import (
     verbal_candidates,
     visual_candidates,
 )
+from showme.service.dialog.lessons import from_play
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -140,6 +142,7 @@ POLICIES: dict[str, Policy] = {
     "semi-random": semi_random,
     "visual": visual,
     "best": best,
+    "play": from_play,
 }
 
 

@@ -15,6 +15,10 @@ from showme.schema.events import (
     BeliefUpdated,
     DemonstrationObserved,
     Event,
+    GameEnded,
+    GameStarted,
+    Lesson,
+    MovePlayed,
     RuleInitialized,
     SessionFinished,
     SessionPaused,
@@ -26,6 +30,19 @@ from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.beliefs import resolved
 from showme.service.knowledge.geometry import Pattern
 from showme.service.knowledge.rules import Recognised, Rule, recognised_patterns
+
+
+@dataclass(frozen=True)
+class GameInPlay:
+    """A game started and not yet ended: enough to take it up at its last committed move."""
+
+    game_id: str
+    index: int
+    robot_player: int
+    opponent: str
+    depth: int
+    seed: int
+    moves: tuple[MovePlayed, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -49,6 +66,10 @@ class LearnerState:
     status: str = "new"
     paused_by: str | None = None
     """Who must come back for a paused session to go on (the `cause` of its pause)."""
+    games_played: int = 0
+    game_in_play: GameInPlay | None = None
+    lesson: Lesson | None = None
+    """What the last game taught that no learning turn has taken up yet."""
     version: int = 0
 
     @property
@@ -147,6 +168,34 @@ def _belief_updated(state: LearnerState, event: BeliefUpdated, version: int) -> 
     return replace(state, rules=tuple(rules), version=version)
 
 
+def _played(
+    state: LearnerState, event: GameStarted | MovePlayed | GameEnded, version: int
+) -> LearnerState:
+    if isinstance(event, GameStarted):
+        started = GameInPlay(
+            game_id=event.session_id,
+            index=event.index,
+            robot_player=event.robot_player,
+            opponent=event.opponent,
+            depth=event.depth,
+            seed=event.seed,
+        )
+        return replace(state, game_in_play=started, version=version)
+    game = state.game_in_play
+    if game is None or game.game_id != event.session_id:
+        raise ValueError(f"{event.type} of game {event.session_id}, which was never started")
+    if isinstance(event, MovePlayed):
+        moved = replace(game, moves=(*game.moves, event))
+        return replace(state, game_in_play=moved, version=version)
+    return replace(
+        state,
+        game_in_play=None,
+        games_played=state.games_played + 1,
+        lesson=event.lesson or state.lesson,
+        version=version,
+    )
+
+
 def evolve(state: LearnerState, event: Event) -> LearnerState:
     version = state.version + 1  # set by the one `replace` of each event: a state is big
     if isinstance(event, SessionStarted):
@@ -164,7 +213,11 @@ def evolve(state: LearnerState, event: Event) -> LearnerState:
             state, status="running", session_id=event.session_id, paused_by=None, version=version
         )
     if isinstance(event, SessionFinished):
-        return replace(state, status="finished", version=version)
+        # A session of the `play` policy is the learning turn that takes a lesson up.
+        lesson = None if state.policy == "play" else state.lesson
+        return replace(state, status="finished", lesson=lesson, version=version)
+    if isinstance(event, GameStarted | MovePlayed | GameEnded):
+        return _played(state, event, version)
     if isinstance(event, DemonstrationObserved):
         return replace(state, version=version)
     raise TypeError(f"no fold for event {type(event).__name__}")

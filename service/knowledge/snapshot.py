@@ -7,11 +7,12 @@ must fold to exactly the state of the full log (tested).
 
 from __future__ import annotations
 
+from dataclasses import asdict
 from typing import Any
 
-from showme.schema.events import BeliefValue
+from showme.schema.events import BeliefValue, Lesson, MovePlayed
 from showme.service.knowledge.geometry import Pattern
-from showme.service.knowledge.learner import LearnerState
+from showme.service.knowledge.learner import GameInPlay, LearnerState
 from showme.service.knowledge.rules import Rule
 
 SNAPSHOT_VERSION = 1
@@ -39,6 +40,21 @@ def _rule_from_json(data: dict[str, Any]) -> Rule:
     )
 
 
+def _game_to_json(game: GameInPlay | None) -> dict[str, Any] | None:
+    if game is None:
+        return None
+    fields = asdict(game)
+    fields["moves"] = [m.model_dump() for m in game.moves]
+    return fields
+
+
+def _game_from_json(data: dict[str, Any] | None) -> GameInPlay | None:
+    if data is None:
+        return None
+    moves = tuple(MovePlayed.model_validate(m) for m in data["moves"])
+    return GameInPlay(**{**data, "moves": moves})
+
+
 def state_to_json(state: LearnerState) -> dict[str, Any]:
     return {
         "snapshot_version": SNAPSHOT_VERSION,
@@ -57,6 +73,9 @@ def state_to_json(state: LearnerState) -> dict[str, Any]:
         "doubted_no_more": state.doubted_no_more,
         "status": state.status,
         "paused_by": state.paused_by,
+        "games_played": state.games_played,
+        "game_in_play": _game_to_json(state.game_in_play),
+        "lesson": state.lesson.model_dump() if state.lesson else None,
         "version": state.version,
     }
 
@@ -82,5 +101,9 @@ def state_from_json(data: dict[str, Any]) -> LearnerState:
         doubted_no_more=data.get("doubted_no_more", False),
         status=data["status"],
         paused_by=data.get("paused_by"),  # absent from snapshots written before pause causes
+        # absent from snapshots written before games were played:
+        games_played=data.get("games_played", 0),
+        game_in_play=_game_from_json(data.get("game_in_play")),
+        lesson=Lesson.model_validate(data["lesson"]) if data.get("lesson") else None,
         version=data["version"],
     )

@@ -120,6 +120,15 @@ class WinPredicate:
         """A pattern of `player` through `cell` shows: the move there completed a win."""
         return any(self._shows(pos, p) for p in self._through.get((player, cell), ()))
 
+    def completed_cells(self, pos: Position, player: int, cell: int) -> tuple[int, ...] | None:
+        """The cells of a pattern of `player` that the move at `cell` completed, if any."""
+        if cell < 0:
+            return None
+        for pattern in self._through.get((player, cell), ()):
+            if self._shows(pos, pattern):
+                return pattern[2]
+        return None
+
     def shows(self, pos: Position, player: int) -> bool:
         """Some pattern of `player` shows anywhere on the board."""
         return any(self._shows(pos, p) for p in self.patterns.get(player, ()))

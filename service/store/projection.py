@@ -16,6 +16,9 @@ from typing import Any
 
 from showme.schema.events import (
     Event,
+    GameEnded,
+    GameStarted,
+    MovePlayed,
     SessionFinished,
     SessionPaused,
     SessionResumed,
@@ -24,8 +27,10 @@ from showme.schema.events import (
 )
 from showme.service.store.port import SessionSummary
 
-LIFECYCLE = (SessionStarted, SessionPaused, SessionResumed, SessionFinished)
+LIFECYCLE = (SessionStarted, SessionPaused, SessionResumed, SessionFinished, GameStarted, GameEnded)
 """The events that change more of a row than its turn count, clock and version."""
+TURNS = (TurnExchanged, MovePlayed)
+"""The events a row counts as turns: a game's moves are its turns."""
 Placed = tuple[int, datetime, Event]
 """An event with the stream version and the time it is stored at."""
 
@@ -51,9 +56,9 @@ def advances(placed: Sequence[Placed]) -> list[Advance] | None:
             return None
         row = found.get(event.session_id)
         if row is None:
-            found[event.session_id] = [isinstance(event, TurnExchanged), at, version]
+            found[event.session_id] = [isinstance(event, TURNS), at, version]
         else:
-            row[0] += isinstance(event, TurnExchanged)
+            row[0] += isinstance(event, TURNS)
             row[1], row[2] = at, version
     return [Advance(s, int(turns), at, v) for s, (turns, at, v) in found.items()]
 
@@ -81,6 +86,14 @@ def project(
         changes.update(status="active", reason=event.reason)
     elif isinstance(event, SessionFinished):
         changes.update(status="finished", finished_at=at, reason=event.reason)
+    # A game is listed like a session: policy `play`, the opponent as its teacher, its
+    # moves as its turns, and its result as the reason it ended.
+    elif isinstance(event, GameStarted):
+        changes.update(game=event.game, policy="play", teacher=event.opponent)
+    elif isinstance(event, MovePlayed):
+        changes["turns"] = row.turns + 1
+    elif isinstance(event, GameEnded):
+        changes.update(status="finished", finished_at=at, reason=f"{event.result}: {event.reason}")
     return replace(row, **changes)  # type: ignore[arg-type]
 
 

@@ -22,7 +22,7 @@ from showme.service.knowledge.learner import replay
         ),
         (
             ["eval", "--policy", "greedy"],
-            "unknown policy 'greedy': choose one of scripted, semi-random, visual, best",
+            "unknown policy 'greedy': choose one of scripted, semi-random, visual, best, play",
         ),
     ],
 )

@@ -125,11 +125,11 @@ def test_full_knowledge_is_the_true_rules_at_the_board() -> None:
 
 def test_eval_judges_learning_by_play(capsys: pytest.CaptureFixture[str]) -> None:
     argv = ["eval", "--game", "connect4", "--episodes", "2", "--seed", "1"]
-    assert main([*argv, "--play", "6", "--depth", "2", "--json"]) == 0
+    assert main([*argv, "--play", "20", "--depth", "2", "--json"]) == 0
     rows = {r["policy"]: r for r in json.loads(capsys.readouterr().out)}
     assert set(rows) == {"best", "semi-random", "visual"}
     # Full knowledge plays the reference even; one kind of line loses to it.
-    assert rows["best"]["play_score"] >= 0.25
+    assert rows["best"]["play_score"] >= 0.35
     assert rows["visual"]["play_score"] < rows["best"]["play_score"]
     assert main([*argv, "--json"]) == 0
     assert all("play_score" not in r for r in json.loads(capsys.readouterr().out))

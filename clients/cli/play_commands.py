@@ -16,7 +16,8 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
-from showme.clients.simulated.match import MatchResult, play_match
+from showme.clients.simulated.games import RecordedPlay
+from showme.clients.simulated.match import MatchResult
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.reference import reference_player
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
@@ -25,6 +26,9 @@ from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate
 from showme.service.play.players import Player, RandomPlayer, SearchPlayer
 from showme.service.play.position import MoveRules
+from showme.service.sessions.learners import load_learner
+from showme.service.store import EventStore
+from showme.service.store.memory import InMemoryEventStore
 
 OPPONENTS = ("random", "reference", "terminal", "learner:NAME")
 
@@ -33,16 +37,7 @@ class PlayError(ValueError):
     """A play request that cannot be served: the message says why, in one line."""
 
 
-def stored_learner(name: str, game: str, db: str | None) -> LearnerState:
-    """The learner's state, folded from its events in the store."""
-    from showme.service.sessions.learners import load_learner
-    from showme.service.store import open_store, resolve_db_url
-
-    store = open_store(resolve_db_url(db))
-    try:
-        state = load_learner(store, name)
-    finally:
-        store.close()
+def _checked(state: LearnerState, name: str, game: str) -> LearnerState:
     if not state.game:
         raise PlayError(f"no learner {name!r} in the store")
     if state.game != game:
@@ -50,16 +45,37 @@ def stored_learner(name: str, game: str, db: str | None) -> LearnerState:
     return state
 
 
-def robot_knowledge(args: argparse.Namespace) -> LearnerState:
-    """The robot's knowledge: a stored learner, or one taught here first. `scripted` is
-    the paper's dialog (section 4.3): its demonstrations are Connect Four's."""
+def stored_learner(name: str, game: str, db: str | None) -> LearnerState:
+    """The learner's state, folded from its events in the store."""
+    from showme.service.store import open_store, resolve_db_url
+
+    store = open_store(resolve_db_url(db))
+    try:
+        return _checked(load_learner(store, name), name, game)
+    finally:
+        store.close()
+
+
+def robot_store(args: argparse.Namespace) -> tuple[EventStore, str]:
+    """Where the robot's learner lives, and its name: the store for `--learner`, or an
+    in-memory store holding a learner taught here first. `scripted` is the paper's
+    dialog (section 4.3): its demonstrations are Connect Four's."""
     if args.learner:
-        return stored_learner(args.learner, args.game, args.db)
-    if args.policy == "scripted":
-        if args.game != "connect4":
-            raise PlayError("the scripted policy is the paper's Connect Four dialog")
-        return run_session(args.game, "scripted", args.seed, script=PAPER_DEMONSTRATIONS).state
-    return run_session(args.game, args.policy, args.seed).state
+        from showme.service.store import open_store, resolve_db_url
+
+        store = open_store(resolve_db_url(args.db))
+        try:
+            _checked(load_learner(store, args.learner), args.learner, args.game)
+        except PlayError:
+            store.close()
+            raise
+        return store, args.learner
+    if args.policy == "scripted" and args.game != "connect4":
+        raise PlayError("the scripted policy is the paper's Connect Four dialog")
+    script = PAPER_DEMONSTRATIONS if args.policy == "scripted" else ()
+    memory = InMemoryEventStore()
+    run_session(args.game, args.policy, args.seed, script=script, store=memory, learner="robot")
+    return memory, "robot"
 
 
 def opponent_for(args: argparse.Namespace, spec: GameSpec, rules: MoveRules) -> Player:
@@ -86,23 +102,20 @@ def cmd_play(args: argparse.Namespace) -> int:
         raise PlayError("say whose knowledge plays: --learner NAME, or --policy P to teach one")
     spec = game_spec(args.game)
     rules = MoveRules(spec)
-    state = robot_knowledge(args)
-    predicate = learned_predicate(state, rules)
-    robot = SearchPlayer.of("robot", rules, predicate, args.depth)
     opponent = opponent_for(args, spec, rules)
-    with Progress(disable=args.json, transient=True) as progress:
-        task = progress.add_task(f"{spec.name}: robot v {args.opponent}", total=args.games)
-        result = play_match(
-            spec,
-            robot,
-            opponent,
-            args.games,
-            args.seed,
-            robot_predicate=predicate,
-            progress=lambda: progress.advance(task),
+    store, name = robot_store(args)
+    try:
+        recorded = RecordedPlay(
+            store, name, spec, args.opponent, opponent, args.depth, args.seed, learn=args.learn
         )
+        with Progress(disable=args.json, transient=True) as progress:
+            task = progress.add_task(f"{spec.name}: robot v {args.opponent}", total=args.games)
+            result = recorded.play(args.games, progress=lambda: progress.advance(task))
+        state = load_learner(store, name)
+    finally:
+        store.close()
     if args.json:
-        print(json.dumps(result.as_json()))
+        print(json.dumps(recorded.summary(result)))
         return 0
     print_match(result, state, args)
     return 0
@@ -153,6 +166,11 @@ def register(sub: Any, choice: Any, games: list[str], policies: list[str]) -> No
     p.add_argument("--depth", type=int, default=4, help="plies the search looks ahead")
     p.add_argument("--seed", type=int, default=0, help="seeds the teaching and the tie breaks")
     p.add_argument("--robot", action="store_true", help="Baxter places the robot's pieces")
+    p.add_argument(
+        "--learn",
+        action="store_true",
+        help="after a denied claim or an unseen loss, one learning turn with the teacher",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=cmd_play)
 

@@ -55,8 +55,12 @@ class SimulatedTeacher:
         noise: float = 0.0,
         script: Sequence[Sequence[int]] = (),
         player: int = 1,
+        prefer: Sequence[Sequence[int]] = (),
     ) -> None:
         self.spec = spec
+        #: Lines to show first when asked for a way to win, if the robot does not know
+        #: them: the line a game was just lost to, shown by the teacher who watched it.
+        self.prefer = {tuple(sorted(cells)) for cells in prefer}
         self.rng = random.Random(f"teacher:{seed}")
         self.noise = noise
         self.script = [tuple(cells) for cells in script]
@@ -99,7 +103,8 @@ class SimulatedTeacher:
         unknown = [t for t in true_patterns(self.spec, self.player) if not covered_by(t, known)]
         if not unknown or (self.noise and self.rng.random() < self.noise):
             return Negate()  # with noise, a teacher may also wrongly say that was all
-        target = self.rng.choice(unknown)
+        preferred = [t for t in unknown if tuple(sorted(c for c, _ in t)) in self.prefer]
+        target = preferred[0] if preferred else self.rng.choice(unknown)
         return Inform(demonstration=self.demonstration(self._instance(target)))
 
     def _instance(self, pattern: tuple[tuple[int, str], ...]) -> list[tuple[int, str]]:

@@ -21,6 +21,7 @@ from showme.clients.simulated.match import MatchResult
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.reference import reference_player
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.teachers.terminal_player import GameLeft
 from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate
@@ -89,7 +90,11 @@ def opponent_for(args: argparse.Namespace, spec: GameSpec, rules: MoveRules) -> 
         state = stored_learner(name, spec.name, args.db)
         return SearchPlayer.of(name, rules, learned_predicate(state, rules), args.depth)
     if kind == "terminal":
-        raise PlayError("--opponent terminal is not built yet: play random, reference or a learner")
+        from showme.clients.teachers.terminal_player import GAMES, TerminalPlayer
+
+        if spec.name not in GAMES:
+            raise PlayError(f"--opponent terminal plays {' and '.join(GAMES)} for now")
+        return TerminalPlayer(rules)
     raise PlayError(f"unknown opponent {kind!r}: choose one of {', '.join(OPPONENTS)}")
 
 
@@ -108,9 +113,14 @@ def cmd_play(args: argparse.Namespace) -> int:
         recorded = RecordedPlay(
             store, name, spec, args.opponent, opponent, args.depth, args.seed, learn=args.learn
         )
-        with Progress(disable=args.json, transient=True) as progress:
+        quiet = args.json or args.opponent == "terminal"
+        with Progress(disable=quiet, transient=True) as progress:
             task = progress.add_task(f"{spec.name}: robot v {args.opponent}", total=args.games)
-            result = recorded.play(args.games, progress=lambda: progress.advance(task))
+            try:
+                result = recorded.play(args.games, progress=lambda: progress.advance(task))
+            except GameLeft:
+                print("the game waits where you left it: the same command goes on with it")
+                return 0
         state = load_learner(store, name)
     finally:
         store.close()
@@ -121,24 +131,29 @@ def cmd_play(args: argparse.Namespace) -> int:
     return 0
 
 
+COLUMNS = ("games", "wins", "draws", "losses", "score", "illegal_moves", "move_ms_median")
+SAID = {"robot": "the robot won", "opponent": "the opponent won", "draw": "a draw"}
+
+
 def print_match(result: MatchResult, state: LearnerState, args: argparse.Namespace) -> None:
     summary = result.as_json()
     report = knowledge_report(state)
+    if len(result.records) <= 10:
+        for number, record in enumerate(result.records, 1):
+            first = "the robot" if record.robot_first else "the opponent"
+            said = "".join(
+                f"; the robot said it had won, and the teacher {'agreed' if c else 'said no'}"
+                for c in record.claims
+            )
+            print(f"game {number} ({first} first): {SAID[record.result]}{said}")
+            print("  moves: " + " ".join(str(m) for m in record.moves))
     table = Table(title=f"{summary['game']}: robot v {args.opponent}, depth {args.depth}")
-    for column in ("games", "wins", "draws", "losses", "score", "illegal_moves", "move_ms_median"):
+    for column in COLUMNS:
         table.add_column(column, justify="right")
     table.add_row(
         *(
             f"{summary[c]:.3f}" if isinstance(summary[c], float) else str(summary[c])
-            for c in (
-                "games",
-                "wins",
-                "draws",
-                "losses",
-                "score",
-                "illegal_moves",
-                "move_ms_median",
-            )
+            for c in COLUMNS
         )
     )
     Console().print(table)

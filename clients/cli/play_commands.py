@@ -99,8 +99,8 @@ def opponent_for(args: argparse.Namespace, spec: GameSpec, rules: MoveRules) -> 
 
 
 def cmd_play(args: argparse.Namespace) -> int:
-    if args.robot:
-        raise PlayError("--robot is not built yet: the games are played on the referee's board")
+    if args.robot and args.game != "connect4":
+        raise PlayError("--robot plays Connect Four: it is the board on robotd's table")
     if args.games < 1 or args.depth < 1:
         raise PlayError("--games and --depth must be at least 1")
     if args.learner is None and args.policy is None:
@@ -113,6 +113,8 @@ def cmd_play(args: argparse.Namespace) -> int:
         recorded = RecordedPlay(
             store, name, spec, args.opponent, opponent, args.depth, args.seed, learn=args.learn
         )
+        if args.robot:
+            return _at_the_robot(recorded, args, store, name)
         quiet = args.json or args.opponent == "terminal"
         with Progress(disable=quiet, transient=True) as progress:
             task = progress.add_task(f"{spec.name}: robot v {args.opponent}", total=args.games)
@@ -133,6 +135,35 @@ def cmd_play(args: argparse.Namespace) -> int:
 
 COLUMNS = ("games", "wins", "draws", "losses", "score", "illegal_moves", "move_ms_median")
 SAID = {"robot": "the robot won", "opponent": "the opponent won", "draw": "a draw"}
+
+
+def _at_the_robot(
+    recorded: RecordedPlay, args: argparse.Namespace, store: EventStore, name: str
+) -> int:
+    """The games on robotd's board: robotd (PyBullet Baxter, camera) as its own process."""
+    from showme.bus import Bus, zenoh_config
+    from showme.clients.cli.stack import running_stack
+    from showme.clients.teachers.link import wait_alive
+    from showme.clients.teachers.robot_table import BoardMismatch, RobotTable
+    from showme.service.daemon.robot_remote import RemoteRobot
+
+    with running_stack(dialogd_args=["--db", "memory:"]) as stack:
+        bus = Bus.open(zenoh_config(connect=[stack.endpoint]))
+        try:
+            if not wait_alive(bus, bus.keys.alive("robotd"), 120):
+                raise PlayError("robotd did not come up")
+            recorded.board_side = RobotTable(RemoteRobot(bus), MoveRules(recorded.spec))
+            try:
+                result = recorded.play(args.games)
+            except BoardMismatch as error:
+                raise PlayError(f"the game stopped: {error}") from error
+        finally:
+            bus.close()
+    if args.json:
+        print(json.dumps(recorded.summary(result)))
+    else:
+        print_match(result, load_learner(store, name), args)
+    return 0
 
 
 def print_match(result: MatchResult, state: LearnerState, args: argparse.Namespace) -> None:

@@ -18,7 +18,7 @@ from typing import Any
 
 from showme.clients.simulated.match import MatchResult
 from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.referee import GameRecord, Played, play_game
+from showme.clients.simulated.referee import BoardSide, GameRecord, Played, play_game
 from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, GameEnded, GameStarted, MovePlayed
@@ -65,6 +65,7 @@ class RecordedPlay:
     depth: int
     seed: int
     learn: bool = False
+    board_side: BoardSide | None = None
     coverage: list[float] = field(default_factory=list)
 
     def _commit(self, state: LearnerState, events: list[Event]) -> LearnerState:
@@ -120,6 +121,7 @@ class RecordedPlay:
             index=game.index,
             start=[move_of(rules, m) for m in game.moves],
             on_move=committed,
+            board_side=self.board_side,
         )
         ended = GameEnded(
             session_id=game_id, result=record.result, reason=record.reason, lesson=record.lesson

@@ -16,7 +16,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, Protocol
 
 from showme.clients.simulated.legality import can_move, give_problem, move_problem
 from showme.clients.simulated.rules import is_win, winning_lines
@@ -121,6 +121,15 @@ def _lesson(
     return Lesson(kind=kind, cells=cells, player=player, board=board)
 
 
+class BoardSide(Protocol):
+    """A real board the moves are made on (robotd's): the move that counts is the one
+    `carry_out` returns, what was seen there."""
+
+    def setup(self, moves: Sequence[Move]) -> None: ...
+
+    def carry_out(self, by: str, move: Move) -> Move: ...
+
+
 def play_game(
     spec: GameSpec,
     robot: Player,
@@ -132,6 +141,7 @@ def play_game(
     index: int,
     start: Sequence[Move] = (),
     on_move: Callable[[Played], None] | None = None,
+    board_side: BoardSide | None = None,
 ) -> GameRecord:
     """One game to its end. `start` are moves already played (a game taken up after a
     crash): they are applied, not asked again. Each choice is seeded by `seed`, the game's
@@ -143,6 +153,8 @@ def play_game(
     for move in start:
         record.moves.append(rules.label(move))
         table.apply(move)
+    if board_side is not None:
+        board_side.setup(start)
     if start and is_win(spec, table.board, rules.other(table.pos.to_move)):
         record.result = "robot" if rules.other(table.pos.to_move) == robot_id else "opponent"
         return record
@@ -154,6 +166,8 @@ def play_game(
         move = (robot if by == "robot" else opponent).move(pos, chooser)
         if by == "robot":
             record.robot_move_ms.append((time.perf_counter() - started) * 1e3)
+        if board_side is not None:
+            move = board_side.carry_out(by, move)
         record.moves.append(rules.label(move))
         if _problem(spec, rules, table.board, mover, move, table.given) is not None:
             record.illegal = by

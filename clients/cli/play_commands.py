@@ -9,6 +9,7 @@ or from a fresh learner taught in this process by the simulated teacher first
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 from typing import Any
 
@@ -28,6 +29,7 @@ from showme.service.play.learned import learned_predicate
 from showme.service.play.players import Player, RandomPlayer, SearchPlayer
 from showme.service.play.position import MoveRules
 from showme.service.sessions.learners import load_learner
+from showme.service.sessions.writers import LearnerLease
 from showme.service.store import EventStore
 from showme.service.store.memory import InMemoryEventStore
 
@@ -109,10 +111,13 @@ def cmd_play(args: argparse.Namespace) -> int:
     rules = MoveRules(spec)
     opponent = opponent_for(args, spec, rules)
     store, name = robot_store(args)
-    try:
+    with contextlib.ExitStack() as held:
+        held.callback(store.close)
         recorded = RecordedPlay(
             store, name, spec, args.opponent, opponent, args.depth, args.seed, learn=args.learn
         )
+        if args.learner:
+            recorded.lease = held.enter_context(LearnerLease(store, name))
         if args.robot:
             return _at_the_robot(recorded, args, store, name)
         quiet = args.json or args.opponent == "terminal"
@@ -124,8 +129,6 @@ def cmd_play(args: argparse.Namespace) -> int:
                 print("the game waits where you left it: the same command goes on with it")
                 return 0
         state = load_learner(store, name)
-    finally:
-        store.close()
     if args.json:
         print(json.dumps(recorded.summary(result)))
         return 0
@@ -141,9 +144,8 @@ def _at_the_robot(
     recorded: RecordedPlay, args: argparse.Namespace, store: EventStore, name: str
 ) -> int:
     """The games on robotd's board: robotd (PyBullet Baxter, camera) as its own process."""
-    from showme.bus import Bus, zenoh_config
+    from showme.bus import Bus, wait_alive, zenoh_config
     from showme.clients.cli.stack import running_stack
-    from showme.clients.teachers.link import wait_alive
     from showme.clients.teachers.robot_table import BoardMismatch, RobotTable
     from showme.service.daemon.robot_remote import RemoteRobot
 

@@ -29,6 +29,7 @@ from showme.service.play.players import Player, SearchPlayer
 from showme.service.play.position import NO_PIECE, Move, MoveRules
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.ports import CountingSessionIds
+from showme.service.sessions.writers import LearnerLease
 from showme.service.store import EventStore
 
 
@@ -66,9 +67,13 @@ class RecordedPlay:
     seed: int
     learn: bool = False
     board_side: BoardSide | None = None
+    #: This process's lease on the learner (a SQL store), renewed before every commit.
+    lease: LearnerLease | None = None
     coverage: list[float] = field(default_factory=list)
 
     def _commit(self, state: LearnerState, events: list[Event]) -> LearnerState:
+        if self.lease is not None:
+            self.lease.renew()
         return commit(self.store, self.learner, state, events)
 
     def play(self, games: int, progress: Callable[[], None] | None = None) -> MatchResult:
@@ -142,6 +147,7 @@ class RecordedPlay:
             learner=self.learner,
             store=self.store,
             ids=ids,
+            holder=self.lease.holder if self.lease else "",
         )
         return load_learner(self.store, self.learner)
 

@@ -5,11 +5,10 @@ counts is where the disc landed, not where it was meant to go."""
 
 from __future__ import annotations
 
-from showme.bus import Bus, zenoh_config
+from showme.bus import Bus, wait_alive, zenoh_config
 from showme.clients.cli.stack import running_stack
 from showme.clients.simulated.games import RecordedPlay
 from showme.clients.simulated.sessions import run_session
-from showme.clients.teachers.link import wait_alive
 from showme.clients.teachers.robot_table import RobotTable
 from showme.robotd.wire_adapter import SymbolicBackend
 from showme.schema.game import CONNECT4

@@ -24,20 +24,14 @@ from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, GameEnded, GameStarted, MovePlayed
 from showme.schema.game import GameSpec
 from showme.service.knowledge.learner import LearnerState
+from showme.service.play.decide import move_of
 from showme.service.play.learned import learned_predicate
 from showme.service.play.players import Player, SearchPlayer
-from showme.service.play.position import NO_PIECE, Move, MoveRules
+from showme.service.play.position import NO_PIECE, MoveRules
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.ports import CountingSessionIds
 from showme.service.sessions.writers import LearnerLease
 from showme.service.store import EventStore
-
-
-def move_of(rules: MoveRules, played: MovePlayed) -> Move:
-    def index(code: str | None) -> int:
-        return NO_PIECE if code is None else rules.pieces.index(code)
-
-    return played.cell, index(played.piece), index(played.give)
 
 
 def _move_played(rules: MoveRules, game_id: str, played: Played) -> MovePlayed:

@@ -24,7 +24,7 @@ from showme.schema.board import Board
 from showme.schema.events import Lesson
 from showme.schema.game import GameSpec
 from showme.schema.notation import format_board
-from showme.service.knowledge.draws import SeededDraws
+from showme.service.play.decide import move_chooser
 from showme.service.play.players import Player
 from showme.service.play.position import NO_PIECE, Move, MoveRules, Position
 from showme.service.play.predicate import WinPredicate
@@ -161,7 +161,7 @@ def play_game(
     while _goes_on(spec, table.board, table.pos.to_move, table.given):
         mover, pos = table.pos.to_move, table.pos
         by: Literal["robot", "opponent"] = "robot" if mover == robot_id else "opponent"
-        chooser = SeededDraws("play", by, seed, index, pos.ply)
+        chooser = move_chooser(by, seed, index, pos.ply)
         started = time.perf_counter()
         move = (robot if by == "robot" else opponent).move(pos, chooser)
         if by == "robot":

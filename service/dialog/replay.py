@@ -19,6 +19,7 @@ from showme.schema.events import (
     BeliefValue,
     DemonstrationObserved,
     Event,
+    MovePlayed,
     RuleInitialized,
     SessionFinished,
     TurnExchanged,
@@ -26,6 +27,8 @@ from showme.schema.events import (
 from showme.schema.notation import format_board, parse_board
 from showme.service.dialog.manager import decide_answer, decide_next_question
 from showme.service.knowledge.learner import LearnerState, evolve
+from showme.service.play.decide import robot_move
+from showme.service.play.position import MoveRules
 
 _CONSEQUENCES = (DemonstrationObserved, RuleInitialized, BeliefUpdated, SessionFinished)
 _VOLATILE = {"timings", "images"}
@@ -180,6 +183,30 @@ def _check_belief(state: LearnerState, event: BeliefUpdated) -> Divergence | Non
     return None
 
 
+def _check_move(state: LearnerState, event: MovePlayed) -> Divergence | None:
+    """A robot's move must be the one its search makes from the state (DESIGN section 7)."""
+    if event.by != "robot":
+        return None
+    cell, piece, give = robot_move(state)
+    rules = MoveRules(state.spec)
+    expected = {"cell": event.cell, "piece": event.piece, "give": event.give}
+    got = {
+        "cell": cell,
+        "piece": None if piece < 0 else rules.pieces[piece],
+        "give": None if give < 0 else rules.pieces[give],
+    }
+    if expected == got:
+        return None
+    return Divergence(
+        event.session_id,
+        event.ply,
+        f"the robot's move at cell {event.cell}",
+        f"cell {cell}",
+        "event MovePlayed",
+        tuple(field_differences(expected, got, "move")),
+    )
+
+
 def check_log(events: Sequence[Event]) -> Divergence | None:
     """None when the current code reproduces the log exactly; else the first difference."""
     state = LearnerState()
@@ -187,6 +214,8 @@ def check_log(events: Sequence[Event]) -> Divergence | None:
     while index < len(events):
         event = events[index]
         if not isinstance(event, TurnExchanged):
+            if isinstance(event, MovePlayed) and (problem := _check_move(state, event)):
+                return problem
             state = evolve(state, event)
             index += 1
             continue

@@ -4,7 +4,10 @@ the line it lost to; the whole stream, games and lessons, replays."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
+
+import pytest
 
 from showme.clients.cli import main
 from showme.clients.simulated.games import RecordedPlay
@@ -74,7 +77,9 @@ def test_a_denied_claim_is_asked_about_and_the_answer_mends_the_belief(tmp_path:
         store.close()
 
 
-def test_an_unseen_loss_is_shown_again_and_then_seen(tmp_path: Path) -> None:
+def test_an_unseen_loss_is_shown_again_and_then_seen(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     store = _store(tmp_path)
     try:
         run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, learner="ada",
@@ -101,3 +106,13 @@ def test_an_unseen_loss_is_shown_again_and_then_seen(tmp_path: Path) -> None:
     assert main(["export", "--learner", "ada", "--db", str(tmp_path / "learners.db"),
                  "-o", str(log)]) == 0  # fmt: skip
     assert main(["replay", str(log)]) == 0
+    lines = log.read_text().splitlines()
+    at = next(i for i, line in enumerate(lines) if '"MovePlayed"' in line and '"robot"' in line)
+    record = json.loads(lines[at])
+    payload = record["payload"]
+    payload["cell"] = (payload["cell"] + 1) % 7
+    lines[at] = json.dumps(record)
+    tampered = tmp_path / "tampered.jsonl"
+    tampered.write_text("\n".join(lines) + "\n")
+    assert main(["replay", str(tampered)]) == 1
+    assert "MovePlayed" in capsys.readouterr().out

@@ -1,0 +1,47 @@
+"""The robot's move in a recorded game, as a pure function of the learner's state.
+
+A game in the learner's stream (`LearnerState.game_in_play`) holds its depth, its seed, its
+index and the moves so far; the robot's knowledge does not change during a game (a lesson
+is learned after it ends). So its next move follows from the state alone, which is what
+lets `showme replay` check the robot's recorded moves like the questions of a dialog, and
+what makes a game taken up after a crash go on as it would have.
+"""
+
+from __future__ import annotations
+
+from showme.schema.events import MovePlayed
+from showme.service.knowledge.draws import SeededDraws
+from showme.service.knowledge.learner import GameInPlay, LearnerState
+from showme.service.play.learned import learned_predicate
+from showme.service.play.position import NO_PIECE, Move, MoveRules, Position
+from showme.service.play.search import Search
+
+
+def move_chooser(by: str, seed: int, index: int, ply: int) -> SeededDraws:
+    """The draws that break ties for `by` ("robot" or "opponent") at one ply of one game."""
+    return SeededDraws("play", by, seed, index, ply)
+
+
+def move_of(rules: MoveRules, played: MovePlayed) -> Move:
+    def index(code: str | None) -> int:
+        return NO_PIECE if code is None else rules.pieces.index(code)
+
+    return played.cell, index(played.piece), index(played.give)
+
+
+def position_of(rules: MoveRules, game: GameInPlay) -> Position:
+    pos = rules.initial()
+    for played in game.moves:
+        pos = rules.play(pos, move_of(rules, played))
+    return pos
+
+
+def robot_move(state: LearnerState) -> Move:
+    """The move the robot makes next in its game in play."""
+    game = state.game_in_play
+    if game is None:
+        raise ValueError("the learner has no game in play")
+    rules = MoveRules(state.spec)
+    pos = position_of(rules, game)
+    search = Search(rules, learned_predicate(state, rules), game.depth)
+    return search.choose(pos, move_chooser("robot", game.seed, game.index, pos.ply))

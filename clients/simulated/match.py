@@ -1,8 +1,8 @@
-"""Many games, colours alternating, summarised as `showme play --json` prints them."""
+"""Many games, colours alternating, summarised as `showme play --json` prints them; and
+the play score of `eval --play`."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from statistics import median
 from typing import Any
@@ -12,9 +12,8 @@ from showme.clients.simulated.reference import reference_player
 from showme.schema.game import GameSpec
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate
-from showme.service.play.players import Player, SearchPlayer
+from showme.service.play.players import SearchPlayer
 from showme.service.play.position import MoveRules
-from showme.service.play.predicate import WinPredicate
 
 
 @dataclass
@@ -43,34 +42,6 @@ class MatchResult:
             "move_ms_median": median(times) if times else 0.0,
             "records": [r.as_json() for r in self.records],
         }
-
-
-def play_match(
-    spec: GameSpec,
-    robot: Player,
-    opponent: Player,
-    games: int,
-    seed: int,
-    robot_predicate: WinPredicate | None = None,
-    progress: Callable[[], None] | None = None,
-) -> MatchResult:
-    """`games` games; the robot moves first in the even ones (the first game included)."""
-    result = MatchResult(game=spec.name)
-    for index in range(games):
-        result.records.append(
-            play_game(
-                spec,
-                robot,
-                opponent,
-                robot_first=index % 2 == 0,
-                robot_predicate=robot_predicate,
-                seed=seed,
-                index=index,
-            )
-        )
-        if progress:
-            progress()
-    return result
 
 
 def play_score(

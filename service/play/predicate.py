@@ -129,10 +129,6 @@ class WinPredicate:
                 return pattern[2]
         return None
 
-    def shows(self, pos: Position, player: int) -> bool:
-        """Some pattern of `player` shows anywhere on the board."""
-        return any(self._shows(pos, p) for p in self.patterns.get(player, ()))
-
     def winner_after(self, pos: Position, mover: int, cell: int) -> int | None:
         """Who this predicate says has won, just after `mover` played at `cell`: the mover,
         when a pattern of theirs through that cell now shows."""

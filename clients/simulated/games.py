@@ -74,6 +74,8 @@ class RecordedPlay:
         """`games` games; a game the stream left unfinished is taken up first and counts."""
         result = MatchResult(game=self.spec.name)
         state = load_learner(self.store, self.learner)
+        if self.learn and state.lesson is not None and state.game_in_play is None:
+            state = self._learning_turn(state)  # a lesson an interrupted run left behind
         for _ in range(games):
             state, record = self._game(state)
             result.records.append(record)

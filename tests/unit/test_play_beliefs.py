@@ -71,3 +71,39 @@ def test_told_that_covering_has_no_effect_the_robot_counts_covered_pieces() -> N
     assert not truthful.reads_covered and not truthful.completed(pos, 1, 2)
     trusting = learned_predicate(_with(full, "other_player", "no_effect", BELIEVED), rules)
     assert trusting.reads_covered and trusting.completed(pos, 1, 2)
+
+
+def test_a_game_in_play_and_a_lesson_survive_a_snapshot() -> None:
+    from showme.schema.events import GameEnded, GameStarted, Lesson, MovePlayed
+    from showme.service.knowledge.learner import evolve
+    from showme.service.knowledge.snapshot import state_from_json, state_to_json
+
+    state = run_session("connect4", "best", 1).state
+    lesson = Lesson(kind="unseen_loss", cells=(0, 8, 16, 24), player=2, board="x")
+    for event in (
+        GameStarted(
+            session_id="g1",
+            game="connect4",
+            index=0,
+            robot_player=1,
+            opponent="reference",
+            depth=4,
+            seed=3,
+        ),
+        MovePlayed(session_id="g1", ply=0, player=1, by="robot", cell=3, piece="Y"),
+        GameEnded(session_id="g1", result="opponent", reason="a line", lesson=lesson),
+        GameStarted(
+            session_id="g2",
+            game="connect4",
+            index=1,
+            robot_player=2,
+            opponent="reference",
+            depth=4,
+            seed=3,
+        ),
+        MovePlayed(session_id="g2", ply=0, player=1, by="opponent", cell=2, piece="Y"),
+    ):
+        state = evolve(state, event)
+    assert state.games_played == 1 and state.lesson == lesson
+    assert state.game_in_play is not None and len(state.game_in_play.moves) == 1
+    assert state_from_json(state_to_json(state)) == state

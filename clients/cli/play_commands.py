@@ -200,7 +200,12 @@ def print_match(result: MatchResult, state: LearnerState, args: argparse.Namespa
 
 
 def register(sub: Any, choice: Any, games: list[str], policies: list[str]) -> None:
-    p = sub.add_parser("play", help="the robot plays what it learned")
+    p = sub.add_parser(
+        "play",
+        help="the robot plays what it learned",
+        description="The robot plays with its learned win predicate; every game is events "
+        "in the learner's stream.",
+    )
     p.add_argument("--game", type=choice(games, "game"), default="connect4", help=", ".join(games))
     p.add_argument("--learner", help="a learner in the event store plays")
     p.add_argument("--db", help="the event store (default: $SHOWME_DB, then the user data dir)")
@@ -210,10 +215,14 @@ def register(sub: Any, choice: Any, games: list[str], policies: list[str]) -> No
         help="teach a fresh learner with this policy first (in this process, simulated teacher)",
     )
     p.add_argument("--opponent", default="reference", help=", ".join(OPPONENTS))
-    p.add_argument("--games", type=int, default=10)
+    p.add_argument("--games", type=int, default=10, help="games to play, colours alternating")
     p.add_argument("--depth", type=int, default=4, help="plies the search looks ahead")
     p.add_argument("--seed", type=int, default=0, help="seeds the teaching and the tie breaks")
-    p.add_argument("--robot", action="store_true", help="Baxter places the robot's pieces")
+    p.add_argument(
+        "--robot",
+        action="store_true",
+        help="Connect Four at robotd's board: Baxter's arm, the teacher's hand, the camera",
+    )
     p.add_argument(
         "--learn",
         action="store_true",

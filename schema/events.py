@@ -147,9 +147,10 @@ class GameStarted(_Event):
 
 
 class MovePlayed(_Event):
-    """One move as the referee's board took it: `cell` -1 and `piece` None when nothing
-    was placed (Quarto's opening hand-over). `claim`: the robot said this move won, and
-    the teacher confirmed (True) or denied (False) it; None: nobody claimed anything."""
+    """One move as the referee's board took it (at robotd's board: as the camera saw it):
+    `cell` -1 and `piece` None when nothing was placed (Quarto's opening hand-over).
+    `claim`: the robot said this move won, and the teacher confirmed (True) or denied
+    (False) it; None: nobody claimed anything."""
 
     type: Literal["MovePlayed"] = "MovePlayed"
     ply: int
@@ -159,6 +160,8 @@ class MovePlayed(_Event):
     piece: str | None = None
     give: str | None = None
     claim: bool | None = None
+    aimed: int | None = None
+    """The cell the mover chose, when the camera saw the piece land elsewhere (`cell`)."""
 
 
 class GameEnded(_Event):

@@ -45,6 +45,7 @@ def _move_played(rules: MoveRules, game_id: str, played: Played) -> MovePlayed:
         piece=None if piece == NO_PIECE else rules.pieces[piece],
         give=None if give == NO_PIECE else rules.pieces[give],
         claim=played.claim,
+        aimed=played.aimed,
     )
 
 

@@ -94,6 +94,8 @@ class Played:
     by: Literal["robot", "opponent"]
     move: Move
     claim: bool | None
+    #: The cell the mover chose, when the camera saw the piece land elsewhere.
+    aimed: int | None = None
 
 
 @dataclass
@@ -166,6 +168,7 @@ def play_game(
         move = (robot if by == "robot" else opponent).move(pos, chooser)
         if by == "robot":
             record.robot_move_ms.append((time.perf_counter() - started) * 1e3)
+        aimed = move
         if board_side is not None:
             move = board_side.carry_out(by, move)
         record.moves.append(rules.label(move))
@@ -178,7 +181,7 @@ def play_game(
         truly = is_win(spec, table.board, mover)
         claim = _judge(table, record, robot_predicate, by, mover, move[0], truly)
         if on_move:
-            on_move(Played(pos.ply, mover, by, move, claim))
+            on_move(Played(pos.ply, mover, by, move, claim, None if move == aimed else aimed[0]))
         if truly:
             record.result = by
             record.reason = f"the {by} made a line"

@@ -189,7 +189,8 @@ def _check_move(state: LearnerState, event: MovePlayed) -> Divergence | None:
         return None
     cell, piece, give = robot_move(state)
     rules = MoveRules(state.spec)
-    expected = {"cell": event.cell, "piece": event.piece, "give": event.give}
+    chosen = event.cell if event.aimed is None else event.aimed
+    expected = {"cell": chosen, "piece": event.piece, "give": event.give}
     got = {
         "cell": cell,
         "piece": None if piece < 0 else rules.pieces[piece],

@@ -11,6 +11,7 @@ from showme.clients.simulated.games import RecordedPlay
 from showme.clients.simulated.sessions import run_session
 from showme.clients.teachers.robot_table import RobotTable
 from showme.robotd.wire_adapter import SymbolicBackend
+from showme.schema.events import MovePlayed
 from showme.schema.game import CONNECT4
 from showme.service.daemon.robot_remote import RemoteRobot
 from showme.service.play.players import RandomPlayer
@@ -67,7 +68,12 @@ class SlippingHand(SymbolicBackend):
 
 def test_the_move_that_counts_is_the_one_the_camera_saw() -> None:
     robot = SlippingHand()
-    result = _recorded(RobotTable(robot, MoveRules(CONNECT4))).play(2)
+    play = _recorded(RobotTable(robot, MoveRules(CONNECT4)))
+    result = play.play(2)
+    moves = [r.event for r in play.store.read("robot") if isinstance(r.event, MovePlayed)]
+    slipped = [m for m in moves if m.aimed is not None]
+    assert len(slipped) == robot.slips and all(m.by == "opponent" for m in slipped)
+    assert all(m.cell % 7 == m.aimed % 7 + 1 for m in slipped if m.aimed is not None)
     for record in result.records:
         assert record.illegal is None
     assert robot.slips > 0

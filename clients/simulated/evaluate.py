@@ -7,7 +7,6 @@ from collections.abc import Callable
 from statistics import mean
 from typing import Any
 
-from showme.clients.simulated.match import play_score
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
 from showme.schema.game import game_spec
@@ -69,6 +68,8 @@ def evaluate(
         "sessions_per_s": episodes / elapsed if elapsed > 0 else float("inf"),
     }
     if play:
+        from showme.clients.simulated.match import play_score  # only when asked: it is heavy
+
         spec = game_spec(game)
         row["play_score"] = play_score(spec, learners, play, play_depth, seed)
     return row

@@ -305,7 +305,7 @@ def build_parser() -> argparse.ArgumentParser:
     from showme.clients.plots.command import register as register_plot
 
     register_plot(sub)
-    play_commands.register(sub, _choice, list(GAMES), list(POLICIES))
+    play_commands.register(sub, game_choice, _choice(list(POLICIES), "policy"))
     from showme.clients.cli.wire_commands import add_wire_commands
 
     bench = add_wire_commands(sub, _session_options, _choice(list(POLICIES), "policy"))
@@ -313,7 +313,7 @@ def build_parser() -> argparse.ArgumentParser:
     from showme.clients.bench.web import register as register_web_bench
 
     register_web_bench(bench)
-    play_commands.register_bench(bench, _choice, list(GAMES))
+    play_commands.register_bench(bench, game_choice)
     return parser
 
 

@@ -31,19 +31,21 @@ def cmd_bench_play(args: argparse.Namespace) -> int:
     return bench(args)
 
 
-def register(sub: Any, choice: Any, games: list[str], policies: list[str]) -> None:
+def register(sub: Any, game_type: Any, policy_type: Any) -> None:
     p = sub.add_parser(
         "play",
         help="the robot plays what it learned",
         description="The robot plays with its learned win predicate; every game is events "
         "in the learner's stream.",
     )
-    p.add_argument("--game", type=choice(games, "game"), default="connect4", help=", ".join(games))
+    p.add_argument(
+        "--game", type=game_type, default="connect4", help="a game's name (see showme games)"
+    )
     p.add_argument("--learner", help="a learner in the event store plays")
     p.add_argument("--db", help="the event store (default: $SHOWME_DB, then the user data dir)")
     p.add_argument(
         "--policy",
-        type=choice(policies, "policy"),
+        type=policy_type,
         help="teach a fresh learner with this policy first (in this process, simulated teacher)",
     )
     p.add_argument("--opponent", default="reference", help=", ".join(OPPONENTS))
@@ -64,9 +66,11 @@ def register(sub: Any, choice: Any, games: list[str], policies: list[str]) -> No
     p.set_defaults(run=cmd_play)
 
 
-def register_bench(bench_sub: Any, choice: Any, games: list[str]) -> None:
+def register_bench(bench_sub: Any, game_type: Any) -> None:
     p = bench_sub.add_parser("play", help="search speed by depth: move time and nodes per second")
-    p.add_argument("--game", type=choice(games, "game"), default="connect4", help=", ".join(games))
+    p.add_argument(
+        "--game", type=game_type, default="connect4", help="a game's name (see showme games)"
+    )
     p.add_argument("--max-depth", type=int, default=8, help="deepest search measured")
     p.add_argument("--positions", type=int, default=20, help="positions from seeded random games")
     p.add_argument("--seed", type=int, default=1)

@@ -8,9 +8,8 @@ session of this policy asks one question about it, then finishes:
   the game, can show the line that beat the robot;
 * a denied claim: the question whose answer made the robot see that win. A pattern short
   of the full count came from believing that quantity does not matter: the quantity
-  question again. A pattern that holds only with covered pieces came from believing the
-  other player cannot undo a win: that question again. A moved copy of a rule's pattern:
-  "is this a win?" about that very board.
+  question again. A moved copy of a rule's pattern: "is this a win?" about that very
+  board.
 
 Asking again about a settled belief is what a denial at the board is evidence for; the
 answer then moves the belief by the same update as any other answer.
@@ -18,9 +17,8 @@ answer then moves the belief by the same update as any other answer.
 
 from __future__ import annotations
 
-from showme.schema.acts import RequestInfo, RequestNewWinCondition, RequestOtherPlayer, RobotAct
+from showme.schema.acts import RequestInfo, RequestNewWinCondition, RobotAct
 from showme.schema.functions import Translate, WinProperty
-from showme.schema.notation import parse_board
 from showme.service.dialog.actions import Candidate, effects_of
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -55,10 +53,6 @@ def claim_question(state: LearnerState, cells: tuple[int, ...], board: str) -> C
             player=rule.player, rule=rule.id, functions=(WinProperty(feature="quantity"),)
         )
         return _candidate(state, act, "property")
-    shown = parse_board(state.spec, board)
-    if any(len(shown.cells[c]) > 1 for c in cells):
-        rule = state.game_belief_rule("other_player", "no_effect") or state.rules[0]
-        return _candidate(state, RequestOtherPlayer(player=rule.player, rule=rule.id), "other")
     for rule in state.rules:
         offset = _translation(state, rule, cells)
         if offset is not None:

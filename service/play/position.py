@@ -36,9 +36,6 @@ class Position(NamedTuple):
     #: For each cell, the ply its top piece was placed at (-1: empty): what an order
     #: belief needs to judge whether a pattern was built in its order.
     placed: tuple[int, ...]
-    #: Like `masks`, but for every piece of a stack, covered ones too (Gobblet); the
-    #: same value as `masks` where nothing stacks.
-    stacked: tuple[int, ...]
 
 
 class MoveRules:
@@ -78,7 +75,6 @@ class MoveRules:
             given=NO_PIECE,
             ply=0,
             placed=(-1,) * self.cells,
-            stacked=(0,) * (self.occupied_key + 1),
         )
 
     def other(self, player: int) -> int:
@@ -126,7 +122,6 @@ class MoveRules:
     def play(self, pos: Position, move: Move) -> Position:
         cell, piece, give = move
         stacks, supply, masks, placed = pos.stacks, pos.supply, pos.masks, pos.placed
-        stacked = pos.stacked
         if cell != NO_PIECE:
             bit = 1 << cell
             new_masks = list(masks)
@@ -138,13 +133,6 @@ class MoveRules:
                 new_masks[key] |= bit
             new_masks[self.occupied_key] |= bit
             masks = tuple(new_masks)
-            if self.spec.stacking:
-                buried = list(stacked)
-                for key in (*self.piece_keys[piece], self.occupied_key):
-                    buried[key] |= bit
-                stacked = tuple(buried)
-            else:
-                stacked = masks
             stacks = (*stacks[:cell], (*stack, piece), *stacks[cell + 1 :])
             if not self.shared:
                 supply = (*supply[:piece], supply[piece] - 1, *supply[piece + 1 :])
@@ -159,7 +147,6 @@ class MoveRules:
             given=give,
             ply=pos.ply + 1,
             placed=placed,
-            stacked=stacked,
         )
 
     def tops(self, pos: Position) -> dict[int, str]:

@@ -8,9 +8,9 @@ the reference is which patterns go in, and the flags below that its beliefs set.
 
 * `ordered`: the robot believes the order of placement matters, so a pattern wins only
   when its pieces were placed in the order of its cells (lowest, then leftmost, first).
-* `reads_covered`: the robot believes that the other player has no effect on a win, so
-  in a game where pieces cover pieces (Gobblet) its pieces count even when covered.
-  Where nothing stacks this changes nothing, which is also what the belief says.
+A pattern may also forbid pieces: `~` before a code says the cell must not hold such a
+piece (the learner's "exactly four" and "not closed by the other player", the true rules'
+exact and blocked lines).
 
 The heuristic at the search's horizon uses the same patterns: a line the robot does not
 know is a line it neither builds nor fears.
@@ -25,29 +25,37 @@ from dataclasses import dataclass, field
 from showme.service.play.position import MoveRules, Position
 
 SpecPattern = tuple[tuple[int, str], ...]
-#: (cells mask, ((group mask, feature-value keys), ...), cells in placement order)
-Compiled = tuple[int, tuple[tuple[int, tuple[int, ...]], ...], tuple[int, ...]]
+NOT = "~"
+WILDCARD = "*"
+#: Cells (a mask) whose top pieces must all have these feature-value keys.
+Group = tuple[int, tuple[int, ...]]
+#: (mask of the wanted cells, wanted groups, wanted cells in placement order, banned
+#: groups: cells none of whose top pieces may have all of the group's keys)
+Compiled = tuple[int, tuple[Group, ...], tuple[int, ...], tuple[Group, ...]]
 
 #: Weight of an open pattern holding n matching pieces: three of four is worth far more
 #: than three scattered ones.
 _WEIGHT = tuple(0 if n == 0 else 1 << (3 * n) for n in range(17))
 
 
-def compile_pattern(rules: MoveRules, pattern: SpecPattern) -> Compiled:
+def _groups(rules: MoveRules, pieces: list[tuple[int, str]]) -> tuple[Group, ...]:
     groups: dict[tuple[int, ...], int] = {}
-    for cell, code in pattern:
-        keys = tuple(rules.key_of[(i, v)] for i, v in enumerate(code) if v != "*") or (
+    for cell, code in pieces:
+        keys = tuple(rules.key_of[(i, v)] for i, v in enumerate(code) if v != WILDCARD) or (
             rules.occupied_key,
         )
         groups[keys] = groups.get(keys, 0) | (1 << cell)
+    return tuple((m, k) for k, m in sorted(groups.items()))
+
+
+def compile_pattern(rules: MoveRules, pattern: SpecPattern) -> Compiled:
+    wanted = [(cell, code) for cell, code in pattern if not code.startswith(NOT)]
+    banned = [(cell, code[1:]) for cell, code in pattern if code.startswith(NOT)]
     mask = 0
-    for cell, _ in pattern:
+    for cell, _ in wanted:
         mask |= 1 << cell
-    return (
-        mask,
-        tuple((m, k) for k, m in sorted(groups.items())),
-        tuple(sorted(c for c, _ in pattern)),
-    )
+    cells = tuple(sorted(c for c, _ in wanted))
+    return mask, _groups(rules, wanted), cells, _groups(rules, banned)
 
 
 @dataclass(frozen=True)
@@ -56,7 +64,6 @@ class WinPredicate:
     #: Compiled patterns that win for each player id.
     patterns: Mapping[int, tuple[Compiled, ...]]
     ordered: bool = False
-    reads_covered: bool = False
     _through: dict[tuple[int, int], tuple[Compiled, ...]] = field(
         default_factory=dict, compare=False, repr=False
     )
@@ -76,7 +83,7 @@ class WinPredicate:
             general = []
             for pattern in compiled:
                 groups = pattern[1]
-                if len(groups) == 1 and len(groups[0][1]) == 1:
+                if len(groups) == 1 and len(groups[0][1]) == 1 and not pattern[3]:
                     simple.setdefault(groups[0][1][0], []).append(pattern[0])
                 else:
                     general.append(pattern)
@@ -93,23 +100,25 @@ class WinPredicate:
         patterns: Mapping[int, Iterable[SpecPattern]],
         *,
         ordered: bool = False,
-        reads_covered: bool = False,
     ) -> WinPredicate:
         compiled = {
             player: tuple(compile_pattern(rules, p) for p in sorted(set(found)))
             for player, found in patterns.items()
         }
-        return cls(rules=rules, patterns=compiled, ordered=ordered, reads_covered=reads_covered)
-
-    def _masks(self, pos: Position) -> tuple[int, ...]:
-        return pos.stacked if self.reads_covered else pos.masks
+        return cls(rules=rules, patterns=compiled, ordered=ordered)
 
     def _shows(self, pos: Position, pattern: Compiled) -> bool:
-        masks = self._masks(pos)
+        masks = pos.masks
         for group, keys in pattern[1]:
             for key in keys:
                 if masks[key] & group != group:
                     return False
+        for group, keys in pattern[3]:
+            having = group
+            for key in keys:
+                having &= masks[key]
+            if having:
+                return False
         if self.ordered:
             placed = pos.placed
             cells = pattern[2]
@@ -141,7 +150,7 @@ class WinPredicate:
         return self._open(pos, player) - self._open(pos, self.rules.other(player))
 
     def _open(self, pos: Position, player: int) -> int:
-        masks = self._masks(pos)
+        masks = pos.masks
         occupied = masks[self.rules.occupied_key]
         total = 0
         for key, simple in self._simple.get(player, ()):
@@ -150,7 +159,7 @@ class WinPredicate:
             for mask in simple:
                 if mask & spoilt == 0:
                     total += _WEIGHT[(mask & fits).bit_count()]
-        for mask, groups, _ in self._general.get(player, ()):
+        for mask, groups, _, _ in self._general.get(player, ()):
             filled = occupied & mask
             if not filled:
                 continue

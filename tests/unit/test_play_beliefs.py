@@ -1,6 +1,6 @@
 """Every belief about a property of the game changes what the robot sees at the board:
 quantity (a pattern short of one piece wins), order (built in its order only) and the
-other player (in Gobblet, covered pieces still count)."""
+other player (its piece where the line would go on spoils the line)."""
 
 from __future__ import annotations
 
@@ -62,15 +62,16 @@ def test_told_that_order_matters_the_robot_wins_only_in_the_order_of_the_cells()
     assert not strict.completed(backwards, 1, 0)
 
 
-def test_told_that_covering_has_no_effect_the_robot_counts_covered_pieces() -> None:
-    full = run_session("gobblet", "best", 1).state
+def test_told_that_the_other_player_spoils_a_line_the_robot_sees_it_spoilt() -> None:
+    full = run_session("connect4", "best", 1).state
     rules = MoveRules(full.spec)
-    # Blue small at 0, orange medium covers it, blue at 1, orange at 5, blue at 2.
-    pos = _play(rules, [0, 0, 1, 5, 2], ["B1", "O2", "B1", "O1", "B2"])
-    truthful = learned_predicate(full, rules)
-    assert not truthful.reads_covered and not truthful.completed(pos, 1, 2)
-    trusting = learned_predicate(_with(full, "other_player", "no_effect", BELIEVED), rules)
-    assert trusting.reads_covered and trusting.completed(pos, 1, 2)
+    wary = learned_predicate(_with(full, "other_player", "no_effect", DENIED), rules)
+    plain = learned_predicate(full, rules)
+    closed = _play(rules, [0, 4, 1, 7, 2, 8, 3])  # yellow 0-3, red at 4 closes the row
+    open_row = _play(rules, [0, 7, 1, 8, 2, 9, 3])  # yellow 0-3, red above it
+    assert plain.completed(closed, 1, 3) and plain.completed(open_row, 1, 3)
+    assert wary.completed(open_row, 1, 3)
+    assert not wary.completed(closed, 1, 3)
 
 
 def test_a_game_in_play_and_a_lesson_survive_a_snapshot() -> None:

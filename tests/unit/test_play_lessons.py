@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
-from showme.schema.acts import RequestInfo, RequestOtherPlayer
+from showme.schema.acts import RequestInfo
 from showme.schema.board import Board
 from showme.schema.functions import Translate, WinProperty
-from showme.schema.game import CONNECT4, GOBBLET
+from showme.schema.game import CONNECT4
 from showme.schema.notation import format_board
 from showme.service.dialog.lessons import claim_question
 
@@ -21,7 +21,3 @@ def test_each_kind_of_false_claim_gets_its_own_question() -> None:
     assert moved is not None and isinstance(moved.act, RequestInfo) and moved.act.visual
     assert moved.act.functions == (Translate(offset=(1, 0)),) and moved.act.rule == 1
     assert claim_question(demo, (0, 8, 16, 24), empty) is None  # no rule moves there
-    gobblet = run_session("gobblet", "best", 1).state
-    covered = Board.from_pieces(GOBBLET, [(0, "B1"), (0, "O2"), (1, "B1"), (2, "B2")])
-    asked = claim_question(gobblet, (0, 1, 2), format_board(GOBBLET, covered))
-    assert asked is not None and isinstance(asked.act, RequestOtherPlayer)

@@ -9,7 +9,7 @@ from showme.clients.simulated.legality import move_problem
 from showme.clients.simulated.referee import play_game
 from showme.clients.simulated.reference import reference_predicate
 from showme.schema.board import Board
-from showme.schema.game import GAMES, game_spec
+from showme.schema.game import builtin_games, game_spec
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.play.players import RandomPlayer, SearchPlayer
 from showme.service.play.position import NO_PIECE, MoveRules
@@ -21,7 +21,7 @@ def _board(rules: MoveRules, stacks: tuple[tuple[int, ...], ...]) -> Board:
     return Board(rows=spec.rows, cols=spec.cols, cells=cells)
 
 
-@pytest.mark.parametrize("game", sorted(GAMES))
+@pytest.mark.parametrize("game", builtin_games())
 def test_generated_placements_are_exactly_the_legal_ones(game: str) -> None:
     spec = game_spec(game)
     rules = MoveRules(spec)
@@ -55,7 +55,7 @@ def test_generated_placements_are_exactly_the_legal_ones(game: str) -> None:
     assert checked > 30
 
 
-@pytest.mark.parametrize("game", sorted(GAMES))
+@pytest.mark.parametrize("game", builtin_games())
 def test_every_move_of_a_searched_game_is_legal(game: str) -> None:
     spec = game_spec(game)
     rules = MoveRules(spec)

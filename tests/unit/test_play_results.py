@@ -120,7 +120,7 @@ def test_full_knowledge_is_the_true_rules_at_the_board() -> None:
         assert {p: set(c) for p, c in learned.patterns.items()} == {
             p: set(c) for p, c in truth.patterns.items()
         }, game
-        assert not learned.ordered and not learned.reads_covered
+        assert not learned.ordered
 
 
 def test_eval_judges_learning_by_play(capsys: pytest.CaptureFixture[str]) -> None:

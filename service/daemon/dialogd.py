@@ -45,6 +45,18 @@ RENEW_S = 2.0
 """How often the store lease is renewed and an absent robot looked for again."""
 
 
+COMMAND_OF = {
+    "StartSession": "start",
+    "ResumeSession": "resume",
+    "ListSessions": "list",
+    "PauseSession": "pause",
+    "GetPending": "pending",
+    "AnswerQuestion": "answer",
+    "ReadStream": "stream",
+}
+"""Which of dialogd's keys takes each request (`schema/keys.py`)."""
+
+
 class PayloadTooLarge(ValueError):
     """A message larger than dialogd reads: refused before it is parsed."""
 
@@ -109,7 +121,8 @@ class Dialogd:
     def _teacher_changed(self, key: str, up: bool) -> None:
         found = self.bus.keys.session_of_teacher(key)
         if found is not None:
-            self.engine.teacher_seen(found[1], key, up)
+            identity, session_id = found
+            self.engine.teacher_seen(session_id, key, up, identity)
 
     def _recheck_robot(self) -> None:
         """While sessions wait for the robot, ask for its token now and then: a token's
@@ -126,6 +139,9 @@ class Dialogd:
                 raise PayloadTooLarge(f"{len(payload)} bytes; dialogd reads {MAX_PAYLOAD_BYTES}")
             caller = self.bus.keys.caller_of(str(query.key_expr))
             message = decode(payload)
+            command = str(query.key_expr).rsplit("/", 1)[-1]
+            if COMMAND_OF.get(message.type) != command:
+                raise WireError(f"a {message.type} is not sent to dialogd's {command!r} key")
             received_ms = (time.perf_counter() - arrived) * 1e3
             steps = self.engine.turn_steps
             before = len(steps) if steps is not None else 0

@@ -390,9 +390,14 @@ class SessionEngine:
                 self.resume_live(live, "robotd is back")
         self.flush()
 
-    def teacher_seen(self, session_id: str, token: str, present: bool) -> None:
-        """A teacher's client for `session_id` appeared or vanished (its liveliness token)."""
-        if session_id not in self.live:
+    def teacher_seen(
+        self, session_id: str, token: str, present: bool, identity: str = DEFAULT_IDENTITY
+    ) -> None:
+        """A teacher's client for `session_id` appeared or vanished (its liveliness token).
+        Only the owner's own teachers count: another identity's token naming the session
+        neither keeps it going nor brings it back."""
+        live = self.live.get(session_id)
+        if live is None or live.owner != identity:
             return
         tokens = self.teachers.setdefault(session_id, set())
         if present:

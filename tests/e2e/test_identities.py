@@ -7,7 +7,6 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-import pytest
 from conftest import Processes, until
 from deployment import (
     DENIED_S,
@@ -167,12 +166,6 @@ def test_another_teacher_gets_nothing_of_a_session_in_or_out(
 
 
 @NEEDS_OPENSSL
-@pytest.mark.xfail(
-    strict=True,
-    reason="dialogd takes any teacher token naming a session as that session's teacher: "
-    "Dialogd._teacher_changed drops the identity chunk that session_of_teacher returns, so "
-    "bob's token under his own keys resumes ada's session (engine bug, reported)",
-)
 def test_another_teachers_token_does_not_bring_back_a_session(
     procs: Processes, tmp_path: Path
 ) -> None:

@@ -43,6 +43,19 @@ def start(session_id: str) -> Event:
     )
 
 
+def start_command(learner: str) -> StartSession:
+    """The command that starts what `start(learner)` records."""
+    first = start(learner)
+    assert isinstance(first, SessionStarted)
+    return StartSession(
+        learner=first.learner,
+        game=first.game,
+        policy=first.policy,
+        seed=first.seed,
+        params=first.params,
+    )
+
+
 class RealExchanges:
     """Hands out the batches of one long real session, restarting it at turn 1: the
     session engine runs it on a memory store, and each commit is one batch."""
@@ -52,19 +65,11 @@ class RealExchanges:
 
     def _session(self, session_id: str) -> Iterator[list[Event]]:
         engine = local_engine(ids=CountingSessionIds(prefix=session_id))
-        first = start(session_id)
-        assert isinstance(first, SessionStarted)
-        opening = StartSession(
-            learner=first.learner,
-            game=first.game,
-            policy=first.policy,
-            seed=first.seed,
-            params=first.params,
-            session_id=session_id,
-        )
+        opening = start_command(session_id).model_copy(update={"session_id": session_id})
         open_locally(engine, opening)
         teacher = SimulatedTeacher(CONNECT4, seed=7, noise=PARAMS["noise"])
-        seen = engine.store.stream_version(first.learner)
+        learner = opening.learner
+        seen = engine.store.stream_version(learner)
         while True:
             ask = engine.live[session_id].ask
             assert ask is not None
@@ -72,7 +77,7 @@ class RealExchanges:
                 correlation_id=ask.correlation_id, session_id=session_id, answer=teacher.answer(ask)
             )
             engine.handle(answer)
-            batch = [r.event for r in engine.store.read(first.learner, after=seen)]
+            batch = [r.event for r in engine.store.read(learner, after=seen)]
             seen += len(batch)
             yield batch
 
@@ -85,15 +90,7 @@ class RealExchanges:
 def run(
     lengths: tuple[int, ...] = (1000, 10000, 100000), append_exchanges: int = 2000
 ) -> dict[str, Any]:
-    first = start("bench")
-    assert isinstance(first, SessionStarted)
-    command = StartSession(
-        learner=first.learner,
-        game=first.game,
-        policy=first.policy,
-        seed=first.seed,
-        params=first.params,
-    )
+    command = start_command("bench")
     return run_store_bench(
         learner=LEARNER,
         make_exchange=RealExchanges(),

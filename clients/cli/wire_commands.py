@@ -28,7 +28,7 @@ from showme.clients.teachers.link import (
     session_events,
 )
 from showme.schema.acts import TeacherAct
-from showme.schema.game import game_spec
+from showme.schema.game import builtin_games, game_path, game_spec
 from showme.schema.wire import AskQuestion, SessionParams, StartSession
 from showme.service.knowledge.learner import replay
 
@@ -241,6 +241,21 @@ def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int
         return teacher.wait()
 
 
+def _games_dir(args: Any) -> list[str]:
+    """A game file of your own, for the dialogd this command starts: dialogd takes games
+    by name only (`service/sessions/games.py`), so its folder is registered and the game
+    sent by its name."""
+    if args.game in builtin_games():
+        return []
+    path = game_path(args.game)  # a missing file is refused here, in one line
+    if path.stem in builtin_games():
+        raise SystemExit(
+            f"showme: {path}: a game file named like a shipped game ({path.stem}); rename it"
+        )
+    args.game = path.stem
+    return ["--games-dir", str(path.parent.resolve())]
+
+
 def teach_through_stack(args: Any) -> int:
     """`showme teach`: attach with --connect, or start dialogd and robotd first."""
     from showme.service.store import resolve_db_url
@@ -249,7 +264,7 @@ def teach_through_stack(args: Any) -> int:
     args.timings = None
     if args.connect or args.config:
         return command(args)
-    dialogd_args = ["--db", resolve_db_url(args.db)]
+    dialogd_args = ["--db", resolve_db_url(args.db), *_games_dir(args)]
     robotd_args = ["--symbolic"] if args.symbolic else []
     with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
         args.connect, args.wait_robot = [stack.endpoint], max(args.wait_robot, 60.0)

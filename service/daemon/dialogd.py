@@ -32,6 +32,7 @@ from showme.schema.wire import (
 from showme.service.daemon.robot_remote import RemoteRobot
 from showme.service.sessions.checks import MAX_PAYLOAD_BYTES
 from showme.service.sessions.engine import TEACHER_GRACE_S, SessionEngine
+from showme.service.sessions.games import RegisteredGames
 from showme.service.sessions.ports import RandomSessionIds
 from showme.service.sessions.questions import BOARD_GAMES
 from showme.service.sessions.writers import DaemonLease
@@ -162,7 +163,11 @@ class Dialogd:
 
 
 def bootstrap(
-    bus: Bus, store: EventStore, no_robot: bool, teacher_grace_s: float = TEACHER_GRACE_S
+    bus: Bus,
+    store: EventStore,
+    no_robot: bool,
+    teacher_grace_s: float = TEACHER_GRACE_S,
+    games: RegisteredGames | None = None,
 ) -> Dialogd:
     """Wire everything, take up unfinished sessions, then open for business (queryables
     and the liveliness token last, so a teacher that sees dialogd finds its question)."""
@@ -177,6 +182,7 @@ def bootstrap(
         ids=RandomSessionIds(),
         holder=lease.holder,
         teacher_grace_s=teacher_grace_s,
+        games=games or RegisteredGames(),
     )
     daemon = Dialogd(bus, engine, lease)
     if robot is not None:
@@ -235,12 +241,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         "commit, next question, publish) to this JSON file on exit (showme bench turn)",
     )
     parser.add_argument(
+        "--games-dir",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="a folder of game files a StartSession may name: DIR/NAME.toml (or .json) is "
+        "the game NAME; repeatable. Over the wire a game is named, never a path: without "
+        "this only the shipped games (showme games) are taken",
+    )
+    parser.add_argument(
         "--no-robot",
         action="store_true",
         help="run without robotd: demonstrations are taken as the teacher states them and "
         "visual questions go out as boards, without a picture",
     )
     args = parser.parse_args(argv)
+    for folder in args.games_dir:
+        if not folder.is_dir():
+            print(f"dialogd: --games-dir {folder}: no such folder", file=sys.stderr)
+            return 2
     logging.basicConfig(level=logging.INFO, format="dialogd: %(message)s", stream=sys.stderr)
     logging.getLogger("alembic").setLevel(logging.WARNING)  # migrations speak only when wrong
     scratch = tempfile.TemporaryDirectory(prefix="dialogd-") if args.db == "memory:" else None
@@ -250,7 +270,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     stop = threading.Event()
     daemon: Dialogd | None = None
     try:
-        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace)
+        games = RegisteredGames(tuple(d.resolve() for d in args.games_dir))
+        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace, games)
         if args.turn_profile:
             daemon.engine.turn_steps = []
         worker = threading.Thread(target=daemon.run, args=(stop,), daemon=True)

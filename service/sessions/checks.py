@@ -16,6 +16,9 @@ from showme.schema.game_file import GameFileError
 from showme.schema.keys import name_problem
 from showme.schema.wire import ErrorReply, SessionParams, StartSession
 from showme.service.dialog.policies import UnknownPolicyError, policy_named
+from showme.service.sessions.games import AnyGame, GameNames
+
+ANY_GAME = AnyGame()
 
 MAX_PAYLOAD_BYTES = 256 * 1024
 """The largest message dialogd reads (a demonstration of a 15 x 15 board is ~10 KiB)."""
@@ -36,15 +39,16 @@ def name_refusal(kind: str, name: str) -> ErrorReply | None:
     return ErrorReply(code="bad_name", message=f"{kind} {problem}") if problem else None
 
 
-def start_refusal(m: StartSession) -> ErrorReply | None:
-    """Why this StartSession cannot start anything (None: it can)."""
+def start_refusal(m: StartSession, games: GameNames = ANY_GAME) -> ErrorReply | None:
+    """Why this StartSession cannot start anything (None: it can). `games`: which games
+    it may name (dialogd: registered names only, `games`)."""
     refusal = name_refusal("learner", m.learner)
     if refusal is None and m.session_id is not None:
         refusal = name_refusal("session", m.session_id)
     if refusal is not None:
         return refusal
     try:
-        game_spec(m.game)
+        game_spec(games.resolve(m.game))
         policy_named(m.policy)
     except (UnknownGameError, GameFileError) as error:
         return ErrorReply(code="unknown_game", message=str(error))

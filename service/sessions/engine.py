@@ -52,7 +52,8 @@ from showme.service.dialog.manager import decide_next_question
 from showme.service.dialog.policies import policy_named
 from showme.service.knowledge.learner import LearnerState
 from showme.service.sessions import turns
-from showme.service.sessions.checks import name_refusal, start_refusal
+from showme.service.sessions.checks import ANY_GAME, name_refusal, start_refusal
+from showme.service.sessions.games import GameNames
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.live import NO_ROBOT, REASONS, Live, info_of_row
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
@@ -76,8 +77,11 @@ class SessionEngine:
         ids: SessionIds,
         holder: str = "",
         teacher_grace_s: float = TEACHER_GRACE_S,
+        games: GameNames = ANY_GAME,
     ) -> None:
         self.store, self.robot, self.publisher = store, robot, publisher
+        self.games = games
+        """Which games a StartSession may name: any file locally, registered ones in dialogd."""
         self.clock, self.ids, self.holder = clock, ids, holder
         self.robot_alive = robot is not None
         self.teacher_grace_s = teacher_grace_s
@@ -248,9 +252,10 @@ class SessionEngine:
     # --- session commands -------------------------------------------------------------
 
     def start(self, m: StartSession, caller: str) -> BaseModel:
-        refusal = start_refusal(m)
+        refusal = start_refusal(m, self.games)
         if refusal is not None:
             return refusal
+        m = m.model_copy(update={"game": self.games.resolve(m.game)})
         owner = self.owner_of(m.learner)
         if owner and owner != caller:
             return ErrorReply(code="forbidden", message=f"learner {m.learner!r} is not {caller}'s")

@@ -91,9 +91,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--gui", action="store_true", help="PyBullet's window")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="robotd: %(message)s", stream=sys.stderr)
-    backend = load_backend(args.symbolic, args.gui)
-    bus = bus_from_args(args)
+    bus = bus_from_args(args, who="robotd")  # a bad --config: one line, before PyBullet loads
     try:
+        backend = load_backend(args.symbolic, args.gui)
         bootstrap(bus, backend)
         log.info("ready (%s robot)", backend.source)
         wait_for_signal()

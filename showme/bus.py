@@ -14,6 +14,7 @@ import json
 import logging
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -182,18 +183,42 @@ def add_bus_options(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def first_line(error: Exception) -> str:
+    """Zenoh's reason for an error on one line, without the Rust source location it
+    appends; a JSON5 syntax error (several lines, a caret under the place) becomes
+    `line L, column C: expected ...`."""
+    lines = [line.strip() for line in str(error).splitlines() if line.strip()]
+    where = next((line[3:].strip() for line in lines if line.startswith("-->")), None)
+    said = next((line[2:].strip() for line in lines if line.startswith("= ")), None)
+    text = (said or (lines[0] if lines else type(error).__name__)).split(" at /")[0]
+    if where and ":" in where:
+        row, column = where.split(":", 1)
+        text = f"line {row}, column {column}: {text}"
+    return text
+
+
 def bus_from_args(
     args: argparse.Namespace,
     default_listen: str | None = None,
     default_connect: str | None = None,
     mode: str | None = None,
+    who: str = "showme",
 ) -> Bus:
-    """The bus a command line asks for; with no endpoint and no file, the defaults."""
+    """The bus a command line asks for; with no endpoint and no file, the defaults. A
+    `--config` Zenoh refuses (missing, not JSON5, an unknown field, an endpoint it cannot
+    open) ends the command with one line naming the file and Zenoh's reason (exit 2)."""
     given = args.listen or args.connect or args.config
     listen = args.listen or ([default_listen] if default_listen and not given else None)
     connect = args.connect or ([default_connect] if default_connect and not given else None)
-    config = zenoh_config(listen=listen, connect=connect, config_file=args.config, mode=mode)
-    return Bus.open(config, Keys(args.prefix, getattr(args, "identity", DEFAULT_IDENTITY)))
+    keys = Keys(args.prefix, getattr(args, "identity", DEFAULT_IDENTITY))
+    try:
+        config = zenoh_config(listen=listen, connect=connect, config_file=args.config, mode=mode)
+        return Bus.open(config, keys)
+    except Exception as error:
+        if not args.config:
+            raise
+        print(f"{who}: --config {args.config}: {first_line(error)}", file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 def wait_alive(bus: Bus, key: str, timeout: float) -> bool:

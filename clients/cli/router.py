@@ -17,7 +17,7 @@ import json
 import sys
 from typing import Any
 
-from showme.bus import Bus, wait_for_signal, zenoh_config
+from showme.bus import Bus, first_line, wait_for_signal, zenoh_config
 from showme.schema.keys import Keys
 
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
@@ -75,10 +75,6 @@ def config_refusal(config: Any) -> str | None:
     return router_refusal(listen_endpoints(config), mtls, acl)
 
 
-def _first_line(error: Exception) -> str:
-    return (str(error).splitlines() or [type(error).__name__])[0].split(" at /")[0]
-
-
 def _refuse(reason: str) -> int:
     print(f"showme router: {reason}", file=sys.stderr)
     return 2
@@ -93,7 +89,7 @@ def cmd_router(args: argparse.Namespace) -> int:
             listen=listen, connect=args.connect, config_file=args.config, mode="router"
         )
     except Exception as error:  # zenoh's own reason: a missing file, an unknown field
-        return _refuse(f"{args.config}: {_first_line(error)}")
+        return _refuse(f"{args.config}: {first_line(error)}")
     refusal = None if args.trusted_network else config_refusal(config)
     if refusal:
         return _refuse(
@@ -104,7 +100,7 @@ def cmd_router(args: argparse.Namespace) -> int:
     try:
         bus = Bus.open(config, Keys(args.prefix, args.identity))
     except Exception as error:  # a port taken, a certificate that cannot be read
-        return _refuse(f"cannot start: {_first_line(error)}")
+        return _refuse(f"cannot start: {first_line(error)}")
     print(f"showme router {bus.zid} up", file=sys.stderr, flush=True)
     try:
         wait_for_signal()

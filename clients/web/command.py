@@ -49,7 +49,7 @@ def cmd_web(args: argparse.Namespace) -> int:
     if problem:
         print(f"showme web: {problem}", file=sys.stderr)
         return 2
-    bus = bus_from_args(args, default_connect=DEFAULT_ENDPOINT)
+    bus = bus_from_args(args, default_connect=DEFAULT_ENDPOINT, who="showme web")
     try:
         bridge = WebBridge(bus)
         bridge.open()

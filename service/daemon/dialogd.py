@@ -263,10 +263,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
     logging.basicConfig(level=logging.INFO, format="dialogd: %(message)s", stream=sys.stderr)
     logging.getLogger("alembic").setLevel(logging.WARNING)  # migrations speak only when wrong
+    bus = bus_from_args(args, DEFAULT_LISTEN, who="dialogd")  # a bad --config: one line
     scratch = tempfile.TemporaryDirectory(prefix="dialogd-") if args.db == "memory:" else None
     url = f"sqlite:///{scratch.name}/events.db" if scratch else resolve_db_url(args.db)
     store = open_store(url, synchronous="NORMAL" if args.synchronous == "normal" else "FULL")
-    bus = bus_from_args(args, DEFAULT_LISTEN)
     stop = threading.Event()
     daemon: Dialogd | None = None
     try:

@@ -171,6 +171,13 @@ class Question(BaseModel):
         description="all: every board is a win for the player; none: none is; not_all: at "
         "least one is not. Affirm exactly when the claim holds",
     )
+    sequences: tuple[tuple[tuple[int, str], ...], ...] = Field(
+        default=(),
+        description="a question about order: whole games, each its moves [cell, piece code] "
+        "from the empty board, players alternating from the first, that place the pattern's "
+        "pieces in different legal orders; the claim holds too only if every one reaches a "
+        "win for the player at its last move and none before",
+    )
 
 
 def answer_value(act: TeacherStart | TeacherFinish | Inform | Affirm | Negate) -> bool | None:

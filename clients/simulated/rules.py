@@ -144,6 +144,18 @@ def is_win(spec: GameSpec, board: Board, player: int) -> bool:
     return bool(winning_lines(spec, board, player))
 
 
+def sequence_holds(spec: GameSpec, moves: Iterable[tuple[int, str]], player: int) -> bool:
+    """A game played move by move reaches a win for `player` at its last move, and no
+    win for anybody before it."""
+    moves = list(moves)
+    board = Board.empty(spec)
+    for step, (cell, code) in enumerate(moves):
+        board = board.place(cell, code)
+        if step < len(moves) - 1 and any(is_win(spec, board, p.id) for p in spec.players):
+            return False
+    return bool(moves) and is_win(spec, board, player)
+
+
 def claim_holds(spec: GameSpec, boards: Iterable[Board], claim: Claim, player: int) -> bool:
     wins = [is_win(spec, b, player) for b in boards]
     if claim == "all":

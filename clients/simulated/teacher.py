@@ -18,6 +18,7 @@ from showme.clients.simulated.positions import position_of_play
 from showme.clients.simulated.rules import (
     NOT,
     claim_holds,
+    sequence_holds,
     uncovered,
     winning_lines,
 )
@@ -87,7 +88,9 @@ class SimulatedTeacher:
 
     def judge(self, question: Question) -> bool:
         """The claim of a yes/no question, judged by the true rules (wrongly, with noise)."""
-        truth = claim_holds(self.spec, question.boards, question.claim, self.player)
+        truth = claim_holds(self.spec, question.boards, question.claim, self.player) and all(
+            sequence_holds(self.spec, moves, self.player) for moves in question.sequences
+        )
         if self.noise and self.rng.random() < self.noise:
             truth = not truth
         return truth

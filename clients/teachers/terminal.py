@@ -97,6 +97,14 @@ class TerminalTeacher:
             self.console.print(board_text(self.spec, board))
         if len(ask.question.boards) > 3:
             self.console.print(f"[dim](and {len(ask.question.boards) - 3} more boards)[/dim]")
+        orders = ask.question.sequences
+        for moves in orders[:3]:  # a question about order: games, move by move
+            self.console.print("game: " + " ".join(f"{cell}:{code}" for cell, code in moves))
+        if orders:
+            self.console.print(
+                f"[dim]{len(orders)} games in all; the claim also says each reaches the win "
+                "at its last move and no win before[/dim]"
+            )
         if ask.image_png_b64:
             self.images.mkdir(parents=True, exist_ok=True)
             path = self.images / f"{ask.correlation_id}.png"

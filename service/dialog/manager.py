@@ -13,6 +13,7 @@ from showme.schema.acts import (
     Finish,
     Inform,
     Question,
+    RequestInfo,
     RequestNewWinCondition,
     RobotAct,
     Start,
@@ -32,6 +33,7 @@ from showme.schema.events import (
     SpokenAct,
     TurnExchanged,
 )
+from showme.schema.functions import Permute
 from showme.schema.game import game_spec
 from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
@@ -42,6 +44,7 @@ from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.geometry import first_cell
 from showme.service.knowledge.learner import LearnerState
+from showme.service.knowledge.sequences import PlaySequence, order_sequences
 
 DEFAULT_MAX_TURNS = 200
 
@@ -101,7 +104,19 @@ def decide_next_question(state: LearnerState) -> Question:
     if candidate is None:
         return Question(act=Finish())
     boards, claim = denote(state, candidate.act)
-    return Question(act=candidate.act, boards=boards, claim=claim)
+    return Question(
+        act=candidate.act, boards=boards, claim=claim, sequences=_orders(state, candidate.act)
+    )
+
+
+def _orders(state: LearnerState, act: RobotAct) -> tuple[PlaySequence, ...]:
+    """A question about order shows the legal games that end in the rule's pattern."""
+    if not isinstance(act, RequestInfo) or act.visual:
+        return ()
+    if not any(isinstance(f, Permute) for f in act.functions):
+        return ()
+    rule = state.rule(act.rule)
+    return order_sequences(state.game, rule.base, rule.player)
 
 
 def _spoken_robot(state: LearnerState, act: RobotAct) -> SpokenAct:

@@ -1,0 +1,140 @@
+"""Orders of play: what "does the order of my pieces matter?" shows.
+
+Order is about play, not about boards: the question shows whole games, from the empty
+board to the position the rule's pattern ends, that place the pattern's pieces in
+different orders. Each is legal as the game's a-priori rules say: the players alternate
+from the first, every piece goes on a cell that can take it (under gravity only above a
+piece already there; a stack bottom first), pieces of the other player and supports come
+whenever the mover has one to play, and the pattern's last piece is the last move. The
+teacher judges each: it ends in a win at its last move, and reaches none before. A
+vertical Connect Four line has one order of its own pieces, a row 24; a pattern of five
+has 120, of which ORDERS, spread over all of them, are shown.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from itertools import permutations
+
+from showme.schema.board import Board
+from showme.schema.game import GameSpec, game_spec
+from showme.service.knowledge.geometry import Pattern
+from showme.service.knowledge.realize import realize
+
+Move = tuple[int, str]
+PlaySequence = tuple[Move, ...]
+ORDERS = 24
+"""At most this many orders of the pattern's own pieces are shown."""
+ENUMERATED = 720
+"""Orders looked at before spreading (a pattern of six pieces at most, in full)."""
+
+
+def pattern_orders(spec: GameSpec, cells: tuple[int, ...]) -> list[tuple[int, ...]]:
+    """Orders of the pattern's own cells that gravity allows among themselves, spread
+    evenly over all of them, at most ORDERS."""
+    wanted = set(cells)
+    legal: list[tuple[int, ...]] = []
+    for order in permutations(sorted(cells)):
+        placed: set[int] = set()
+        for cell in order:
+            below = cell - spec.cols
+            if spec.gravity and below in wanted and below not in placed:
+                break
+            placed.add(cell)
+        else:
+            legal.append(order)
+        if len(legal) >= ENUMERATED:
+            break
+    if len(legal) <= ORDERS:
+        return legal
+    return [legal[i * len(legal) // ORDERS] for i in range(ORDERS)]
+
+
+def _mover(spec: GameSpec, code: str) -> int | None:
+    """Whose piece this is (None: shared pieces, anyone's to play)."""
+    owner = spec.owner_of(code)
+    if owner is None:
+        return None
+    return next(p.id for p in spec.players if p.owns == owner)
+
+
+def play_sequence(
+    spec: GameSpec, board: Board, cells: tuple[int, ...], order: tuple[int, ...], player: int
+) -> PlaySequence | None:
+    """A whole legal game from the empty board to `board` in which `player` places the
+    top pieces of `cells` in `order`, the last of them last of all (None: there is none).
+    With shared pieces the pattern's pieces are anyone's to place, and it wins for
+    whoever places the last."""
+    pieces = [
+        (cell, level, code)
+        for cell, stack in enumerate(board.cells)
+        for level, code in enumerate(stack)
+    ]
+    tops = {cell: len(board.cells[cell]) - 1 for cell in cells}
+    players = [p.id for p in spec.players]
+    shared = spec.owner_feature is None  # whoever completes the pattern wins (Quarto)
+    if not pieces or (players[(len(pieces) - 1) % 2] != player and not shared):
+        return None
+    index = {(cell, level): i for i, (cell, level, _) in enumerate(pieces)}
+    last = len(pieces) - 1
+    seen: set[tuple[int, int]] = set()
+
+    def placeable(mask: int, cell: int, level: int) -> bool:
+        if level > 0 and not mask >> index[(cell, level - 1)] & 1:
+            return False
+        below = cell - spec.cols
+        if spec.gravity and level == 0 and below >= 0:
+            return bool(board.cells[below]) and bool(mask >> index[(below, 0)] & 1)
+        return True
+
+    def search(mask: int, step: int, done: int) -> list[Move] | None:
+        if step == len(pieces):
+            return []
+        if (mask, done) in seen:
+            return None
+        seen.add((mask, done))
+        mover = players[step % 2]
+        for cell, level, code in _choices(mask, step, done):
+            if _mover(spec, code) not in (None, mover) or not placeable(mask, cell, level):
+                continue
+            bit = 1 << index[(cell, level)]
+            rest = search(mask | bit, step + 1, done + (tops.get(cell) == level))
+            if rest is not None:
+                return [(cell, code), *rest]
+        return None
+
+    def _choices(mask: int, step: int, done: int) -> list[tuple[int, int, str]]:
+        """The pattern's next piece first (never its last before the last move), then
+        every other piece not yet placed."""
+        found = []
+        nxt = order[done] if done < len(order) else None
+        if nxt is not None and (done < len(order) - 1 or step == last):
+            found.append((nxt, tops[nxt], board.cells[nxt][tops[nxt]]))
+        for cell, level, code in pieces:
+            if tops.get(cell) == level or mask >> index[(cell, level)] & 1:
+                continue
+            found.append((cell, level, code))
+        return found
+
+    moves = search(0, 0, 0)
+    return tuple(moves) if moves is not None else None
+
+
+@lru_cache(maxsize=1 << 10)
+def _sequences(game: str, base: Pattern, player: int) -> tuple[PlaySequence, ...]:
+    spec = game_spec(game)
+    board = realize(spec, sorted(base.pieces))
+    if board is None:
+        return ()
+    found = []
+    for order in pattern_orders(spec, base.cells):
+        sequence = play_sequence(spec, board, base.cells, order, player)
+        if sequence is not None:
+            found.append(sequence)
+    return tuple(found)
+
+
+def order_sequences(game: str, base: Pattern, player: int) -> tuple[PlaySequence, ...]:
+    """The legal games that end in the rule's pattern, one per order of its own pieces:
+    what a question about order shows (cached: the same pattern is asked about again)."""
+    return _sequences(game, base, player)

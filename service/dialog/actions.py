@@ -28,7 +28,7 @@ from showme.schema.functions import (
     WinProperty,
 )
 from showme.service.knowledge.beliefs import believed, resolved
-from showme.service.knowledge.denotation import denote
+from showme.service.knowledge.denotation import FREE_FEATURES, denote, free_features_of
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import offsets, rotate
 from showme.service.knowledge.learner import LearnerState
@@ -85,6 +85,8 @@ def effects_of(state: LearnerState, act: RobotAct) -> tuple[Effect, ...]:
     if not act.visual:
         return tuple(Effect(act.rule, *_component(f)) for f in act.functions)
     f = act.functions[0]
+    if len(act.functions) > 1 or isinstance(f, WinProperty | ReplacePieces):
+        return _pictured_effects(state, act)
     if isinstance(f, Translate):
         return (Effect(act.rule, *_component(f)), Effect(act.rule, "translate", "All", INDUCTION))
     if isinstance(f, Rotate):
@@ -92,6 +94,23 @@ def effects_of(state: LearnerState, act: RobotAct) -> tuple[Effect, ...]:
     if isinstance(f, RemovePiece):
         return (Effect(act.rule, "property", "quantity", SINGLE_BOARD, sign=-1),)
     return (Effect(act.rule, "other_player", "no_effect", SINGLE_BOARD),)
+
+
+def _pictured_effects(state: LearnerState, act: RequestInfo) -> tuple[Effect, ...]:
+    """A picture that checks beliefs (`verification`): "yes, that is a win" says yes to
+    each, except to a free feature (a changed feature that still wins is a free one)."""
+    found: list[Effect] = []
+    for f in act.functions:
+        if isinstance(f, WinProperty) and f.feature == FREE_FEATURES:
+            free = sorted(free_features_of(state, act))
+            found += [Effect(act.rule, "property", name, sign=-1) for name in free]
+        elif isinstance(f, AddPiece):
+            found.append(Effect(act.rule, "other_player", "no_effect"))
+        else:
+            component, _ = _component(f)
+            position = "All" if component in ("translate", "rotate") else _component(f)[1]
+            found.append(Effect(act.rule, component, position))
+    return tuple(found)
 
 
 def prior_of(state: LearnerState, component: str, position: str) -> float:

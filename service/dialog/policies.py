@@ -25,6 +25,7 @@ from showme.service.dialog.actions import (
     visual_candidates,
 )
 from showme.service.dialog.lessons import from_play
+from showme.service.dialog.verification import verification
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -139,9 +140,13 @@ def best(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     known_now = len(state.recognised()) if state.rules else 0
     scored = [(expected_knowledge(state, c, known_now), -i, c) for i, c in enumerate(candidates)]
     if not scored:
-        return None
+        return verification(state)
     value, _, choice = max(scored, key=lambda s: (s[0], s[1]))
-    return choice if value > TURN_COST else None
+    worth = choice if value > TURN_COST else None
+    if worth is None or isinstance(worth.act, RequestNewWinCondition):
+        # Before leaving a rule: check what one answer settled and much depends on.
+        return verification(state) or worth
+    return worth
 
 
 POLICIES: dict[str, Policy] = {

@@ -18,6 +18,7 @@ from showme.schema.functions import (
     Function,
     Permute,
     RemovePiece,
+    ReplacePieces,
     Rotate,
     Translate,
     WinProperty,
@@ -37,6 +38,9 @@ from showme.service.knowledge.rules import carried_features, rule_features
 
 Denotation = tuple[tuple[Board, ...], Claim]
 NO_MOVES = Moves()
+#: `WinProperty(free)`, asked only as a picture: the demonstration with every feature the
+#: rule believes free changed at one piece ("is this still a win?", `verification`).
+FREE_FEATURES = "free"
 
 
 def other_pieces(spec: GameSpec, board: Board, player: int) -> list[str]:
@@ -238,6 +242,59 @@ def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str)
     return tuple(_boards(spec, varied(spec, base, free, feature))), "not_all"
 
 
+def _all_free_changed(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[Placement]:
+    """The pattern with every free feature of its first piece set to another value."""
+    pieces = sorted(base.pieces)
+    cell, code = pieces[0]
+    chars = list(code)
+    for name in sorted(free):
+        index = spec.feature_index(name)
+        chars[index] = next(v for v in spec.feature(name).values if v != code[index])
+    return [(cell, "".join(chars)), *pieces[1:]]
+
+
+def _pictured(
+    spec: GameSpec, base: Pattern, free: frozenset[str], player: int, act: RequestInfo
+) -> Denotation:
+    """A picture that checks several beliefs at once (`verification`): the pattern turned
+    and moved as the functions say, with every free feature changed at one piece
+    (`WinProperty(free)`), or the line made longer, or the verbal question's first board
+    for another property; with `AddPiece(position)`, one of the other player's pieces
+    there. One board, claimed to be a win."""
+    placed: Pattern | None = base
+    for f in act.functions:
+        if placed is not None and isinstance(f, Rotate) and f.angle is not None:
+            placed = rotate(placed, f.angle, spec.rows, spec.cols)
+        elif placed is not None and isinstance(f, Translate) and f.offset is not None:
+            placed = translate(placed, f.offset, spec.rows, spec.cols)
+    if placed is None:
+        return (), "all"
+    adds = [f for f in act.functions if isinstance(f, AddPiece)]
+    spare = 1 if adds else 0
+    groups: list[list[list[Placement]]] = [[sorted(placed.pieces)]]
+    for f in act.functions:
+        if isinstance(f, WinProperty) and f.feature == FREE_FEATURES:
+            groups = [[_all_free_changed(spec, placed, free)]] if free else []
+        elif isinstance(f, WinProperty) and f.feature == "longer":
+            groups = lengthened(spec, placed) if spec.owner_feature is not None else []
+        elif isinstance(f, WinProperty) and f.feature == "shared":
+            groups = [reshared(spec, placed, free)]
+        elif isinstance(f, ReplacePieces):
+            groups = [replaced(spec, placed, f.feature)]
+    for group in groups:
+        boards = _boards(spec, group, spare)
+        for add in adds:
+            boards = [a for b in boards[:1] for a in additions(spec, b, player, add.position)]
+        if boards:
+            return (boards[0],), "all"
+    return (), "all"
+
+
+def _pictures(act: RequestInfo) -> bool:
+    """Whether a visual question is a verification picture (not the visual policy's)."""
+    return len(act.functions) > 1 or isinstance(act.functions[0], WinProperty | ReplacePieces)
+
+
 def _request_info(
     spec: GameSpec,
     base: Pattern,
@@ -246,6 +303,8 @@ def _request_info(
     act: RequestInfo,
     held: Moves,
 ) -> Denotation:
+    if act.visual and _pictures(act):
+        return _pictured(spec, base, free, player, act)
     for f in act.functions:
         if f.kind == "WinProperty":
             return _property(spec, base, free, f.feature)

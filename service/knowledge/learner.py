@@ -27,7 +27,7 @@ from showme.schema.events import (
     TurnExchanged,
 )
 from showme.schema.game import GameSpec, game_spec
-from showme.service.knowledge.beliefs import resolved
+from showme.service.knowledge.beliefs import believed, denied, resolved
 from showme.service.knowledge.geometry import Pattern
 from showme.service.knowledge.rules import Recognised, Rule, recognised_patterns
 
@@ -143,13 +143,28 @@ def _exchanged(state: LearnerState, event: TurnExchanged, version: int) -> Learn
 def _heard_no_more(state: LearnerState) -> tuple[bool, bool]:
     """(no more rules, doubted) after "there is no other way to win". With no rule at all
     it cannot be true (every game has a win); from a teacher who has contradicted
-    themselves it is believed the second time."""
+    themselves, or while a rule's line may neither move nor turn (a game of separate ways
+    to win, where one wrong "no" would lose all the others), it is believed the second
+    time."""
     if not state.rules:
         return False, False
     contradicted = any(v.yes and v.no for r in state.rules for v in r.beliefs.values())
-    if contradicted and not state.doubted_no_more:
+    narrow = any(_narrow(state, r) for r in state.rules)
+    if (contradicted or narrow) and not state.doubted_no_more:
         return False, True
     return True, state.doubted_no_more
+
+
+def _narrow(state: LearnerState, rule: Rule) -> bool:
+    """A rule that may neither move nor turn, or whose shared pieces must agree in more
+    than one feature: what it does not cover, other rules may (or one wrong answer
+    narrowed it), so "no other way to win" is worth hearing twice."""
+    if denied(rule.belief("rotate", "All")) or denied(rule.belief("translate", "All")):
+        return True
+    if state.spec.owner_feature is not None:
+        return False
+    features = state.spec.piece_features()
+    return sum(believed(rule.belief("property", f.name)) for f in features) > 1
 
 
 def _rule_initialized(state: LearnerState, event: RuleInitialized, version: int) -> LearnerState:

@@ -6,10 +6,13 @@ from showme.clients.simulated.sessions import run_session
 from showme.service.knowledge.report import belief_report
 
 
-def test_best_learns_connect_four_fully_in_five_exchanges() -> None:
+def test_best_learns_connect_four_fully_in_eight_exchanges() -> None:
+    """Six verbal exchanges, then two pictures that check what one answer settled (the
+    line turned and moved; the line made longer with the other player's piece elsewhere,
+    `verification`)."""
     row = evaluate("connect4", "best", 100, seed=1)
     assert row["full_knowledge_rate"] == 1.0
-    assert row["turns_mean"] <= 6
+    assert row["turns_mean"] <= 8
 
 
 @pytest.mark.parametrize(("game", "episodes"), [("tictactoe", 20), ("gobblet", 20), ("quarto", 3)])

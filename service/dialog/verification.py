@@ -1,0 +1,292 @@
+"""Verification: before the robot leaves a rule (asks for another way to win, or says
+goodbye), it checks the beliefs that widen what it recognises, that may well be wrong
+for the answers they heard, and that much depends on, with an independent observation:
+one concrete board those beliefs imply, shown as a picture ("is this a win?"), rather
+than the same words again.
+
+Why: a wrong answer against the robot's expectation is caught already (it is asked once
+more, `actions.doubtful`), but a wrong "yes" that agrees with the prior ("a longer line
+wins too" in Gomoku, "a turned row wins" in Connect Four with straight lines only, "the
+fill does not matter" in Quarto) looks exactly like a true one. Asking everything twice
+would double every session. So each belief is weighed by the chance that it is wrong
+given the robot's prior and the answers it heard (`chance_wrong`, each answer assumed
+wrong with `ASSUMED_ERROR`, an assumption about teachers: the simulated teacher's noise
+is never read; one yes agreeing with the prior is about 3-5 %, two about 0.5 %) times
+the share of the win predicate it controls (patterns that change when it flips), and
+only beliefs worth `VERIFY_VALUE` are checked. Only widening beliefs are: a wrong one
+claims wins that are not, and nothing the teacher shows later takes it back; a wrong
+narrowing one costs coverage, which the teacher's next demonstrations give back (a row
+the robot would not move is shown again).
+
+Two pictures at most per rule, each checking several beliefs at once:
+
+* the rule's: its pattern turned and moved (when "turned" and "moved" are worth a check)
+  with every such feature called free changed at one piece (or, when "any shared
+  feature" is, pieces that share another feature and nothing else), at a
+  place no other belief makes it recognise (a diagonal for "turned", not the vertical
+  another rule knows);
+* the game's: the line made longer, with one of the other player's pieces elsewhere
+  ("a longer line wins too", "their pieces change nothing"); "any shared feature" and "the
+  other value wins too" have their own picture (the verbal question's first board).
+
+A win shown again (one the robot recognises but for the cells that must stay free of a
+piece) says that "a longer line is no win" or "their pieces spoil it" is wrong: the
+robot then shows a picture of what those conditions deny.
+
+Where one wrong "no" would lose whole ways to win (a rule that may neither move nor
+turn, shared pieces that must agree in two features), "there is no other way to win" is
+believed the second time it is said (`learner._heard_no_more`).
+
+A picture that agrees adds a second agreeing answer to every belief it checks; one that
+disagrees turns each into a contradiction, which the dialog settles by asking its verbal
+question again (`actions.doubtful`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from showme.schema.acts import RequestInfo
+from showme.schema.events import BeliefValue
+from showme.schema.functions import (
+    ANGLES,
+    AddPiece,
+    Function,
+    RemovePiece,
+    ReplacePieces,
+    Rotate,
+    Translate,
+    WinProperty,
+)
+from showme.service.dialog.actions import Candidate, effects_of, prior_of
+from showme.service.knowledge.beliefs import believed, denied, resolved, update
+from showme.service.knowledge.denotation import FREE_FEATURES, denote
+from showme.service.knowledge.extension import Moves, closure
+from showme.service.knowledge.geometry import Pattern, offsets, rotate, translate
+from showme.service.knowledge.learner import LearnerState
+from showme.service.knowledge.rules import Recognised, Rule, game_belief, recognised_patterns
+
+#: How often the robot assumes a teacher's yes or no is wrong.
+ASSUMED_ERROR = 0.1
+#: Check a belief when (chance its one answer was wrong) x (share of the predicate it
+#: controls) is at least this: a "yes" agreeing with a 0.8 prior (2.7 % wrong) that
+#: decides half of what the robot recognises is worth a look.
+VERIFY_VALUE = 0.01
+#: How many places a picture may try before it gives up (each is a filler search).
+PLACES = 24
+
+BeliefKey = tuple[str, str]
+TRANSLATE: BeliefKey = ("translate", "All")
+ROTATE: BeliefKey = ("rotate", "All")
+
+
+def chance_wrong(prior: float, value: BeliefValue) -> float:
+    """P(the belief as held is wrong | the answers it heard), the prior being on yes
+    (Bayes, each answer wrong with `ASSUMED_ERROR`): 4.5 % after one yes agreeing with a
+    0.7 prior, 4.7 % after two noes against a 0.8 one, 0.5 % after two agreeing yeses."""
+    e = ASSUMED_ERROR
+    if_yes = prior * (1 - e) ** value.yes * e**value.no
+    if_no = (1 - prior) * e**value.yes * (1 - e) ** value.no
+    yes = if_yes / (if_yes + if_no)
+    return 1 - yes if believed(value) else yes
+
+
+def _flipped(
+    rules: tuple[Rule, ...], flips: list[tuple[Rule, BeliefKey, BeliefValue]]
+) -> tuple[Rule, ...]:
+    changed = list(rules)
+    for holder, key, value in flips:
+        other = update(BeliefValue(), not believed(value), 1.0)
+        changed[holder.id - 1] = changed[holder.id - 1].with_belief(*key, other)
+    return tuple(changed)
+
+
+def stake(state: LearnerState, holder: Rule, key: BeliefKey, value: BeliefValue) -> float:
+    """The share of what the robot recognises that this belief decides: patterns that
+    appear or vanish when it flips, over all patterns either way."""
+    now = state.recognised()
+    flipped = recognised_patterns(state.spec, _flipped(state.rules, [(holder, key, value)]))
+    union = now | flipped
+    return len(now ^ flipped) / len(union) if union else 0.0
+
+
+def widens(state: LearnerState, key: BeliefKey, value: BeliefValue) -> bool:
+    """Whether the belief as held makes the robot recognise more."""
+    features = {f.name for f in state.spec.piece_features()}
+    if key == ("property", "quantity") or (key[0] == "property" and key[1] in features):
+        return not believed(value)  # the number, the feature, does not matter: wider
+    return believed(value)
+
+
+def _worth_checking(state: LearnerState, holder: Rule, key: BeliefKey) -> BeliefValue | None:
+    """The belief, when it widens and may well be wrong for how much depends on it."""
+    value = holder.belief(*key)
+    if value is None or not resolved(value) or not widens(state, key, value):
+        return None
+    worth = chance_wrong(prior_of(state, *key), value) * stake(state, holder, key, value)
+    return value if worth >= VERIFY_VALUE else None
+
+
+def _cells(patterns: frozenset[Recognised]) -> set[tuple[int, ...]]:
+    return {tuple(sorted(c for c, code in p if not code.startswith("~"))) for p in patterns}
+
+
+def _moved(state: LearnerState, pattern: Pattern, move: bool) -> list[tuple[int, int] | None]:
+    """The offsets a picture may move `pattern` by, farthest first ([None]: not moved)."""
+    if not move:
+        return [None]
+    found = sorted(
+        offsets(pattern, state.spec.rows, state.spec.cols),
+        key=lambda o: (-abs(o[0]) - abs(o[1]), o),
+    )
+    return list[tuple[int, int] | None](found)
+
+
+def _places(
+    state: LearnerState, rule: Rule, turn: bool, move: bool
+) -> Iterator[tuple[tuple[Function, ...], Pattern]]:
+    """Every place a picture may show the rule's pattern, with the functions that put it
+    there (applied in order): moved then turned about its pivot, or turned then moved (a
+    diagonal that cannot move on a 4x4 board turns into a row that can). Each picture
+    checks all it is about: moved, and turned too when both are asked."""
+    spec = state.spec
+    angles: list[int | None] = list(ANGLES) if turn else [None]
+    for shift in _moved(state, rule.base, move):
+        moved = rule.base if shift is None else translate(rule.base, shift, spec.rows, spec.cols)
+        for angle in angles:
+            if moved is None:
+                continue
+            placed = moved if angle is None else rotate(moved, angle, spec.rows, spec.cols)
+            if placed is None or (placed == rule.base and (shift or angle)):
+                continue
+            first: list[Function] = [] if shift is None else [Translate(offset=shift)]
+            yield (*first, *([] if angle is None else [Rotate(angle=angle)])), placed
+    if not (turn and move):
+        return
+    for angle in ANGLES:
+        turned = rotate(rule.base, angle, spec.rows, spec.cols)
+        for shift in _moved(state, turned, move) if turned is not None else []:
+            assert turned is not None and shift is not None
+            placed = translate(turned, shift, spec.rows, spec.cols)
+            if placed is not None and placed != rule.base:
+                yield (Rotate(angle=angle), Translate(offset=shift)), placed
+
+
+def _ask(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Candidate | None:
+    act = RequestInfo(
+        player=rule.player, rule=rule.id, functions=functions, win_value=True, visual=True
+    )
+    if (rule.id, act.formal()) in state.asked:
+        return None
+    boards, _ = denote(state, act)
+    return Candidate(act, "verify", effects_of(state, act)) if len(boards) == 1 else None
+
+
+def _rule_picture(state: LearnerState, rule: Rule) -> Candidate | None:
+    spec = state.spec
+    turn = _worth_checking(state, rule, ROTATE) is not None
+    move = _worth_checking(state, rule, TRANSLATE) is not None
+    free = [
+        f.name
+        for f in spec.piece_features()
+        if _worth_checking(state, rule, ("property", f.name)) is not None
+    ]
+    shared = state.game_belief_rule("property", "shared")
+    shares = shared is rule and _worth_checking(state, rule, ("property", "shared")) is not None
+    held = shared.belief("property", "shared") if shared is not None else None
+    if rule.carries_features() or (held is not None and believed(held) and held.yes >= 2):
+        free = []  # carried from the first rule, or checked with "any shared feature"
+    if not (turn or move or free or shares):
+        return None
+    flips = [(rule, k, v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k)) is not None]
+    without = _cells(recognised_patterns(spec, _flipped(state.rules, flips)))
+    if turn:  # a turn must show a new shape, not the same line elsewhere (180 degrees)
+        moved = closure(rule.base, Moves(translate_all=True), spec.rows, spec.cols)
+        without |= {m.cells for m in moved}
+    # Pieces that share another feature differ in every free one: that picture checks both.
+    feature: tuple[Function, ...] = ()
+    if shares or free:
+        feature = (WinProperty(feature="shared" if shares else FREE_FEATURES),)
+    tried = 0
+    for functions, placed in _places(state, rule, turn, move):
+        if (functions and placed.cells in without) or not functions + feature:
+            continue
+        check = _ask(state, rule, functions + feature)
+        tried += 1
+        if check is not None or tried >= PLACES:
+            return check
+    return None
+
+
+def _game_picture(state: LearnerState, rule: Rule) -> Candidate | None:
+    longer = state.game_belief_rule("property", "longer")
+    other = state.game_belief_rule("other_player", "no_effect")
+    asks_longer = longer is not None and _worth_checking(state, longer, ("property", "longer"))
+    asks_other = other is not None and _worth_checking(state, other, ("other_player", "no_effect"))
+    if not (asks_longer or asks_other):
+        return None
+    return _longer_and_other(state, rule, bool(asks_longer), bool(asks_other))
+
+
+def _known_again(state: LearnerState, rule: Rule) -> bool:
+    """The teacher showed a win the earlier rules already recognise, but for the cells
+    that must not hold a piece: the robot's own conditions are too narrow ("a longer line
+    is no win", "their pieces spoil it"), or the teacher would not have shown it."""
+    if rule.id == 1:
+        return False
+    earlier = recognised_patterns(state.spec, state.rules[: rule.id - 1])
+    shown = tuple(sorted(rule.base.pieces))
+    return any(
+        tuple(q for q in p if not q[1].startswith("~")) == shown and len(p) > len(shown)
+        for p in earlier
+    )
+
+
+def _doubt_conditions(state: LearnerState, rule: Rule) -> Candidate | None:
+    """After a win shown again: a picture of what the narrow conditions deny."""
+    longer = game_belief(state.rules, ("property", "longer"))
+    other = game_belief(state.rules, ("other_player", "no_effect"))
+    asks_longer = longer is not None and denied(longer)
+    asks_other = other is not None and denied(other)
+    if not (asks_longer or asks_other) or not _known_again(state, rule):
+        return None
+    return _longer_and_other(state, rule, asks_longer, asks_other)
+
+
+def _longer_and_other(
+    state: LearnerState, rule: Rule, asks_longer: bool, asks_other: bool
+) -> Candidate | None:
+    head: tuple[Function, ...] = (WinProperty(feature="longer"),) if asks_longer else ()
+    for cell in range(state.spec.cells) if asks_other else [None]:
+        functions = head if cell is None else (*head, AddPiece(position=cell))
+        check = _ask(state, rule, functions)
+        if check is not None:
+            return check
+    return None
+
+
+def _own_pictures(state: LearnerState, rule: Rule) -> Iterator[Candidate | None]:
+    """The beliefs with a picture of their own: "one fewer wins too", "any shared
+    feature", "the other value wins too"."""
+    quantity = state.game_belief_rule("property", "quantity")
+    if quantity is not None and _worth_checking(state, quantity, ("property", "quantity")):
+        yield _ask(state, rule, (RemovePiece(position=min(rule.base.cells)),))
+    shared = state.game_belief_rule("property", "shared")
+    if shared is not None and _worth_checking(state, shared, ("property", "shared")):
+        yield _ask(state, rule, (WinProperty(feature="shared"),))
+    for f in state.spec.piece_features():
+        if _worth_checking(state, rule, ("property", f"{f.name}:either")):
+            yield _ask(state, rule, (ReplacePieces(feature=f.name),))
+
+
+def verification(state: LearnerState) -> Candidate | None:
+    """The next picture worth showing before the robot leaves the current rule, or None."""
+    rule = state.current_rule
+    if rule is None:
+        return None
+    return (
+        _doubt_conditions(state, rule)
+        or _rule_picture(state, rule)
+        or _game_picture(state, rule)
+        or next((c for c in _own_pictures(state, rule) if c is not None), None)
+    )

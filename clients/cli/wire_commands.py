@@ -7,6 +7,7 @@ import argparse
 import json
 import sys
 import time
+from pathlib import Path
 from typing import Any
 
 from showme.bus import (
@@ -62,6 +63,12 @@ def teacher_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def wire_name(game: str) -> str:
+    """How a game is named over the wire: a shipped game by its name, a file of your own
+    by its file name without the suffix (dialogd finds it in its --games-dir)."""
+    return game if game in builtin_games() else Path(game).stem
+
+
 def start_request(args: argparse.Namespace, teacher: str) -> StartSession | None:
     if args.session or args.resume:
         return None
@@ -70,7 +77,7 @@ def start_request(args: argparse.Namespace, teacher: str) -> StartSession | None
     ).as_params()
     return StartSession(
         learner=args.learner or "learner",
-        game=args.game,
+        game=wire_name(args.game),
         policy=args.policy,
         seed=args.seed,
         params=params,
@@ -244,7 +251,7 @@ def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int
 def _games_dir(args: Any) -> list[str]:
     """A game file of your own, for the dialogd this command starts: dialogd takes games
     by name only (`service/sessions/games.py`), so its folder is registered and the game
-    sent by its name."""
+    sent by its name (`wire_name`)."""
     if args.game in builtin_games():
         return []
     path = game_path(args.game)  # a missing file is refused here, in one line
@@ -252,7 +259,6 @@ def _games_dir(args: Any) -> list[str]:
         raise SystemExit(
             f"showme: {path}: a game file named like a shipped game ({path.stem}); rename it"
         )
-    args.game = path.stem
     return ["--games-dir", str(path.parent.resolve())]
 
 

@@ -104,8 +104,19 @@ def test_the_local_command_keeps_game_path(tmp_path: Path) -> None:
     db = tmp_path / "local.db"
     done = subprocess.run(
         showme_cmd(
-            "teach", "--game", str(path), "--teacher", "sim", "--policy", "best",
-            "--seed", "1", "--db", str(db), "--symbolic", "--json",
+            "teach",
+            "--game",
+            str(path),
+            "--teacher",
+            "sim",
+            "--policy",
+            "best",
+            "--seed",
+            "1",
+            "--db",
+            str(db),
+            "--symbolic",
+            "--json",
         ),
         capture_output=True,
         text=True,
@@ -125,3 +136,31 @@ def test_a_missing_games_dir_is_one_line(tmp_path: Path) -> None:
     )
     assert done.returncode == 2
     assert done.stderr.strip().count("\n") == 0 and "no such folder" in done.stderr
+
+
+def test_a_teacher_names_its_own_file_to_a_dialogd_that_has_it(
+    procs: Processes, tmp_path: Path
+) -> None:
+    games = tmp_path / "games"
+    games.mkdir()
+    (games / "three.toml").write_text(GAME)
+    procs.dialogd("--no-robot", "--games-dir", str(games))
+    done = subprocess.run(
+        showme_cmd(
+            "simteacher",
+            "--connect",
+            procs.endpoint,
+            "--game",
+            str(games / "three.toml"),
+            "--learner",
+            "s1",
+            "--seed",
+            "1",
+            "--json",
+        ),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["knowledge"]["full_knowledge"]

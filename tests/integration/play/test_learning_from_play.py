@@ -15,9 +15,9 @@ from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.reference import reference_player
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
-from showme.schema.acts import Inform, RequestInfo, RequestNewWinCondition, TeacherAct
+from showme.schema.acts import Affirm, Inform, RequestInfo, RequestNewWinCondition, TeacherAct
 from showme.schema.events import GameEnded, RuleInitialized, SessionStarted, TurnExchanged
-from showme.schema.functions import WinProperty
+from showme.schema.functions import RemovePiece, WinProperty
 from showme.schema.game import CONNECT4
 from showme.schema.wire import AskQuestion
 from showme.service.play.learned import learned_predicate
@@ -28,12 +28,16 @@ from showme.service.store import EventStore, open_store
 
 
 class QuantityLiar(SimulatedTeacher):
-    """The oracle, except that it says the number of discs does not matter."""
+    """The oracle, except that it says the number of discs does not matter, and sticks to
+    it when shown a board one disc short (the picture that checks the belief)."""
 
     def answer(self, ask: AskQuestion) -> TeacherAct:
         act = ask.question.act
         if isinstance(act, RequestInfo) and act.functions == (WinProperty(feature="quantity"),):
             return Inform(value=False)
+        shows_fewer = any(isinstance(f, RemovePiece) for f in getattr(act, "functions", ()))
+        if isinstance(act, RequestInfo) and act.visual and shows_fewer:
+            return Affirm()
         return super().answer(ask)
 
 

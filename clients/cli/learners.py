@@ -8,6 +8,7 @@ teaches the learner.
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 
 from showme.clients.presentation.session_report import SessionResult
 from showme.clients.simulated.sessions import run_session
@@ -28,6 +29,7 @@ def teach_learner(
     p_u: float = 1.0,
     pace: float = 0.0,
     teacher: str = "sim",
+    script: Sequence[Sequence[int]] = (),
 ) -> SessionResult:
     """Resume the learner (and its interrupted session, if any) and teach it on."""
     store = open_store(resolve_db_url(db))
@@ -52,6 +54,7 @@ def teach_learner(
                 ids=RandomSessionIds(),
                 holder=lease.holder,
                 between_turns=between_turns,
+                script=script,
             )
     finally:
         store.close()

@@ -59,6 +59,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
         return teach_through_stack(args)
     if args.teacher == "terminal":
         raise SystemExit("showme teach --in-process: only a simulated teacher (sim, yes) runs here")
+    script = PAPER_DEMONSTRATIONS if args.script == "paper" else ()
     if args.learner or args.db:
         result = teach_learner(
             args.learner or "learner",
@@ -71,6 +72,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
             p_u=args.pu,
             pace=args.pace,
             teacher=args.teacher,
+            script=script,
         )
     else:
         result = run_session(
@@ -81,6 +83,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
             noise=args.noise,
             max_turns=args.max_turns,
             p_u=args.pu,
+            script=script,
         )
     print_session(result, args.json, args.svg)
     return 0

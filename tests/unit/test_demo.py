@@ -89,3 +89,28 @@ def test_schema_command_exports_every_document(tmp_path) -> None:  # type: ignor
     assert {"event.schema.json", "question.schema.json", "wire-message.schema.json"} <= set(names)
     event = json.loads((tmp_path / "event.schema.json").read_text())
     assert "TurnExchanged" in json.dumps(event)
+
+
+def test_teach_in_process_shows_the_scripted_demonstrations(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """`--script paper` holds in this process as over the wire: the teacher shows the
+    paper's two demonstrations (a bottom row from column 1, then column 6 upwards), in a
+    fresh session (what it says) and for a learner in a store (what the store holds)."""
+    from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
+    from showme.schema.events import DemonstrationObserved
+    from showme.service.store import open_store
+
+    said = [f"cells {', '.join(map(str, cells))}" for cells in PAPER_DEMONSTRATIONS]
+    base = ["teach", "--in-process", "--policy", "scripted", "--script", "paper", "--seed", "3"]
+    assert main([*base, "--json"]) == 0
+    spoken = [t["teacher"]["nl"] for t in json.loads(capsys.readouterr().out)["turns"]]
+    shown = [s for s in said if any(s in nl for nl in spoken)]
+    assert shown == said, spoken
+    db = tmp_path / "l.db"
+    assert main([*base, "--learner", "paper", "--db", str(db), "--json"]) == 0
+    store = open_store(f"sqlite:///{db}")
+    try:
+        demos = [r.event.demonstration.pattern for r in store.read("paper")
+                 if isinstance(r.event, DemonstrationObserved)]  # fmt: skip
+    finally:
+        store.close()
+    assert tuple(demos) == PAPER_DEMONSTRATIONS

@@ -9,6 +9,7 @@ teacher to its own keys and dialogd reads the caller's identity off the key it w
 on. Layout (with the default prefix):
 
     showme/dialogd/<identity>/{start,resume,list,pause,pending,answer,stream}  dialogd's queryables
+    showme/dialogd/<identity>/{game-start,game,game-move,game-judge}          its hosted games
     showme/session/<owner>/<session>/{question,status}                         published per session
     showme/events/<owner>/<learner>/<session>                                  committed events
     showme/robot/{observe,place,render,reset}                                  robotd's queryables
@@ -26,7 +27,10 @@ from dataclasses import dataclass
 
 DEFAULT_PREFIX = "showme"
 DEFAULT_IDENTITY = "local"
-SESSION_COMMANDS = ("start", "resume", "list", "pause", "pending", "answer", "stream")
+SESSION_COMMANDS = (
+    "start", "resume", "list", "pause", "pending", "answer", "stream",
+    "game-start", "game", "game-move", "game-judge",
+)  # fmt: skip
 ROBOT_SERVICES = ("observe", "place", "render", "reset")
 NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]{0,63}")
 NAME_RULE = "1-64 letters, digits, '.', '_' or '-', starting with a letter or digit"

@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
 from showme.schema.acts import Question, TeacherAct
 from showme.schema.board import Board
-from showme.schema.events import Event
+from showme.schema.events import Event, Lesson, MovePlayed
 
 WIRE_VERSION = 1
 SessionState = Literal["running", "paused", "finished", "new"]
@@ -186,6 +186,82 @@ class CommittedEvent(_Wire):
     event: Event
 
 
+# --- games against the robot, hosted by dialogd -----------------------------------------
+
+
+class StartGame(_Wire):
+    """Play a game against `learner`'s robot (to `showme/dialogd/<you>/game-start`): the
+    reply is `GameView`. The robot moves first in even games by the learner's count; a
+    learner with a game in play has it taken up, not a new one started."""
+
+    type: Literal["StartGame"] = "StartGame"
+    learner: str
+    game: str = Field(default="connect4", description="the game the learner learned")
+    depth: int = Field(default=4, ge=1, le=12, description="plies the robot's search sees")
+    seed: int = 0
+    opponent: str = Field(default="terminal", description="who plays the robot (recorded, <= 64)")
+
+
+class GetGame(_Wire):
+    """The learner's game in play as dialogd has it (to `.../game`): a client that comes
+    back, or whose dialogd restarted, goes on from here."""
+
+    type: Literal["GetGame"] = "GetGame"
+    learner: str
+
+
+class PlayMove(_Wire):
+    """The teacher's move at ply `ply` (to `.../game-move`): `cell` a cell index (a
+    column's lowest free cell under gravity), `piece`/`give` piece codes where the game has
+    a choice. `won`: the teacher says this move wins, with the winning `cells`."""
+
+    type: Literal["PlayMove"] = "PlayMove"
+    learner: str
+    ply: int = Field(ge=0)
+    cell: int = Field(ge=-1, le=1024)
+    piece: str | None = Field(default=None, max_length=16)
+    give: str | None = Field(default=None, max_length=16)
+    won: bool = False
+    cells: tuple[int, ...] = Field(default=(), max_length=64)
+
+
+class JudgeClaim(_Wire):
+    """The teacher's verdict on the claim `GameView.question` asks about (to
+    `.../game-judge`): True confirms the win, False denies it."""
+
+    type: Literal["JudgeClaim"] = "JudgeClaim"
+    learner: str
+    ply: int = Field(ge=0)
+    verdict: bool
+
+
+GameWaits = Literal["move", "verdict", "over"]
+
+
+class GameView(_Wire):
+    """A game as dialogd hosts it. `waiting`: `move` for the teacher's move at `ply`,
+    `verdict` for a JudgeClaim on `question` (about `pending`, the move not yet committed,
+    and `claim_cells`), `over` once it ended (`result`, `reason`, `lesson`). `moves` are the
+    committed ones."""
+
+    type: Literal["GameView"] = "GameView"
+    learner: str
+    game_id: str
+    game: str
+    index: int
+    robot_player: int
+    depth: int
+    moves: tuple[MovePlayed, ...] = ()
+    ply: int = 0
+    waiting: GameWaits = "move"
+    pending: MovePlayed | None = None
+    claim_cells: tuple[int, ...] = ()
+    question: str = ""
+    result: Literal["robot", "opponent", "draw"] | None = None
+    reason: str = ""
+    lesson: Lesson | None = None
+
+
 ErrorCode = Literal[
     "malformed",
     "unknown_game",
@@ -205,6 +281,9 @@ ErrorCode = Literal[
     "robot_unavailable",
     "robot_error",
     "finished",
+    "no_game",
+    "illegal_move",
+    "out_of_turn",
     "internal",
 ]
 
@@ -289,6 +368,11 @@ Message = Annotated[
     | SessionStatus
     | CommittedEvent
     | ErrorReply
+    | StartGame
+    | GetGame
+    | PlayMove
+    | JudgeClaim
+    | GameView
     | Observe
     | Place
     | Render

@@ -60,8 +60,13 @@ def register(sub: Any, game_type: Any, policy_type: Any) -> None:
     p.add_argument(
         "--learn",
         action="store_true",
-        help="after a denied claim or an unseen loss, one learning turn with the teacher",
+        help="after a denied claim or an unseen loss, one learning turn with the teacher "
+        "(the simulated one, who judges by the true rules; with terminal, you)",
     )
+    from showme.bus import add_bus_options
+
+    add_bus_options(p)  # --connect ENDPOINT: dialogd hosts the game (--opponent terminal)
+    p.add_argument("--wait", type=float, default=30.0, help="seconds to wait for dialogd")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=cmd_play)
 

@@ -17,7 +17,6 @@ from showme.clients.simulated.match import MatchResult
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.reference import reference_player
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
-from showme.clients.teachers.terminal_player import GameLeft
 from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate
@@ -80,12 +79,6 @@ def opponent_for(args: argparse.Namespace, spec: GameSpec, rules: MoveRules) -> 
         name = kind.split(":", 1)[1]
         state = stored_learner(name, spec.name, args.db)
         return SearchPlayer.of(name, rules, learned_predicate(state, rules), args.depth)
-    if kind == "terminal":
-        from showme.clients.teachers.terminal_player import GAMES, TerminalPlayer
-
-        if spec.name not in GAMES:
-            raise PlayError(f"--opponent terminal plays {' and '.join(GAMES)} for now")
-        return TerminalPlayer(rules)
     raise PlayError(f"unknown opponent {kind!r}: choose one of {', '.join(OPPONENTS)}")
 
 
@@ -97,6 +90,12 @@ def play(args: argparse.Namespace) -> int:
     if args.learner is None and args.policy is None:
         raise PlayError("say whose knowledge plays: --learner NAME, or --policy P to teach one")
     spec = game_spec(args.game)
+    if args.opponent == "terminal":
+        from showme.clients.cli.play_hosted import play_hosted
+
+        return play_hosted(args, spec)
+    if args.connect or args.config:
+        raise PlayError("--connect hosts a game in dialogd for a person: --opponent terminal")
     rules = MoveRules(spec)
     opponent = opponent_for(args, spec, rules)
     store, name = robot_store(args)
@@ -109,14 +108,9 @@ def play(args: argparse.Namespace) -> int:
             recorded.lease = held.enter_context(LearnerLease(store, name))
         if args.robot:
             return _at_the_robot(recorded, args, store, name)
-        quiet = args.json or args.opponent == "terminal"
-        with Progress(disable=quiet, transient=True) as progress:
+        with Progress(disable=args.json, transient=True) as progress:
             task = progress.add_task(f"{spec.name}: robot v {args.opponent}", total=args.games)
-            try:
-                result = recorded.play(args.games, progress=lambda: progress.advance(task))
-            except GameLeft:
-                print("the game waits where you left it: the same command goes on with it")
-                return 0
+            result = recorded.play(args.games, progress=lambda: progress.advance(task))
         state = load_learner(store, name)
     if args.json:
         print(json.dumps(recorded.summary(result)))

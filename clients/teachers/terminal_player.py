@@ -1,9 +1,12 @@
 """A person plays against the robot at this terminal (`showme play --opponent terminal`).
 
 The board is shown after every move, row 0 at the bottom; the person types a column
-(Connect Four) or a cell (tic-tac-toe: row * 3 + col). A move that is not legal is named
-in one line and asked again; `quit` stops: the game stays unfinished in the learner's
-stream, and the same command takes it up at its last move. Nothing times out.
+(Connect Four) or a cell (tic-tac-toe: row * 3 + col), with ` won` after it when the move
+wins (then the cells of the line). When the robot says a move won (its own or the
+person's), or does not see the person's win, it asks, and the person answers yes or no.
+A move that is not legal is named in one line and asked again; `quit` stops: the game
+stays unfinished in the learner's stream, and the same command takes it up at its last
+move. Nothing times out.
 """
 
 from __future__ import annotations
@@ -12,14 +15,13 @@ from rich.console import Console
 
 from showme.clients.presentation.display import board_text
 from showme.schema.board import Board
-from showme.service.play.position import Move, MoveRules, Position
-from showme.service.play.search import Chooser
+from showme.schema.wire import GameView, PlayMove
+from showme.service.play.decide import board_of, move_of
+from showme.service.play.position import NO_PIECE, MoveRules, Position
 
 GAMES = ("connect4", "tictactoe")
-
-
-class GameLeft(Exception):
-    """The person typed `quit`: the game waits in the stream for them to come back."""
+YES = {"yes", "y"}
+NO = {"no", "n"}
 
 
 class TerminalPlayer:
@@ -30,30 +32,76 @@ class TerminalPlayer:
         self.console = console or Console(highlight=False)
 
     def board(self, pos: Position) -> Board:
-        spec = self.rules.spec
-        cells = tuple(tuple(self.rules.pieces[p] for p in s) for s in pos.stacks)
-        return Board(rows=spec.rows, cols=spec.cols, cells=cells)
+        return board_of(self.rules, pos)
+
+    def position(self, view: GameView) -> Position:
+        pos = self.rules.initial()
+        for played in view.moves:
+            pos = self.rules.play(pos, move_of(self.rules, played))
+        return pos
 
     def show(self, pos: Position, note: str = "") -> None:
         if note:
             self.console.print(note)
         self.console.print(board_text(self.rules.spec, self.board(pos)))
 
-    def move(self, pos: Position, chooser: Chooser) -> Move:
-        spec = self.rules.spec
-        gravity = spec.gravity
-        what = f"a column 0-{spec.cols - 1}" if gravity else f"a cell 0-{spec.cells - 1}"
-        moves = {self.rules.label(m): m for m in self.rules.moves(pos)}
+    def notice(self, text: str) -> None:
+        self.console.print(text)
+
+    def _read(self, prompt: str) -> str | None:
+        try:
+            text = input(prompt).strip().lower()
+        except EOFError:
+            return None
+        return None if text == "quit" else text
+
+    def verdict(self, view: GameView) -> bool | None:
+        pos = self.position(view)
+        if view.pending is not None:
+            pos = self.rules.play(pos, move_of(self.rules, view.pending))
+        who = "the robot's" if view.pending and view.pending.by == "robot" else "your"
+        self.show(pos, f"after {who} move {view.ply + 1}:")
+        self.console.print(f"Robot: {view.question}")
+        while True:
+            text = self._read("yes/no (or quit)> ")
+            if text is None:
+                return None
+            if text in YES or text in NO:
+                return text in YES
+            self.console.print("please answer yes or no")
+
+    def move(self, view: GameView) -> PlayMove | None:
+        spec, rules = self.rules.spec, self.rules
+        pos = self.position(view)
+        what = f"a column 0-{spec.cols - 1}" if spec.gravity else f"a cell 0-{spec.cells - 1}"
+        moves = {rules.label(m): m for m in rules.moves(pos)}
         self.show(pos, f"move {pos.ply + 1}: your turn ({spec.player(pos.to_move).name})")
         while True:
-            text = input(f"your move ({what}, or quit)> ").strip().lower()
-            if text == "quit":
-                raise GameLeft()
-            if not text.isdigit():
+            text = self._read(f"your move ({what}, add ' won' if it wins, or quit)> ")
+            if text is None:
+                return None
+            words = text.split()
+            won = words[1:] == ["won"]
+            if not words or not words[0].isdigit() or (len(words) > 1 and not won):
                 self.console.print(f"not a move: {text!r} (type {what})")
                 continue
-            choice = moves.get(int(text))
+            choice = moves.get(int(words[0]))
             if choice is None:
-                self.console.print(f"{text} is not a legal move now (type {what})")
+                self.console.print(f"{words[0]} is not a legal move now (type {what})")
                 continue
-            return choice
+            cell, piece, give = choice
+            cells: tuple[int, ...] = ()
+            if won:
+                line = self._read("which cells make your line? (row * columns + column)> ")
+                if line is None:
+                    return None
+                cells = tuple(int(c) for c in line.split() if c.isdigit())
+            return PlayMove(
+                learner=view.learner,
+                ply=view.ply,
+                cell=cell,
+                piece=None if piece == NO_PIECE else rules.pieces[piece],
+                give=None if give == NO_PIECE else rules.pieces[give],
+                won=won,
+                cells=cells,
+            )

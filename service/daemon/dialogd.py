@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from showme.bus import Bus, add_bus_options, bus_from_args, wait_alive, wait_for_signal
+from showme.schema.keys import SESSION_COMMANDS
 from showme.schema.wire import (
     AskQuestion,
     CommittedEvent,
@@ -54,6 +55,10 @@ COMMAND_OF = {
     "GetPending": "pending",
     "AnswerQuestion": "answer",
     "ReadStream": "stream",
+    "StartGame": "game-start",
+    "GetGame": "game",
+    "PlayMove": "game-move",
+    "JudgeClaim": "game-judge",
 }
 """Which of dialogd's keys takes each request (`schema/keys.py`)."""
 
@@ -205,7 +210,7 @@ def bootstrap(
         bus.keys.teachers_alive(), lambda key, up: daemon.inbox.put(("teacher", (key, up)))
     )
     engine.load_unfinished()
-    for command in ("start", "resume", "list", "pause", "pending", "answer", "stream"):
+    for command in SESSION_COMMANDS:
         bus.serve_raw(bus.keys.dialogd_served(command), daemon.on_query)
     bus.declare_alive(bus.keys.alive("dialogd"))
     return daemon

@@ -9,6 +9,7 @@ what makes a game taken up after a crash go on as it would have.
 
 from __future__ import annotations
 
+from showme.schema.board import Board
 from showme.schema.events import MovePlayed
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import GameInPlay, LearnerState
@@ -34,6 +35,12 @@ def position_of(rules: MoveRules, game: GameInPlay) -> Position:
     for played in game.moves:
         pos = rules.play(pos, move_of(rules, played))
     return pos
+
+
+def board_of(rules: MoveRules, pos: Position) -> Board:
+    """The position as a board (what a teacher is shown, what a lesson records)."""
+    cells = tuple(tuple(rules.pieces[p] for p in stack) for stack in pos.stacks)
+    return Board(rows=rules.spec.rows, cols=rules.spec.cols, cells=cells)
 
 
 def robot_move(state: LearnerState) -> Move:

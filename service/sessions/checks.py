@@ -8,14 +8,16 @@ the README's wire table.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 
 from pydantic import ValidationError
 
 from showme.schema.game import UnknownGameError, game_spec
 from showme.schema.game_file import GameFileError
 from showme.schema.keys import name_problem
-from showme.schema.wire import ErrorReply, SessionParams, StartSession
+from showme.schema.wire import ErrorReply, PlayMove, SessionParams, StartSession
 from showme.service.dialog.policies import UnknownPolicyError, policy_named
+from showme.service.play.position import Move, MoveRules, Position
 from showme.service.sessions.games import AnyGame, GameNames
 
 ANY_GAME = AnyGame()
@@ -65,4 +67,44 @@ def start_refusal(m: StartSession, games: GameNames = ANY_GAME) -> ErrorReply | 
         return ErrorReply(code="bad_params", message=f"params: {one_line(error)}")
     if len(m.teacher) > 64:
         return ErrorReply(code="bad_name", message="teacher kinds are at most 64 characters")
+    return None
+
+
+def game_refusal(learner: str) -> ErrorReply | None:
+    """Why a game command naming `learner` cannot be served (None: it can). The moves
+    themselves are checked against the game's move rules where the game is known."""
+    return name_refusal("learner", learner)
+
+
+def legal_move(rules: MoveRules, legal: list[Move], m: PlayMove) -> Move | ErrorReply:
+    """The legal move `m` names: the piece may be left out where only one fits."""
+
+    def index(code: str | None) -> int | None:
+        if code is None:
+            return None
+        return rules.pieces.index(code) if code in rules.pieces else -2
+
+    piece, give = index(m.piece), index(m.give)
+    found = [
+        mv for mv in legal if mv[0] == m.cell and piece in (None, mv[1]) and give in (None, mv[2])
+    ]
+    if len(found) == 1:
+        return found[0]
+    if len(found) > 1:
+        return ErrorReply(code="illegal_move", message=f"say which piece goes on cell {m.cell}")
+    cells = sorted({mv[0] for mv in legal})
+    return ErrorReply(
+        code="illegal_move",
+        message="that move is not legal now: the cells open are " + " ".join(map(str, cells)),
+    )
+
+
+def line_problem(rules: MoveRules, pos: Position, player: int, cells: Sequence[int]) -> str | None:
+    """Why `cells` cannot be the line the teacher says they won with (None: they can)."""
+    if not cells:
+        return "say which cells make your line (PlayMove.cells)"
+    mine = set(rules.own_pieces[player]) if not rules.shared else set(range(len(rules.pieces)))
+    for cell in cells:
+        if not 0 <= cell < rules.cells or not pos.stacks[cell] or pos.stacks[cell][-1] not in mine:
+            return f"cell {cell} does not hold a piece of yours"
     return None

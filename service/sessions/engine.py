@@ -54,6 +54,7 @@ from showme.service.knowledge.learner import LearnerState
 from showme.service.sessions import turns
 from showme.service.sessions.checks import ANY_GAME, name_refusal, start_refusal
 from showme.service.sessions.games import GameNames
+from showme.service.sessions.games_hosted import HostedGames
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.live import NO_ROBOT, REASONS, Live, info_of_row
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
@@ -92,6 +93,7 @@ class SessionEngine:
         self.turn_steps: list[dict[str, float]] | None = None
         """Where each answered turn's step times go, when someone measures them."""
         self._outbox: list[tuple[str, CommittedEvent]] = []
+        self.games = HostedGames(self)
 
     def handle(self, message: BaseModel, caller: str = DEFAULT_IDENTITY) -> BaseModel:
         """Apply one command from `caller`; committed events go out after its question."""
@@ -103,6 +105,7 @@ class SessionEngine:
             AnswerQuestion: self.answer,
             ListSessions: self.list,
             ReadStream: self.read_stream,
+            **self.games.handlers(),
         }
         handler = handlers.get(type(message))
         if handler is None:

@@ -14,7 +14,8 @@ from showme.schema.events import GameEnded, MovePlayed
 from showme.service.store import open_store
 
 TIMEOUT_S = 60
-PROMPT = r"your move \(a cell 0-8, or quit\)> "
+PROMPT = r"your move \(a cell 0-8, add ' won' if it wins, or quit\)> "
+VERDICT = r"yes/no \(or quit\)> "
 
 
 def _play(db: Path) -> pexpect.spawn:
@@ -61,10 +62,12 @@ def test_a_person_plays_quits_and_comes_back(tmp_path: Path) -> None:
     child = _play(db)
     candidates = iter(range(9))
     while True:
-        index = child.expect([PROMPT, r"game 1 \(the robot first\): (the robot won|a draw)"])
-        if index == 1:
+        index = child.expect(
+            [PROMPT, VERDICT, r"game 1 \(the robot first\): (the robot won|a draw)"]
+        )
+        if index == 2:
             break
-        child.sendline(str(next(candidates)))
+        child.sendline(str(next(candidates)) if index == 0 else "yes")
     child.expect(pexpect.EOF)
     moves = _moves(db)
     assert [m.cell for m in moves[:3]] == [m.cell for m in left]

@@ -67,6 +67,8 @@ def run_command(bridge: WebBridge, command: dict[str, Any], listener: Listener) 
         if op == "pause":
             bridge.pause(session)
             return {"kind": "paused", "session": session}
+        if op in ("play", "game", "game-move", "game-judge"):
+            return bridge.game(op, command)
         if op == "answer":
             return bridge.answer(session, str(command.get("correlation_id")), command.get("answer"))
         raise Refused(f"the page sent an unknown command {op!r}")

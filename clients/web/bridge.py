@@ -42,16 +42,21 @@ from showme.schema.wire import (
     AskQuestion,
     CommittedEvent,
     ErrorReply,
+    GameView,
+    GetGame,
     GetPending,
+    JudgeClaim,
     ListSessions,
     Message,
     PauseSession,
     PendingQuestion,
+    PlayMove,
     ReadStream,
     ResumeSession,
     SessionInfo,
     SessionList,
     SessionStatus,
+    StartGame,
     StartSession,
     StreamEvents,
 )
@@ -159,6 +164,31 @@ class WebBridge:
 
     def pause(self, session_id: str) -> SessionInfo:
         return self._expect("pause", PauseSession(session_id=session_id), SessionInfo)
+
+    # --- a game against the robot, hosted by dialogd ---------------------------------
+
+    def game(self, op: str, command: dict[str, Any]) -> dict[str, Any]:
+        """One game command of the page (`showme play --connect` sends the same)."""
+        learner = str(command.get("learner", "")).strip()
+        ply = int(command.get("ply", 0))
+        message: BaseModel
+        if op == "play":
+            key = "game-start"
+            message = StartGame(learner=learner, game=self._game_of(learner) or "connect4",
+                                depth=int(command.get("depth", 4)), opponent="web")  # fmt: skip
+        elif op == "game":
+            key, message = "game", GetGame(learner=learner)
+        elif op == "game-move":
+            cells = tuple(int(c) for c in command.get("cells", ()))
+            key = "game-move"
+            message = PlayMove(learner=learner, ply=ply, cell=int(command.get("cell", -1)),
+                               won=bool(command.get("won")), cells=cells)  # fmt: skip
+        else:
+            key = "game-judge"
+            message = JudgeClaim(learner=learner, ply=ply, verdict=bool(command.get("verdict")))
+        view = self._expect(key, message, GameView)
+        spec = game_spec(view.game).model_dump(mode="json")
+        return {"kind": "game", "view": view.model_dump(mode="json"), "spec": spec}
 
     def _expect(self, command: str, message: BaseModel, kind: type[M]) -> M:
         try:

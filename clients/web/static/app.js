@@ -3,6 +3,7 @@
 // dialogd's pending question; everything shown comes from messages, never from guesses.
 
 import { drawBeliefs, drawTree } from "./knowledge.js";
+import { GamePanel } from "./game.js";
 import { QuestionPanel } from "./teach.js";
 
 const $ = (id) => document.getElementById(id);
@@ -17,6 +18,8 @@ const panel = new QuestionPanel($("question"), (correlationId, answer) => {
   state.clickAct = answer.demonstration ? "demonstration" : answer.type;
   send({ op: "answer", session: state.session, correlation_id: correlationId, answer });
 });
+
+const game = new GamePanel($("play-game"), (command) => send(command));
 
 function send(command) {
   if (state.socket && state.socket.readyState === WebSocket.OPEN) state.socket.send(JSON.stringify(command));
@@ -116,7 +119,10 @@ const handlers = {
   accepted(m) {
     if (m.duplicate) { state.clickAt = null; panel.refused("That question was already answered (in another tab?)."); }
   },
-  refused(m) { state.clickAt = null; panel.refused(m.message); if (m.op !== "answer") $("form-error").textContent = m.message; },
+  game(m) { game.show(m.spec, m.view); },
+  refused(m) {
+    if (String(m.op).startsWith("game") || m.op === "play") { game.refused(m.message); return; }
+    state.clickAt = null; panel.refused(m.message); if (m.op !== "answer") $("form-error").textContent = m.message; },
 };
 
 function receive(message) {
@@ -188,6 +194,10 @@ $("start-form").addEventListener("submit", (event) => {
     op: "start", learner: $("learner").value, game: $("game").value,
     policy: $("policy").value, seed: Number($("seed").value || 0),
   });
+});
+$("play-form").addEventListener("submit", (event) => {
+  event.preventDefault();
+  send({ op: "play", learner: $("play-learner").value, depth: Number($("play-depth").value || 4) });
 });
 $("pause").addEventListener("click", () => send({ op: "pause", session: state.session }));
 $("resume").addEventListener("click", () => send({ op: "resume", session: state.session }));

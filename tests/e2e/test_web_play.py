@@ -1,0 +1,61 @@
+"""A person plays the robot in the web teacher (headless Chromium under Playwright, real
+dialogd and `showme web` on loopback, a real SQLite file): the page shows dialogd's game,
+a click on a column is the move, and the robot's question about a win it did not see is
+answered with the page's buttons. The outcome is read from dialogd's stream."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from conftest import Processes
+from test_play_through_dialogd import LINE, _prepare
+from test_web_teacher import chromium, open_page, reading, start_web
+
+from showme.bus import Bus
+from showme.schema.events import GameEnded, GameStarted, MovePlayed
+from showme.schema.wire import ReadStream, StreamEvents
+
+__all__ = ["chromium"]  # the browser fixture, shared with the teaching tests
+
+
+def _status(page: Any, waiting: str, text: str = "") -> str:
+    selector = f'#play-game [data-testid="game-status"][data-waiting="{waiting}"]'
+    page.wait_for_selector(selector + (f':has-text("{text}")' if text else ""))
+    return str(page.text_content(selector))
+
+
+def test_a_person_wins_a_game_in_the_page_that_the_robot_did_not_see(
+    procs: Processes, client: Bus, chromium: Any, tmp_path: Path
+) -> None:
+    db = tmp_path / "events.db"
+    _prepare(db)
+    procs.dialogd("--no-robot", "--db", f"sqlite:///{db}")
+    page = open_page(chromium, start_web(procs))
+    page.fill("#play-learner", "ada")
+    page.fill("#play-depth", "2")
+    page.click('[data-testid="play"]')
+    column = '#play-game rect.column[data-column="0"]'
+    for ply in (1, 3, 5):
+        _status(page, "move", f"ply {ply})")
+        page.click(column)
+    _status(page, "move", "ply 7)")
+    page.check('[data-testid="game-won"]')
+    page.fill('[data-testid="game-cells"]', " ".join(map(str, LINE)))
+    page.click(column)
+    assert "does not see a win" in _status(page, "verdict")
+    page.click('[data-testid="game-yes"]')
+    assert "You won" in _status(page, "over")
+    events = (
+        reading(client)
+        .expect(client.keys.dialogd("stream"), ReadStream(learner="ada"), StreamEvents)
+        .events
+    )
+    started = [e for e in events if isinstance(e, GameStarted)][-1]
+    assert started.opponent == "web"
+    mine = [e.cell for e in events if isinstance(e, MovePlayed)
+            and e.session_id == started.session_id and e.by == "opponent"]  # fmt: skip
+    assert mine == list(LINE)
+    ended = [e for e in events if isinstance(e, GameEnded)][-1]
+    assert ended.lesson is not None and ended.lesson.kind == "unseen_loss"
+    assert ended.lesson.cells == LINE

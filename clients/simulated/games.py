@@ -21,10 +21,10 @@ from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.referee import BoardSide, GameRecord, Played, play_game
 from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
-from showme.schema.events import Event, GameEnded, GameStarted, MovePlayed
+from showme.schema.events import Event, GameEnded, MovePlayed
 from showme.schema.game import GameSpec
 from showme.service.knowledge.learner import LearnerState
-from showme.service.play.decide import move_of
+from showme.service.play.decide import move_of, next_game
 from showme.service.play.learned import learned_predicate
 from showme.service.play.players import Player, SearchPlayer
 from showme.service.play.position import NO_PIECE, MoveRules
@@ -91,16 +91,7 @@ class RecordedPlay:
         rules = MoveRules(self.spec)
         game = state.game_in_play
         if game is None:
-            index = state.games_played
-            started = GameStarted(
-                session_id=f"{self.learner}.game-{index + 1}",
-                game=self.spec.name,
-                index=index,
-                robot_player=rules.player_ids[index % 2],
-                opponent=self.opponent_name,
-                depth=self.depth,
-                seed=self.seed,
-            )
+            started = next_game(state, self.opponent_name, self.depth, self.seed)
             state = self._commit(state, [started])
             game = state.game_in_play
         assert game is not None

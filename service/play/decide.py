@@ -10,7 +10,7 @@ what makes a game taken up after a crash go on as it would have.
 from __future__ import annotations
 
 from showme.schema.board import Board
-from showme.schema.events import MovePlayed
+from showme.schema.events import GameStarted, MovePlayed
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import GameInPlay, LearnerState
 from showme.service.play.learned import learned_predicate
@@ -35,6 +35,20 @@ def position_of(rules: MoveRules, game: GameInPlay) -> Position:
     for played in game.moves:
         pos = rules.play(pos, move_of(rules, played))
     return pos
+
+
+def next_game(state: LearnerState, opponent: str, depth: int, seed: int) -> GameStarted:
+    """The learner's next game: named by its count, the robot moving first in even ones."""
+    index = state.games_played
+    return GameStarted(
+        session_id=f"{state.learner}.game-{index + 1}",
+        game=state.game,
+        index=index,
+        robot_player=MoveRules(state.spec).player_ids[index % 2],
+        opponent=opponent,
+        depth=depth,
+        seed=seed,
+    )
 
 
 def board_of(rules: MoveRules, pos: Position) -> Board:

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel
 
-from showme.schema.events import Event, GameEnded, GameStarted, Lesson, MovePlayed
+from showme.schema.events import Event, GameEnded, Lesson, MovePlayed
 from showme.schema.notation import format_board
 from showme.schema.wire import (
     CommittedEvent,
@@ -38,9 +38,9 @@ from showme.schema.wire import (
     StartGame,
 )
 from showme.service.knowledge.learner import GameInPlay, LearnerState
-from showme.service.play.decide import board_of, move_of, position_of, robot_move
+from showme.service.play.decide import board_of, move_of, next_game, position_of, robot_move
 from showme.service.play.learned import learned_predicate
-from showme.service.play.position import NO_PIECE, Move, MoveRules
+from showme.service.play.position import NO_PIECE, Move, MoveRules, Position
 from showme.service.sessions.checks import game_refusal, legal_move, line_problem
 from showme.service.sessions.learners import commit, load_learner
 
@@ -55,6 +55,14 @@ class _Held:
     move: MovePlayed
     cells: tuple[int, ...]
     robot_saw: bool
+
+
+@dataclass(frozen=True)
+class _InPlay:
+    state: LearnerState
+    game: GameInPlay
+    rules: MoveRules
+    pos: Position
 
 
 def _cells(cells: Sequence[int]) -> str:
@@ -105,37 +113,30 @@ class HostedGames:
         if len(m.opponent) > 64:
             return ErrorReply(code="bad_name", message="opponents are at most 64 characters")
         if state.game_in_play is None:
-            rules = MoveRules(state.spec)
-            index = state.games_played
-            started = GameStarted(
-                session_id=f"{m.learner}.game-{index + 1}",
-                game=state.game,
-                index=index,
-                robot_player=rules.player_ids[index % 2],
-                opponent=m.opponent,
-                depth=m.depth,
-                seed=m.seed,
-            )
+            started = next_game(state, m.opponent, m.depth, m.seed)
             state = self._commit(state, [started])
         return self._advance(state)
 
-    def get(self, m: GetGame, caller: str) -> BaseModel:
-        state = self._state(m.learner, caller)
-        if isinstance(state, ErrorReply):
-            return state
-        if state.game_in_play is None:
-            return ErrorReply(code="no_game", message=f"learner {m.learner!r} has no game in play")
-        return self._advance(state)
-
-    def move(self, m: PlayMove, caller: str) -> BaseModel:
-        state = self._state(m.learner, caller)
+    def _in_play(self, learner: str, caller: str) -> _InPlay | ErrorReply:
+        """The learner's game in play as it stands, or why there is none to act on."""
+        state = self._state(learner, caller)
         if isinstance(state, ErrorReply):
             return state
         game = state.game_in_play
         if game is None:
-            return ErrorReply(code="no_game", message=f"learner {m.learner!r} has no game in play")
+            return ErrorReply(code="no_game", message=f"learner {learner!r} has no game in play")
         rules = MoveRules(state.spec)
-        pos = position_of(rules, game)
+        return _InPlay(state, game, rules, position_of(rules, game))
+
+    def get(self, m: GetGame, caller: str) -> BaseModel:
+        found = self._in_play(m.learner, caller)
+        return found if isinstance(found, ErrorReply) else self._advance(found.state)
+
+    def move(self, m: PlayMove, caller: str) -> BaseModel:
+        found = self._in_play(m.learner, caller)
+        if isinstance(found, ErrorReply):
+            return found
+        state, game, rules, pos = found.state, found.game, found.rules, found.pos
         if pos.to_move == game.robot_player or m.ply != pos.ply or m.learner in self.held:
             return self._out_of_turn(state, m.ply)
         move = legal_move(rules, rules.moves(pos), m)
@@ -156,14 +157,10 @@ class HostedGames:
         return self._advance(state)
 
     def judge(self, m: JudgeClaim, caller: str) -> BaseModel:
-        state = self._state(m.learner, caller)
-        if isinstance(state, ErrorReply):
-            return state
-        game = state.game_in_play
-        if game is None:
-            return ErrorReply(code="no_game", message=f"learner {m.learner!r} has no game in play")
-        rules = MoveRules(state.spec)
-        pos = position_of(rules, game)
+        found = self._in_play(m.learner, caller)
+        if isinstance(found, ErrorReply):
+            return found
+        state, game, pos = found.state, found.game, found.pos
         if m.ply != pos.ply:
             return self._out_of_turn(state, m.ply)
         if pos.to_move == game.robot_player:

@@ -3,21 +3,7 @@
 // line, and yes/no on the robot's claims. The page decides nothing: every view is dialogd's.
 
 import { drawBoard, landingCell } from "./board.js";
-
-function node(tag, cls, text) {
-  const n = document.createElement(tag);
-  if (cls) n.className = cls;
-  if (text !== undefined) n.textContent = text;
-  return n;
-}
-
-function button(text, cls, onClick, testid) {
-  const b = node("button", cls, text);
-  b.type = "button";
-  b.dataset.testid = testid;
-  b.addEventListener("click", onClick);
-  return b;
-}
+import { button, node } from "./teach.js";
 
 function boardOf(spec, moves) {
   const cells = Array.from({ length: spec.rows * spec.cols }, () => []);

@@ -10,14 +10,14 @@ const CLAIMS = {
   not_all: "claim: at least one of these boards is not a win",
 };
 
-function node(tag, cls, text) {
+export function node(tag, cls, text) {
   const n = document.createElement(tag);
   if (cls) n.className = cls;
   if (text !== undefined) n.textContent = text;
   return n;
 }
 
-function button(text, cls, onClick, testid) {
+export function button(text, cls, onClick, testid) {
   const b = node("button", cls, text);
   b.type = "button";
   if (testid) b.dataset.testid = testid;

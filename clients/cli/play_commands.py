@@ -36,7 +36,9 @@ def register(sub: Any, game_type: Any, policy_type: Any) -> None:
         "play",
         help="the robot plays what it learned",
         description="The robot plays with its learned win predicate; every game is events "
-        "in the learner's stream.",
+        "in the learner's stream. Against --opponent terminal you judge its claims of a win "
+        "(type '3 won' when your move wins); with --connect ENDPOINT the game is hosted by "
+        "dialogd there, on a learner of dialogd's store.",
     )
     p.add_argument(
         "--game", type=game_type, default="connect4", help="a game's name (see showme games)"

@@ -18,6 +18,7 @@ from __future__ import annotations
 import logging
 import threading
 from functools import partial
+from pathlib import Path
 from typing import Any, TypeVar
 
 from pydantic import BaseModel
@@ -174,7 +175,8 @@ class WebBridge:
         message: BaseModel
         if op == "play":
             key = "game-start"
-            message = StartGame(learner=learner, game=self._game_of(learner) or "connect4",
+            game = Path(self._game_of(learner) or "connect4").stem  # dialogd takes names
+            message = StartGame(learner=learner, game=game,
                                 depth=int(command.get("depth", 4)), opponent="web")  # fmt: skip
         elif op == "game":
             key, message = "game", GetGame(learner=learner)

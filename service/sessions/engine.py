@@ -93,7 +93,7 @@ class SessionEngine:
         self.turn_steps: list[dict[str, float]] | None = None
         """Where each answered turn's step times go, when someone measures them."""
         self._outbox: list[tuple[str, CommittedEvent]] = []
-        self.games = HostedGames(self)
+        self.hosted = HostedGames(self)
 
     def handle(self, message: BaseModel, caller: str = DEFAULT_IDENTITY) -> BaseModel:
         """Apply one command from `caller`; committed events go out after its question."""
@@ -105,7 +105,7 @@ class SessionEngine:
             AnswerQuestion: self.answer,
             ListSessions: self.list,
             ReadStream: self.read_stream,
-            **self.games.handlers(),
+            **self.hosted.handlers(),
         }
         handler = handlers.get(type(message))
         if handler is None:

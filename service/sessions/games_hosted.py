@@ -26,6 +26,8 @@ from typing import TYPE_CHECKING, Any, Literal
 from pydantic import BaseModel
 
 from showme.schema.events import Event, GameEnded, Lesson, MovePlayed
+from showme.schema.game import UnknownGameError
+from showme.schema.game_file import GameFileError
 from showme.schema.notation import format_board
 from showme.schema.wire import (
     CommittedEvent,
@@ -107,7 +109,11 @@ class HostedGames:
         state = self._state(m.learner, caller)
         if isinstance(state, ErrorReply):
             return state
-        if state.game != m.game:
+        try:
+            game = self.engine.games.resolve(m.game)  # a name, as dialogd takes games
+        except (UnknownGameError, GameFileError) as error:
+            return ErrorReply(code="unknown_game", message=str(error))
+        if state.game != game:
             message = f"learner {m.learner!r} learned {state.game}, not {m.game}"
             return ErrorReply(code="learner_mismatch", message=message)
         if len(m.opponent) > 64:

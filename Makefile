@@ -29,7 +29,7 @@ lint: $(STAMP)
 	cd $(TYPECHECK) && ../$(BIN)/mypy --config-file ../pyproject.toml -p showme
 
 # The learning figures of the README: every game and variant, every policy, with the
-# simulated teacher, with it at noise 0.1, and with the yes-sayer.
+# simulated teacher, with it at noise 0.1 and 0.2, and with the yes-sayer.
 SMALL_GAMES := connect4 tictactoe gobblet connect4-straight tictactoe-4x4 connect5
 LARGE_GAMES := quarto quarto-squares gomoku
 LEARN := build/learn
@@ -39,7 +39,8 @@ bench-learn: $(STAMP)
 	  n=20; case " $(LARGE_GAMES) " in *" $$game "*) n=10;; esac; \
 	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --json > $(LEARN)/$$game-1-sim.json; \
 	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --noise 0.1 --json > $(LEARN)/$$game-2-noise.json; \
-	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --teacher yes --json > $(LEARN)/$$game-3-yes.json; \
+	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --noise 0.2 --json > $(LEARN)/$$game-3-noise.json; \
+	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --teacher yes --json > $(LEARN)/$$game-4-yes.json; \
 	done
 	$(BIN)/python tools/learn_table.py $$(ls $(LEARN)/*.json)
 

@@ -3,7 +3,8 @@
     python tools/learn_table.py build/learn/*.json
 
 Each file is the JSON list of one `showme eval ... --json` run; rows come out by game,
-then condition (sim, sim with noise, yes), then policy.
+then condition (sim, sim with noise 0.1 and 0.2, yes), then policy. A row from before
+`decide_ms_median` was reported leaves that cell empty.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ COLUMNS = (
     "precision_mean",
     "full_knowledge_rate",
     "sessions_per_s",
+    "decide_ms_median",
 )
 
 
@@ -38,7 +40,7 @@ def main(paths: list[str]) -> None:
     print("| " + " | ".join(COLUMNS) + " |")
     print("|" + "---|" * len(COLUMNS))
     for row in rows:
-        print("| " + " | ".join(cell(row[c]) for c in COLUMNS) + " |")
+        print("| " + " | ".join(cell(row.get(c, "")) for c in COLUMNS) + " |")
 
 
 if __name__ == "__main__":

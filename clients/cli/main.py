@@ -29,7 +29,7 @@ from showme.service.dialog.policies import POLICIES, PolicyCannotRunError, Unkno
 from showme.service.sessions.local import SessionRefused
 from showme.service.store import StoreError
 
-EVAL_POLICIES = ("best", "semi-random", "visual")
+EVAL_POLICIES = ("best", "semi-random", "visual", "learned")
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
@@ -129,6 +129,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
         "precision_mean",
         "full_knowledge_rate",
         "sessions_per_s",
+        "decide_ms_median",
         *(("play_score",) if args.play else ()),
     )
     for column in columns:
@@ -302,6 +303,9 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")
     schema.set_defaults(run=cmd_schema)
     store_commands.register(sub)
+    from showme.clients.cli.train_commands import register as register_train
+
+    register_train(sub)
     from showme.clients.web.command import register as register_web
 
     register_web(sub)

@@ -8,15 +8,20 @@ against the simulated teacher, as `showme eval` does, and draws coverage by exch
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from showme.schema.game import game_spec
 from showme.service.dialog.policies import POLICIES
 from showme.service.knowledge.learner import LearnerState, evolve
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 SUFFIXES = (".png", ".svg", ".pdf")
-EVAL_POLICIES = ("best", "semi-random", "visual")
+EVAL_POLICIES = ("best", "semi-random", "visual", "learned")
 
 
 class PlotError(ValueError):
@@ -50,11 +55,28 @@ def session_state(db: str | None, session_id: str) -> LearnerState:
     return state
 
 
+def _training(path: Path) -> Figure:
+    from showme.clients.plots import figures
+
+    try:
+        data = json.loads(path.read_text())
+        curve, validation = data["curve"], data["validation_return"]
+    except (OSError, ValueError, KeyError) as error:
+        raise PlotError(f"{path}: not a policy file of showme train-policy ({error})") from None
+    title = (
+        f"Training the learned policy: {data['episodes']} episodes, seed {data['seed']}, "
+        f"held out {data['held_out']}"
+    )
+    return figures.training_figure(curve, validation, title)
+
+
 def cmd_plot(args: argparse.Namespace) -> int:
     from showme.clients.plots import figures
 
     try:
-        if args.figure == "learning":
+        if args.figure == "training":
+            figure = _training(args.policy_file)
+        elif args.figure == "learning":
             from showme.clients.simulated.curves import learning_curve
 
             game_spec(args.game)
@@ -108,6 +130,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     learning.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence per answer")
     learning.add_argument("--episodes", type=int, default=20, help="sessions per policy")
     learning.add_argument("--seed", type=int, default=1, help="episode i runs seed + i")
+    training = kinds.add_parser("training", help="a training run of the learned policy")
+    training.add_argument(
+        "policy_file", type=Path, help="a file of showme train-policy (its curve is in it)"
+    )
     for one in kinds.choices.values():
         one.add_argument("-o", "--output", type=_output, required=True, help="the file to write")
         one.add_argument("--dpi", type=int, default=150, help="resolution of a PNG")

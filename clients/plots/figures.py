@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyBboxPatch
 
@@ -27,7 +28,12 @@ COMPONENT_COLOURS = {
     "coordinate": "#64748b",
 }
 COLOUR_WORDS = {"yellow": "#facc15", "red": "#dc2626", "blue": "#2563eb", "orange": "#f97316"}
-POLICY_STYLES = {"best": "#2563eb", "semi-random": "#ea580c", "visual": "#16a34a"}
+POLICY_STYLES = {
+    "best": "#2563eb",
+    "semi-random": "#ea580c",
+    "visual": "#16a34a",
+    "learned": "#7c3aed",
+}
 
 
 def piece_colour(spec: GameSpec) -> str:
@@ -135,4 +141,31 @@ def learning_figure(curves: Sequence[Curve], title: str) -> Figure:
         axes.set_ylim(-0.03, 1.03)
         axes.grid(alpha=0.3)
     top.legend(loc="lower right")
+    return figure
+
+
+def training_figure(curve: Sequence[float], validation: dict[str, Any], title: str) -> Figure:
+    """A training run of the learned policy: each episode's return (dots) and its moving
+    mean, and the validation return of each round against `best`'s imitation."""
+    figure = Figure(figsize=(7.5, 5.5), layout="constrained")
+    top, bottom = figure.subplots(2, 1)
+    figure.suptitle(title, fontsize=12)
+    episodes = range(1, len(curve) + 1)
+    top.plot(episodes, curve, ".", markersize=2, alpha=0.3, color="#64748b", label="episode")
+    window = max(1, len(curve) // 30)
+    if len(curve) >= window:
+        kernel = [1.0 / window] * window
+        smooth = np.convolve(np.asarray(curve, dtype=float), kernel, mode="valid")
+        top.plot(range(window, len(curve) + 1), smooth, color="#2563eb", label="moving mean")
+    top.set_xlabel("training episode")
+    top.set_ylabel("return")
+    top.grid(alpha=0.3)
+    top.legend(loc="lower right")
+    rounds = validation["rounds"]
+    bottom.plot(range(len(rounds)), rounds, marker="o", color="#2563eb", label="learned")
+    bottom.axhline(validation["imitation"], color="#ea580c", linestyle="--", label="best")
+    bottom.set_xlabel("round (0: best's imitation)")
+    bottom.set_ylabel("validation return (mean)")
+    bottom.grid(alpha=0.3)
+    bottom.legend(loc="lower right")
     return figure

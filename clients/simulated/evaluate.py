@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from statistics import mean
+from statistics import mean, median
 from typing import Any
 
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
+from showme.schema.events import TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.knowledge.learner import LearnerState
 
@@ -26,13 +27,16 @@ def evaluate(
     play: int = 0,
     play_depth: int = 4,
 ) -> dict[str, Any]:
-    """The policy's learning figures; with `play`, also its `play_score` against the
+    """The policy's learning figures, and `decide_ms_median`, the median time the engine
+    took to decide a question (the policy and the question's boards, as recorded in every
+    exchange); with `play`, also its `play_score` against the
     reference (`match.play_score`), which is not part of `sessions_per_s`."""
     turns: list[int] = []
     learners: list[LearnerState] = []
     coverage: list[float] = []
     precision: list[float] = []
     full = 0
+    decide_ms: list[float] = []
     started = time.perf_counter()
     for episode in range(episodes):
         result = run_session(
@@ -50,6 +54,11 @@ def evaluate(
         coverage.append(report["coverage"])
         precision.append(report["precision"])
         full += bool(report["full_knowledge"])
+        decide_ms += [
+            e.timings["decide_ms"]
+            for e in result.events
+            if isinstance(e, TurnExchanged) and "decide_ms" in e.timings
+        ]
         if progress:
             progress()
     elapsed = time.perf_counter() - started
@@ -66,6 +75,7 @@ def evaluate(
         "precision_mean": mean(precision),
         "full_knowledge_rate": full / episodes,
         "sessions_per_s": episodes / elapsed if elapsed > 0 else float("inf"),
+        "decide_ms_median": median(decide_ms) if decide_ms else 0.0,
     }
     if play:
         from showme.clients.simulated.match import play_score  # only when asked: it is heavy

@@ -9,6 +9,7 @@
 * `best`: the question with the most expected knowledge, compound ones included; stops
   when nothing is left to learn or a turn costs more than it can teach.
 * `play`: the one learning turn a game left behind (`lessons`).
+* `learned`: question values learned in simulation (`learned_policy`).
 """
 
 from __future__ import annotations
@@ -149,12 +150,20 @@ def best(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     return worth
 
 
+def learned(state: LearnerState, rng: SeededDraws) -> Candidate | None:
+    """`learned_policy.learned`, imported on first use: that module builds on `best`'s."""
+    from showme.service.dialog.learned_policy import learned as decide
+
+    return decide(state, rng)
+
+
 POLICIES: dict[str, Policy] = {
     "scripted": scripted,
     "semi-random": semi_random,
     "visual": visual,
     "best": best,
     "play": from_play,
+    "learned": learned,
 }
 
 

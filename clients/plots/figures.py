@@ -164,6 +164,7 @@ def training_figure(curve: Sequence[float], validation: dict[str, Any], title: s
     rounds = validation["rounds"]
     bottom.plot(range(len(rounds)), rounds, marker="o", color="#2563eb", label="learned")
     bottom.axhline(validation["imitation"], color="#ea580c", linestyle="--", label="best")
+    bottom.set_xticks(range(len(rounds)))
     bottom.set_xlabel("round (0: best's imitation)")
     bottom.set_ylabel("validation return (mean)")
     bottom.grid(alpha=0.3)

@@ -6,7 +6,8 @@ worse than `best` (about half the return on validation episodes). So the policy 
 *advantages* over a base policy instead, by rollouts in `DialogEnv`:
 
 1. Play an episode with the base policy (the first round: `best`, imitated exactly).
-2. At a few of its states, try every allowed slot: ask it (or finish), then let the base
+2. At a few of its states, try every slot the policy decides among (finish, `best`'s pick,
+   verifying an answer: `learned_policy.decisions`): ask it (or finish), then let the base
    policy go on to the end, on a clone of the episode so the teacher's draws are shared
    (common random numbers). The slot's advantage is its return minus the base choice's.
 3. Fit a linear advantage on the difference of Q-features (ridge: shrunk towards "no
@@ -39,14 +40,14 @@ from showme.service.dialog.learned_policy import (
     Q_SIZE,
     SLOTS,
     choose,
+    decisions,
     imitation_weights,
-    mask,
     q_features,
 )
 
 RIDGE = 20.0
 #: States per episode at which every allowed slot is tried.
-BRANCH_STATES = 2
+BRANCH_STATES = 3
 #: What a deviation from `best`'s pick must be expected to gain, tried from the least:
 #: a linear fit of rare gains has false positives, and a larger margin keeps fewer.
 MARGINS = (TURN_PENALTY / 2, 3 * TURN_PENALTY, 6 * TURN_PENALTY)
@@ -96,7 +97,7 @@ def play_episode(
     while True:
         base = choose(vector, weights)
         if samples is not None and turn in branch_at:
-            allowed = [s for s, ok in enumerate(mask(vector)) if ok and s != base]
+            allowed = [s for s in decisions(vector) if s != base]
             if allowed:
                 base_return = branch(env, weights, vector, base)
                 base_x = np.asarray(q_features(vector, base))

@@ -267,13 +267,27 @@ def imitation_weights() -> tuple[float, ...]:
     return tuple(weights)
 
 
-def choose(vector: Sequence[float], weights: Sequence[float]) -> int:
-    """The slot with the highest value among the unmasked ones (ties: the lower slot)."""
+def decisions(vector: Sequence[float]) -> list[int]:
+    """The slots the policy chooses among: finish, `best`'s pick, and verifying what was
+    heard. What to ask next stays `best`'s; what is learned is when to stop and when to
+    check (tried on every allowed slot, the learned choice of question mostly added
+    turns: a linear fit of rare small gains has false positives)."""
+    g = len(GLOBAL_FEATURES)
+    w = len(SLOT_FEATURES)
+    pick = SLOT_FEATURES.index("best_pick")
     allowed = mask(vector)
+    return [
+        slot
+        for slot, ok in enumerate(allowed)
+        if ok
+        and (slot == 0 or SLOTS[slot].startswith("verify:") or vector[g + slot * w + pick] > 0.5)
+    ]
+
+
+def choose(vector: Sequence[float], weights: Sequence[float]) -> int:
+    """The slot of `decisions` with the highest value (ties: the lower slot)."""
     best_slot, best_value = 0, float("-inf")
-    for slot, ok in enumerate(allowed):
-        if not ok:
-            continue
+    for slot in decisions(vector):
         value = sum(a * b for a, b in zip(q_features(vector, slot), weights, strict=True))
         if value > best_value + 1e-12:
             best_slot, best_value = slot, value

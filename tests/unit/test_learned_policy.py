@@ -85,6 +85,9 @@ def test_training_is_reproducible_from_the_seed(tmp_path: Path) -> None:
     assert data["held_out"] == HELD_OUT and len(data["curve"]) == 4
     other = train(4, 6, rounds=2, validation=2)
     assert other["curve"] != data["curve"]  # another seed, other episodes
+    picture = tmp_path / "curve.png"
+    assert main(["plot", "training", str(one), "-o", str(picture)]) == 0
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def _asked_again(game: str, noise: float, seeds: range) -> float:

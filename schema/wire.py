@@ -52,7 +52,9 @@ class StartSession(_Wire):
     type: Literal["StartSession"] = "StartSession"
     learner: str = Field(description="whose knowledge: 1-64 of A-Z a-z 0-9 . _ -, first not . _ -")
     game: str = Field(default="connect4", description="a game's name (`showme games`)")
-    policy: str = Field(default="best", description="best, semi-random, visual or scripted")
+    policy: str = Field(
+        default="best", description="best, semi-random, visual, scripted or learned"
+    )
     seed: int = 0
     params: dict[str, Any] = Field(
         default={}, description="SessionParams: p_u, max_turns, noise (at most 4 KiB)"

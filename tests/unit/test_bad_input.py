@@ -22,7 +22,8 @@ from showme.service.knowledge.learner import replay
         ),
         (
             ["eval", "--policy", "greedy"],
-            "unknown policy 'greedy': choose one of scripted, semi-random, visual, best, play",
+            "unknown policy 'greedy': choose one of scripted, semi-random, visual, best, play, "
+            "learned",
         ),
     ],
 )

@@ -9,6 +9,7 @@ from gymnasium.utils.env_checker import check_env
 
 from showme.clients.cli.main import main
 from showme.clients.simulated.dialog_env import HELD_OUT, TRAINING_GAMES, DialogEnv, TeacherDraw
+from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.train_policy import train
@@ -113,3 +114,13 @@ def test_a_teacher_who_contradicts_themselves_is_asked_again_and_a_reliable_one_
     answering wrongly one time in five it checks what it heard."""
     assert _asked_again(game, 0.0, range(8)) == 0.0
     assert _asked_again(game, 0.2, range(8)) > 0.0
+
+
+def test_learned_stops_a_noisy_dialog_sooner_than_best_at_equal_knowledge() -> None:
+    """What training found: when answers have contradicted each other, asking the noisy
+    teacher for yet another way to win mostly costs turns."""
+    best = evaluate("connect4", "best", 20, seed=1, noise=0.2)
+    learned = evaluate("connect4", "learned", 20, seed=1, noise=0.2)
+    assert learned["turns_mean"] < best["turns_mean"]
+    assert learned["coverage_mean"] >= best["coverage_mean"]
+    assert learned["full_knowledge_rate"] >= best["full_knowledge_rate"]

@@ -1,6 +1,11 @@
 """Print the learning figures of `make bench-learn` as the README's Markdown table.
 
     python tools/learn_table.py build/learn/*.json
+    python tools/learn_table.py --compare learned best build/learn/*.json
+
+With `--compare A B`, one row per game and condition instead: A's and B's turns,
+coverage, precision and full knowledge side by side, and a verdict: `better` (no less
+knowledge in fewer turns, or more knowledge in no more), `same`, or `worse`.
 
 Each file is the JSON list of one `showme eval ... --json` run; rows come out by game,
 then condition (sim, sim with noise 0.1 and 0.2, yes), then policy. A row from before
@@ -43,5 +48,45 @@ def main(paths: list[str]) -> None:
         print("| " + " | ".join(cell(row.get(c, "")) for c in COLUMNS) + " |")
 
 
+KNOWLEDGE = ("coverage_mean", "precision_mean", "full_knowledge_rate")
+EPSILON = 1e-9
+
+
+def verdict(a: dict[str, float], b: dict[str, float]) -> str:
+    """How A's row stands against B's, knowledge first, then turns."""
+    more = any(a[k] > b[k] + EPSILON for k in KNOWLEDGE)
+    less = any(a[k] < b[k] - EPSILON for k in KNOWLEDGE)
+    fewer = a["turns_mean"] < b["turns_mean"] - EPSILON
+    longer = a["turns_mean"] > b["turns_mean"] + EPSILON
+    if not less and (fewer or (more and not longer)):
+        return "better"
+    if not less and not more and not longer:
+        return "same"
+    if more and not less:
+        return "more knowledge, more turns"
+    return "worse"
+
+
+def compare(first: str, second: str, paths: list[str]) -> None:
+    rows = [row for path in paths for row in json.loads(Path(path).read_text())]
+    by_key = {(r["game"], r["teacher"], r["noise"], r["policy"]): r for r in rows}
+    header = ["game", "teacher", "noise", "turns", "coverage", "precision", "full", "verdict"]
+    print("| " + " | ".join(header) + f" |\n|{'---|' * len(header)}")
+    print(f"<!-- each cell: {first} / {second} -->")
+    for game, teacher, noise, policy in by_key:
+        if policy != first or (game, teacher, noise, second) not in by_key:
+            continue
+        a, b = by_key[(game, teacher, noise, first)], by_key[(game, teacher, noise, second)]
+        pairs = [
+            f"{cell(a[c])} / {cell(b[c])}"
+            for c in ("turns_mean", "coverage_mean", "precision_mean", "full_knowledge_rate")
+        ]
+        cells = [game, teacher, cell(noise), *pairs, verdict(a, b)]
+        print("| " + " | ".join(cells) + " |")
+
+
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    if sys.argv[1:2] == ["--compare"]:
+        compare(sys.argv[2], sys.argv[3], sys.argv[4:])
+    else:
+        main(sys.argv[1:])

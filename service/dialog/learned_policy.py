@@ -1,7 +1,8 @@
 """`learned`: a dialog policy whose question values were learned offline in simulation.
 
 `best` is greedy with hand-set priors and a fixed turn cost. This policy scores the same
-candidates, plus *verification* questions (a settled component asked once more), with a
+candidates (and `best`'s picture that checks a rule before it is left, `verification`),
+plus *verification* questions (a settled component asked once more), with a
 linear Q-function over features of the belief state and of the dialog so far: best's own
 expected knowledge and choice, the prior, the question's kind, the turn, and a running
 estimate of how reliable the teacher is (answers that contradicted each other, answers
@@ -34,6 +35,7 @@ from showme.service.dialog.actions import (
     verbal_candidates,
 )
 from showme.service.dialog.policies import TURN_COST, expected_knowledge
+from showme.service.dialog.verification import verification
 from showme.service.knowledge.beliefs import resolved
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -60,6 +62,7 @@ SLOTS: tuple[str, ...] = (
     "verify:rotate",
     "verify:permute",
     "verify:property",
+    "verify:picture",
 )
 SLOT_INDEX = {name: i for i, name in enumerate(SLOTS)}
 #: Per slot: present, expected knowledge (squashed), worth a turn to best, best's pick,
@@ -184,7 +187,13 @@ def observe(state: LearnerState) -> Observation:
     values = [expected_knowledge(state, c, known_now) for c in questions]
     best_index = max(range(len(values)), key=lambda i: (values[i], -i)) if values else -1
     top = values[best_index] if values else 0.0
-    best_finishes = top <= TURN_COST
+    worth = questions[best_index] if values and top > TURN_COST else None
+    # `best` checks with a picture before it leaves a rule (or says goodbye): that
+    # picture is then its pick, in a slot of its own.
+    picture = None
+    if worth is None or isinstance(worth.act, RequestNewWinCondition):
+        picture = verification(state)
+    best_finishes = worth is None and picture is None
     slots: list[Candidate | None] = [None] * len(SLOTS)
     blocks = [[0.0] * len(SLOT_FEATURES) for _ in SLOTS]
     chosen_value = [-1.0] * len(SLOTS)
@@ -204,7 +213,10 @@ def observe(state: LearnerState) -> Observation:
         prior = 1.0
         for e in candidate.effects:
             prior *= prior_of(state, e.component, e.position)
-        put(slot_of(candidate), candidate, value, i == best_index and not best_finishes, prior)
+        pick = i == best_index and worth is not None and picture is None
+        put(slot_of(candidate), candidate, value, pick, prior)
+    if picture is not None:
+        put("verify:picture", picture, 0.0, True, 1.0)
     for candidate in verification_candidates(state):
         e = candidate.effects[0]
         put(candidate.category, candidate, 0.0, False, prior_of(state, e.component, e.position))

@@ -37,6 +37,7 @@ from showme.schema.acts import (
 )
 from showme.schema.events import SessionStarted, SpokenAct, TurnExchanged
 from showme.schema.game import game_spec
+from showme.service.dialog.actions import Candidate
 from showme.service.dialog.learned_policy import OBS_SIZE, SLOTS, Observation, mask, observe
 from showme.service.dialog.manager import decide_answer
 from showme.service.knowledge.denotation import denote
@@ -56,7 +57,7 @@ TRAINING_GAMES: tuple[tuple[str, float], ...] = (
 #: The variant no episode of training ever sees, so the figures show how the policy
 #: carries over to a game whose false generalisation it was not trained on.
 HELD_OUT = "connect4-straight"
-TURN_PENALTY = 0.05
+TURN_PENALTY = 0.02
 MAX_TURNS = 40
 
 
@@ -154,6 +155,10 @@ class DialogEnv(gym.Env[np.ndarray, Any]):
         twin._draws = random.Random()
         twin._draws.setstate(self._draws.getstate())
         return twin
+
+    def candidate(self, action: int) -> Candidate | None:
+        """The question behind a slot of the last observation (None: masked, or finish)."""
+        return self._observation.candidates[action] if self._observation else None
 
     def _obs(self) -> tuple[np.ndarray, dict[str, Any]]:
         self._observation = observe(self.state)

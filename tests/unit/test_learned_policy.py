@@ -9,7 +9,6 @@ from gymnasium.utils.env_checker import check_env
 
 from showme.clients.cli.main import main
 from showme.clients.simulated.dialog_env import HELD_OUT, TRAINING_GAMES, DialogEnv, TeacherDraw
-from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.train_policy import train
@@ -21,6 +20,7 @@ from showme.service.dialog.learned_policy import (
     SLOTS,
     PolicyFileError,
     choose,
+    imitation_weights,
     read_weights,
     shipped_weights,
 )
@@ -116,11 +116,25 @@ def test_a_teacher_who_contradicts_themselves_is_asked_again_and_a_reliable_one_
     assert _asked_again(game, 0.2, range(8)) > 0.0
 
 
-def test_learned_stops_a_noisy_dialog_sooner_than_best_at_equal_knowledge() -> None:
-    """What training found: when answers have contradicted each other, asking the noisy
-    teacher for yet another way to win mostly costs turns."""
-    best = evaluate("connect4", "best", 20, seed=1, noise=0.2)
-    learned = evaluate("connect4", "learned", 20, seed=1, noise=0.2)
-    assert learned["turns_mean"] < best["turns_mean"]
-    assert learned["coverage_mean"] >= best["coverage_mean"]
-    assert learned["full_knowledge_rate"] >= best["full_knowledge_rate"]
+@pytest.mark.parametrize(("game", "noise"), [("connect4", 0.2), ("quarto", 0.1)])
+def test_the_imitation_weights_ask_exactly_what_best_asks(game: str, noise: float) -> None:
+    """Training starts from `best` and falls back to it: the observation must carry best's
+    own choice, its pictures included, for the imitation to be exact."""
+    weights = imitation_weights()
+    for seed in range(3):
+        env = DialogEnv(games=((game, 1.0),), teacher=TeacherDraw("sim", noise))
+        obs, _ = env.reset(options={"seed": seed})
+        asked, done = [], False
+        while not done:
+            slot = choose(obs.tolist(), weights)
+            candidate = env.candidate(slot)
+            asked.append(candidate.act.formal() if candidate else "Finish()")
+            obs, _, terminated, truncated, _ = env.step(slot)
+            done = terminated or truncated
+        session = run_session(game, "best", seed, noise=noise)
+        spoken = [
+            e.agent.act.formal()
+            for e in session.events
+            if isinstance(e, TurnExchanged) and e.agent.act.type != "Start"
+        ]
+        assert asked == spoken

@@ -127,7 +127,7 @@ def test_eval_judges_learning_by_play(capsys: pytest.CaptureFixture[str]) -> Non
     argv = ["eval", "--game", "connect4", "--episodes", "2", "--seed", "1"]
     assert main([*argv, "--play", "20", "--depth", "2", "--json"]) == 0
     rows = {r["policy"]: r for r in json.loads(capsys.readouterr().out)}
-    assert set(rows) == {"best", "semi-random", "visual"}
+    assert set(rows) == {"best", "semi-random", "visual", "learned"}
     # Full knowledge plays the reference even; one kind of line loses to it.
     assert rows["best"]["play_score"] >= 0.35
     assert rows["visual"]["play_score"] < rows["best"]["play_score"]

@@ -39,6 +39,7 @@ from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
 from showme.service.dialog.nl import robot_says, teacher_says
 from showme.service.dialog.policies import policy_named
+from showme.service.dialog.verification import checks_several, outvoted
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.draws import SeededDraws
@@ -172,11 +173,14 @@ def _belief_events(state: LearnerState, turn: int, act: RobotAct, yes: bool) -> 
     if len(effects) > 1 and not yes and not getattr(act, "visual", False):
         return []  # a "no" to a compound question says only that not everything holds
     events: list[Event] = []
+    several = checks_several(act, effects)
     for e in effects:
         before = state.rule(e.rule).belief(e.component, e.position) or BeliefValue()
         raise_it = yes == (e.sign > 0)
         weight = e.weight if raise_it else 1.0
         after = update(before, raise_it, state.p_u * weight)
+        if several and not yes:
+            after = outvoted(state, (e.component, e.position), before, after)
         events.append(
             BeliefUpdated(
                 session_id=state.session_id or "",

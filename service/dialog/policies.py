@@ -26,7 +26,7 @@ from showme.service.dialog.actions import (
     visual_candidates,
 )
 from showme.service.dialog.lessons import from_play
-from showme.service.dialog.verification import verification
+from showme.service.dialog.verification import revisit, verification
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -137,6 +137,9 @@ def expected_knowledge(
 
 
 def best(state: LearnerState, rng: SeededDraws) -> Candidate | None:
+    again = revisit(state)  # a demonstration known but for its features: doubt them first
+    if again is not None:
+        return again
     candidates = verbal_candidates(state)
     known_now = len(state.recognised()) if state.rules else 0
     scored = [(expected_knowledge(state, c, known_now), -i, c) for i, c in enumerate(candidates)]

@@ -37,16 +37,25 @@ Where one wrong "no" would lose whole ways to win (a rule that may neither move 
 turn, shared pieces that must agree in two features), "there is no other way to win" is
 believed the second time it is said (`learner._heard_no_more`).
 
-A picture that agrees adds a second agreeing answer to every belief it checks; one that
-disagrees turns each into a contradiction, which the dialog settles by asking its verbal
-question again (`actions.doubtful`).
+A picture that agrees adds a second agreeing answer to every belief it checks. One that
+disagrees says only that one of them is wrong (or the picture's answer is): it counts
+against each, and a belief heard once is turned and asked again in words
+(`actions.doubtful`), while one heard twice the same way is kept (`outvoted`): the
+picture's one answer never outweighs two words. Two and two are settled by a fifth.
+
+A demonstration the robot recognises but for its features (a square sharing the shape
+where the first square's rule wants the colour) says that a narrowing feature belief is
+wrong ("no other shared feature wins", "its other value does not win"), or the teacher
+would not have shown it: before asking anything about the new rule, the robot shows the
+earlier rule's picture of what that belief denies (`revisit`). Otherwise one wrong "no"
+makes the teacher show square after square, each a new rule asking its features itself.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterator
 
-from showme.schema.acts import RequestInfo
+from showme.schema.acts import RequestInfo, RobotAct
 from showme.schema.events import BeliefValue
 from showme.schema.functions import (
     ANGLES,
@@ -58,7 +67,7 @@ from showme.schema.functions import (
     Translate,
     WinProperty,
 )
-from showme.service.dialog.actions import Candidate, effects_of, prior_of
+from showme.service.dialog.actions import Candidate, Effect, doubtful, effects_of, prior_of
 from showme.service.knowledge.beliefs import believed, denied, resolved, update
 from showme.service.knowledge.denotation import FREE_FEATURES, denote
 from showme.service.knowledge.extension import Moves, closure
@@ -290,3 +299,71 @@ def verification(state: LearnerState) -> Candidate | None:
         or _game_picture(state, rule)
         or next((c for c in _own_pictures(state, rule) if c is not None), None)
     )
+
+
+def checks_several(act: RobotAct, effects: tuple[Effect, ...]) -> bool:
+    """Whether an answer is a verification picture's about more than one belief (the
+    visual policy's single boards are not pictures: their answer is about one shift)."""
+    if not isinstance(act, RequestInfo) or not act.visual or len(effects) < 2:
+        return False
+    return len(act.functions) > 1 or isinstance(act.functions[0], WinProperty | ReplacePieces)
+
+
+def outvoted(
+    state: LearnerState, key: BeliefKey, before: BeliefValue, after: BeliefValue
+) -> BeliefValue:
+    """A belief after a picture of several beliefs disagreed. Where the words heard on it
+    are now in doubt (`actions.doubtful`: it was heard once), it is turned as the picture
+    says until its verbal question is asked again (so that question's boards do not take
+    it for granted). Where two agreeing answers still outvote the picture (which does not
+    say which of its beliefs is wrong), the answer is counted and the belief kept."""
+    if doubtful(state, key, after):
+        return after
+    return BeliefValue(p=before.p, confidence=before.confidence, yes=after.yes, no=after.no)
+
+
+def _shown_but_features(state: LearnerState, rule: Rule) -> Rule | None:
+    """The earlier rule whose moves cover the cells of the demonstration just made (the
+    new rule has heard nothing yet): only its features kept it from being recognised."""
+    spec = state.spec
+    if rule.id == 1 or not spec.piece_features() or spec.owner_feature is not None:
+        return None
+    if any(key[0] != "coordinate" for key in rule.beliefs):
+        return None
+    for earlier in state.rules[: rule.id - 1]:
+        if rule.base.cells in {m.cells for m in earlier.members(spec)}:
+            return earlier
+    return None
+
+
+def revisit(state: LearnerState) -> Candidate | None:
+    """Right after a demonstration recognised but for its features: a picture of what
+    the earlier rule's narrowing feature beliefs deny ("any shared feature", denied or
+    never asked; "the other value wins too"), before the new rule asks its own."""
+    rule = state.current_rule
+    earlier = _shown_but_features(state, rule) if rule is not None else None
+    if earlier is None:
+        return None
+    checks: list[Function] = []
+    if not believed(game_belief(state.rules, ("property", "shared"))):
+        checks.append(WinProperty(feature="shared"))
+    for f in state.spec.piece_features():
+        if believed(earlier.belief("property", f.name)) and denied(
+            earlier.belief("property", f"{f.name}:either")
+        ):
+            checks.append(ReplacePieces(feature=f.name))
+    found = next((c for f in checks if (c := _ask(state, earlier, (f,))) is not None), None)
+    return found or _carry_instead(state, earlier)
+
+
+def _carry_instead(state: LearnerState, earlier: Rule) -> Candidate | None:
+    """A later rule that asked its features itself may have heard them wrong where the
+    first rule did not: "do the features count here as in my first way to win?"."""
+    if earlier.id == 1 or earlier.carries_features():
+        return None
+    act = RequestInfo(
+        player=earlier.player, rule=earlier.id, functions=(WinProperty(feature="as_before"),)
+    )
+    if (earlier.id, act.formal()) in state.asked:
+        return None
+    return Candidate(act, "property", effects_of(state, act))

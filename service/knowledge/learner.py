@@ -173,7 +173,9 @@ def _rule_initialized(state: LearnerState, event: RuleInitialized, version: int)
         player=event.player,
         base=Pattern(pivot=event.pivot, pieces=frozenset(event.pattern)),
     )
-    return replace(state, rules=(*state.rules, rule), version=version)
+    # A new way to win shown: whatever "no other way to win" was heard before was wrong,
+    # so the next one is not believed on the strength of it.
+    return replace(state, rules=(*state.rules, rule), doubted_no_more=False, version=version)
 
 
 def _belief_updated(state: LearnerState, event: BeliefUpdated, version: int) -> LearnerState:

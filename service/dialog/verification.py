@@ -276,13 +276,15 @@ def _longer_and_other(
 
 def _own_pictures(state: LearnerState, rule: Rule) -> Iterator[Candidate | None]:
     """The beliefs with a picture of their own: "one fewer wins too", "any shared
-    feature", "the other value wins too"."""
+    feature", "the other value wins too". A game's belief is shown on the rule that
+    holds it, so that every answer about it counts on the one belief (asked on the
+    current rule, a "no" there would outweigh two yeses on an earlier one)."""
     quantity = state.game_belief_rule("property", "quantity")
     if quantity is not None and _worth_checking(state, quantity, ("property", "quantity")):
-        yield _ask(state, rule, (RemovePiece(position=min(rule.base.cells)),))
+        yield _ask(state, quantity, (RemovePiece(position=min(quantity.base.cells)),))
     shared = state.game_belief_rule("property", "shared")
     if shared is not None and _worth_checking(state, shared, ("property", "shared")):
-        yield _ask(state, rule, (WinProperty(feature="shared"),))
+        yield _ask(state, shared, (WinProperty(feature="shared"),))
     for f in state.spec.piece_features():
         if _worth_checking(state, rule, ("property", f"{f.name}:either")):
             yield _ask(state, rule, (ReplacePieces(feature=f.name),))
@@ -344,15 +346,16 @@ def revisit(state: LearnerState) -> Candidate | None:
     earlier = _shown_but_features(state, rule) if rule is not None else None
     if earlier is None:
         return None
-    checks: list[Function] = []
+    checks: list[tuple[Rule, Function]] = []
     if not believed(game_belief(state.rules, ("property", "shared"))):
-        checks.append(WinProperty(feature="shared"))
+        holder = state.game_belief_rule("property", "shared") or earlier
+        checks.append((holder, WinProperty(feature="shared")))
     for f in state.spec.piece_features():
         if believed(earlier.belief("property", f.name)) and denied(
             earlier.belief("property", f"{f.name}:either")
         ):
-            checks.append(ReplacePieces(feature=f.name))
-    found = next((c for f in checks if (c := _ask(state, earlier, (f,))) is not None), None)
+            checks.append((earlier, ReplacePieces(feature=f.name)))
+    found = next((c for r, f in checks if (c := _ask(state, r, (f,))) is not None), None)
     return found or _carry_instead(state, earlier)
 
 

@@ -174,6 +174,8 @@ def carried_features(
     any_shared = believed(game_belief(rules, ("property", "shared")))
     mattered = names - first.free_features(spec)
     relevant = shared_in(spec, rule.base) & (names if any_shared else mattered)
+    if not relevant:  # no feature that counts is shared here: only the pieces shown win
+        return frozenset(), frozenset()
     either = relevant if any_shared else first.either_value(spec) & relevant
     return names - relevant, either
 

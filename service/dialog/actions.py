@@ -123,12 +123,11 @@ def prior_of(state: LearnerState, component: str, position: str) -> float:
 def doubtful(state: LearnerState, key: tuple[str, str], value: BeliefValue | None) -> bool:
     """Worth hearing once more: one answer against what the robot expected, or answers
     that disagree with no two on one side yet. A teacher may be wrong: a surprise is
-    checked before it changes everything, and a contradiction is settled by a third (two
-    and two, after a picture that disagreed with both words, by a fifth)."""
+    checked before it changes everything, and a contradiction is settled by a third."""
     if value is None or not resolved(value):
         return False
     if value.yes and value.no:
-        return max(value.yes, value.no) < 2 or value.yes == value.no
+        return max(value.yes, value.no) < 2
     expected = prior_of(state, *key)
     surprising = (value.no == 1 and expected > 0.5) or (value.yes == 1 and expected < 0.5)
     return value.yes + value.no == 1 and surprising

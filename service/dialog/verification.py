@@ -41,7 +41,7 @@ A picture that agrees adds a second agreeing answer to every belief it checks. O
 disagrees says only that one of them is wrong (or the picture's answer is): it counts
 against each, and a belief heard once is turned and asked again in words
 (`actions.doubtful`), while one heard twice the same way is kept (`outvoted`): the
-picture's one answer never outweighs two words. Two and two are settled by a fifth.
+picture's one answer never outweighs two words.
 
 A demonstration the robot recognises but for its features (a square sharing the shape
 where the first square's rule wants the colour) says that a narrowing feature belief is

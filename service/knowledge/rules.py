@@ -174,8 +174,8 @@ def carried_features(
     any_shared = believed(game_belief(rules, ("property", "shared")))
     mattered = names - first.free_features(spec)
     relevant = shared_in(spec, rule.base) & (names if any_shared else mattered)
-    if not relevant:  # no feature that counts is shared here: only the pieces shown win
-        return frozenset(), frozenset()
+    if not relevant and spec.owner_feature is None and (any_shared or mattered):
+        return frozenset(), frozenset()  # what counts is not shared here: only these pieces
     either = relevant if any_shared else first.either_value(spec) & relevant
     return names - relevant, either
 

@@ -35,7 +35,7 @@ from showme.service.dialog.actions import (
     verbal_candidates,
 )
 from showme.service.dialog.policies import TURN_COST, expected_knowledge
-from showme.service.dialog.verification import verification
+from showme.service.dialog.verification import revisit, verification
 from showme.service.knowledge.beliefs import resolved
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -188,10 +188,11 @@ def observe(state: LearnerState) -> Observation:
     best_index = max(range(len(values)), key=lambda i: (values[i], -i)) if values else -1
     top = values[best_index] if values else 0.0
     worth = questions[best_index] if values and top > TURN_COST else None
-    # `best` checks with a picture before it leaves a rule (or says goodbye): that
-    # picture is then its pick, in a slot of its own.
-    picture = None
-    if worth is None or isinstance(worth.act, RequestNewWinCondition):
+    # `best` checks with a picture before it leaves a rule (or says goodbye), or right
+    # after a demonstration known but for its features (`revisit`): that picture is then
+    # its pick, in a slot of its own.
+    picture = revisit(state)
+    if picture is None and (worth is None or isinstance(worth.act, RequestNewWinCondition)):
         picture = verification(state)
     best_finishes = worth is None and picture is None
     slots: list[Candidate | None] = [None] * len(SLOTS)

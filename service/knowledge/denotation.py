@@ -88,7 +88,15 @@ def shifted_patterns(
     if moves.any():
         moves = moves.union(held)
     members = closure(base, moves, spec.rows, spec.cols)
-    return sorted(members, key=lambda m: (m != base, m.key()))
+    return [base, *(m for m in _by_key(members) if m != base)]
+
+
+@lru_cache(maxsize=1 << 12)
+def _by_key(members: frozenset[Pattern]) -> tuple[Pattern, ...]:
+    """A closure's members in the order of what they show; one closure serves every
+    translation of a base (`extension.closure`), so it is sorted once for all of them.
+    With the base put first, this is the order of (not the base, key), ties as found."""
+    return tuple(sorted(members, key=Pattern.key))
 
 
 def reduced(base: Pattern, position: int | None = None) -> list[list[Placement]]:

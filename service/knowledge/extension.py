@@ -65,7 +65,28 @@ def _neighbours(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pat
 def closure(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Pattern]:
     """Fixpoint of the believed moves. Under Translate(All) one member of each shape stands
     for all its translations, so only the first of a shape is translated; every member is
-    still rotated, since rotation about a pivot near the edge can differ."""
+    still rotated, since rotation about a pivot near the edge can differ.
+
+    Under Translate(All) the closure of a base is also the closure of every translation of
+    it (each is in the other's, and a closure is closed), so it is worked out once per
+    shape, from the shape's translation to the board's corner: a demonstration of the same
+    line in another place costs a lookup."""
+    if moves.translate_all:
+        return _shape_closure(_shape(base, cols), moves, rows, cols)
+    return _fixpoint(base, moves, rows, cols)
+
+
+@lru_cache(maxsize=1 << 12)
+def _shape_closure(
+    shape: frozenset[tuple[int, int, str]], moves: Moves, rows: int, cols: int
+) -> frozenset[Pattern]:
+    row0 = -min(d_row for d_row, _, _ in shape)
+    col0 = -min(d_col for _, d_col, _ in shape)
+    pieces = frozenset(((row0 + r) * cols + col0 + c, piece) for r, c, piece in shape)
+    return _fixpoint(Pattern(pivot=row0 * cols + col0, pieces=pieces), moves, rows, cols)
+
+
+def _fixpoint(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Pattern]:
     members = {base}
     frontier = [base]
     translated: set[frozenset[tuple[int, int, str]]] = set()

@@ -30,7 +30,7 @@ from showme.schema.functions import (
 from showme.service.knowledge.beliefs import believed, resolved
 from showme.service.knowledge.denotation import FREE_FEATURES, denote, free_features_of
 from showme.service.knowledge.extension import Moves, closure
-from showme.service.knowledge.geometry import offsets, rotate
+from showme.service.knowledge.geometry import Pattern, offsets, rotate
 from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.rules import GAME_LEVEL, Rule
 from showme.service.knowledge.showing import shows_a_board
@@ -39,6 +39,8 @@ from showme.service.knowledge.showing import shows_a_board
 #: agreeing boards are needed before the robot generalises.
 INDUCTION = 0.35
 SINGLE_BOARD = 0.6
+#: The functions every turn weighs, built (validated) once: they are values.
+PERMUTE, TRANSLATE, ROTATE, ADD_PIECE = Permute(), Translate(), Rotate(), AddPiece()
 
 
 @dataclass(frozen=True)
@@ -173,25 +175,47 @@ def _shows_something_new(state: LearnerState, rule: Rule, functions: tuple[Funct
     building every one of its boards just to ask whether there are any."""
     shifts = tuple(f for f in functions if not isinstance(f, AddPiece))
     if len(shifts) < len(functions) and shifts:
-        other = RequestOtherPlayer(player=rule.player, rule=rule.id)
+        other = _other_player(rule.player, rule.id)
         return _shows_something_new(state, rule, shifts) and bool(denote(state, other)[0])
     permute_alone = len(functions) == 1 and isinstance(functions[0], Permute)
     act = _request(rule.player, rule.id, functions)
     return shows_a_board(state, act, other_than_base=not permute_alone)
 
 
-def _generalising(state: LearnerState, rule: Rule) -> list[Function]:
+def _generalising(state: LearnerState, rule: Rule) -> tuple[Function, ...]:
     """The ShiftBoard functions that can show something new about this rule, alone or
     together: a row that cannot turn where it stands may still turn once moved."""
     spec = state.spec
-    found: list[Function] = [Permute()]
-    moved = closure(rule.base, Moves(translate_all=True), spec.rows, spec.cols)
-    turns = any(rotate(m, a, spec.rows, spec.cols) for m in moved for a in ANGLES)
+    return _shift_functions(rule.base, spec.rows, spec.cols)
+
+
+@lru_cache(maxsize=1 << 12)
+def _shift_functions(base: Pattern, rows: int, cols: int) -> tuple[Function, ...]:
+    """`_generalising` of a base, which is all it depends on: asked every turn, worked out
+    once per demonstration."""
+    found: list[Function] = [PERMUTE]
+    moved = closure(base, Moves(translate_all=True), rows, cols)
+    turns = any(rotate(m, a, rows, cols) for m in moved for a in ANGLES)
     if turns or len(moved) > 1:
-        found.append(Translate())
+        found.append(TRANSLATE)
     if turns:
-        found.append(Rotate())
-    return found
+        found.append(ROTATE)
+    return tuple(found)
+
+
+@lru_cache(maxsize=256)
+def _win_property(feature: str) -> WinProperty:
+    return WinProperty(feature=feature)
+
+
+@lru_cache(maxsize=256)
+def _replace_pieces(feature: str) -> ReplacePieces:
+    return ReplacePieces(feature=feature)
+
+
+@lru_cache(maxsize=1 << 10)
+def _other_player(player: int, rule: int) -> RequestOtherPlayer:
+    return RequestOtherPlayer(player=player, rule=rule)
 
 
 def _shared_relevant(state: LearnerState, rule: Rule) -> list[str]:
@@ -240,19 +264,19 @@ def verbal_candidates(state: LearnerState) -> list[Candidate]:
     if rule is None:
         return found
     shifts = _generalising(state, rule)
-    other = RequestOtherPlayer(player=rule.player, rule=rule.id)
+    other = _other_player(rule.player, rule.id)
     if is_open(state, rule, ("other_player", "no_effect")) and denote(state, other)[0]:
         found.append(Candidate(other, "other_player", effects_of(state, other)))
     groups: list[tuple[Function, ...]] = [(f,) for f in shifts if not isinstance(f, Permute)]
-    groups.append((Permute(),))
-    groups += [(WinProperty(feature=name),) for name in state.spec.property_features]
-    groups += [(ReplacePieces(feature=name),) for name in _shared_relevant(state, rule)]
+    groups.append((PERMUTE,))
+    groups += [(_win_property(name),) for name in state.spec.property_features]
+    groups += [(_replace_pieces(name),) for name in _shared_relevant(state, rule)]
     if _one_feature_settled(state, rule):
-        groups.append((WinProperty(feature="shared"),))
+        groups.append((_win_property("shared"),))
     if _may_carry_features(state, rule):
-        groups.append((WinProperty(feature="as_before"),))
+        groups.append((_win_property("as_before"),))
     groups += list(combinations(shifts, 2))
-    groups += [(AddPiece(), f) for f in shifts]
+    groups += [(ADD_PIECE, f) for f in shifts]
     for functions in groups:
         candidate = _question(state, rule, functions)
         if candidate is not None:

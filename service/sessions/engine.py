@@ -92,7 +92,8 @@ class SessionEngine:
         self._owners: dict[str, str] = {}
         self.turn_steps: list[dict[str, float]] | None = None
         """Where each answered turn's step times go, when someone measures them."""
-        self._outbox: list[tuple[str, CommittedEvent]] = []
+        self._outbox: list[tuple[str, str, int, tuple[Event, ...]]] = []
+        """(owner, learner, version before, events) of each commit not yet published."""
         self.hosted = HostedGames(self)
 
     def handle(self, message: BaseModel, caller: str = DEFAULT_IDENTITY) -> BaseModel:
@@ -171,24 +172,24 @@ class SessionEngine:
         return self.take(row.stream_id, session_id)
 
     def commit(self, live: Live, events: Sequence[Event]) -> None:
+        """Append `events` after the session's state; they wait in the outbox, as they
+        were committed, until `flush` (after the next question) builds and publishes them."""
         first = events[0]
         learner = first.learner if isinstance(first, SessionStarted) else live.state.learner
         before = live.state.version
         live.state = commit(self.store, learner, live.state, events)
-        self._outbox += [
-            (
-                live.owner,
-                CommittedEvent(
-                    learner=learner, session_id=e.session_id, stream_version=before + i, event=e
-                ),
-            )
-            for i, e in enumerate(events, 1)
-        ]
+        if live.state.owner:  # a learner's owner never changes: `owner_of` need not fold
+            self._owners.setdefault(learner, live.state.owner)
+        self._outbox.append((live.owner, learner, before, tuple(events)))
 
     def flush(self) -> None:
         outbox, self._outbox = self._outbox, []
-        for owner, committed in outbox:
-            self.publisher.committed(owner, committed)
+        for owner, learner, before, events in outbox:
+            for version, e in enumerate(events, before + 1):
+                committed = CommittedEvent(
+                    learner=learner, session_id=e.session_id, stream_version=version, event=e
+                )
+                self.publisher.committed(owner, committed)
 
     def owner_of(self, learner: str) -> str:
         """The identity a learner belongs to ('' for a learner nobody has taught)."""

@@ -7,7 +7,7 @@ learner outlives its sessions: a new session starts from every rule and belief b
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 from showme.schema.acts import Finish, Negate, RequestNewWinCondition
@@ -101,8 +101,26 @@ class LearnerState:
         return recognised_patterns(self.spec, self.rules)
 
 
+def _next(state: LearnerState, **changes: Any) -> LearnerState:
+    """`dataclasses.replace` for the one class folded thousands of times a second: a state
+    holds its fields and nothing else (no `__post_init__`, nothing cached on it), so the
+    copy of its fields with `changes` over them is the new state, without `replace`'s
+    checks and twenty frozen `__setattr__` calls."""
+    unknown = changes.keys() - _STATE_FIELDS
+    if unknown:
+        raise TypeError(f"LearnerState has no field {', '.join(sorted(unknown))}")
+    new = object.__new__(LearnerState)
+    new.__dict__.update(state.__dict__)
+    new.__dict__.update(changes)
+    return new
+
+
+_STATE_FIELDS = frozenset(f.name for f in fields(LearnerState))
+assert not hasattr(LearnerState, "__post_init__"), "a state would skip it: see _next"
+
+
 def _started(state: LearnerState, event: SessionStarted, version: int) -> LearnerState:
-    return replace(
+    return _next(
         state,
         learner=event.learner,
         owner=state.owner or event.owner,
@@ -129,7 +147,7 @@ def _exchanged(state: LearnerState, event: TurnExchanged, version: int) -> Learn
     if isinstance(act, RequestNewWinCondition) and isinstance(event.teacher.act, Negate):
         no_more, doubted = _heard_no_more(state)
     status = "finished" if isinstance(act, Finish) else state.status
-    return replace(
+    return _next(
         state,
         turn=event.turn + 1,
         asked=asked,
@@ -175,14 +193,14 @@ def _rule_initialized(state: LearnerState, event: RuleInitialized, version: int)
     )
     # A new way to win shown: whatever "no other way to win" was heard before was wrong,
     # so the next one is not believed on the strength of it.
-    return replace(state, rules=(*state.rules, rule), doubted_no_more=False, version=version)
+    return _next(state, rules=(*state.rules, rule), doubted_no_more=False, version=version)
 
 
 def _belief_updated(state: LearnerState, event: BeliefUpdated, version: int) -> LearnerState:
     rules = list(state.rules)
     index = event.rule - 1
     rules[index] = rules[index].with_belief(event.component, event.position, event.after)
-    return replace(state, rules=tuple(rules), version=version)
+    return _next(state, rules=tuple(rules), version=version)
 
 
 def _played(
@@ -197,14 +215,14 @@ def _played(
             depth=event.depth,
             seed=event.seed,
         )
-        return replace(state, game_in_play=started, version=version)
+        return _next(state, game_in_play=started, version=version)
     game = state.game_in_play
     if game is None or game.game_id != event.session_id:
         raise ValueError(f"{event.type} of game {event.session_id}, which was never started")
     if isinstance(event, MovePlayed):
         moved = replace(game, moves=(*game.moves, event))
-        return replace(state, game_in_play=moved, version=version)
-    return replace(
+        return _next(state, game_in_play=moved, version=version)
+    return _next(
         state,
         game_in_play=None,
         games_played=state.games_played + 1,
@@ -224,19 +242,19 @@ def evolve(state: LearnerState, event: Event) -> LearnerState:
     if isinstance(event, BeliefUpdated):
         return _belief_updated(state, event, version)
     if isinstance(event, SessionPaused):
-        return replace(state, status="paused", paused_by=event.cause, version=version)
+        return _next(state, status="paused", paused_by=event.cause, version=version)
     if isinstance(event, SessionResumed):
-        return replace(
+        return _next(
             state, status="running", session_id=event.session_id, paused_by=None, version=version
         )
     if isinstance(event, SessionFinished):
         # A session of the `play` policy is the learning turn that takes a lesson up.
         lesson = None if state.policy == "play" else state.lesson
-        return replace(state, status="finished", lesson=lesson, version=version)
+        return _next(state, status="finished", lesson=lesson, version=version)
     if isinstance(event, GameStarted | MovePlayed | GameEnded):
         return _played(state, event, version)
     if isinstance(event, DemonstrationObserved):
-        return replace(state, version=version)
+        return _next(state, version=version)
     raise TypeError(f"no fold for event {type(event).__name__}")
 
 

@@ -37,6 +37,7 @@ from showme.schema.functions import Permute
 from showme.schema.game import game_spec
 from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
+from showme.service.dialog.memo import DECIDED
 from showme.service.dialog.nl import robot_says, teacher_says
 from showme.service.dialog.policies import policy_named
 from showme.service.dialog.verification import checks_several, outvoted
@@ -100,8 +101,14 @@ def decide_next_question(state: LearnerState) -> Question:
     if state.turn == 0:
         return Question(act=Start())
     max_turns = int(state.params.get("max_turns", DEFAULT_MAX_TURNS))
-    policy = policy_named(state.policy)
-    candidate = None if state.turn > max_turns else policy(state, policy_rng(state))
+    if state.turn > max_turns:
+        return Question(act=Finish())
+    return DECIDED.get(state, _policy_question)
+
+
+def _policy_question(state: LearnerState) -> Question:
+    """The policy's question (decided once per knowledge for some policies: `memo`)."""
+    candidate = policy_named(state.policy)(state, policy_rng(state))
     if candidate is None:
         return Question(act=Finish())
     boards, claim = denote(state, candidate.act)

@@ -1,0 +1,65 @@
+"""The next question of a policy that reads nothing but the knowledge, decided once per
+knowledge.
+
+`best` weighs every candidate question (its boards, what a yes would make the rules
+recognise) from the rules, their beliefs, what was asked and whether the teacher said there
+is no other way to win: nothing else of the state (no draws, no turn count, no session).
+Learners taught the same way reach the same knowledge (every Connect Four learner of
+`showme eval` starts from nothing; dialogd teaches many learners of one game), so the
+question is kept under that knowledge and decided again only for knowledge not seen
+before. A policy joins `KNOWLEDGE_ONLY` only when that holds for it: a policy that draws,
+or counts turns, must not. The memory is bounded (least recently used out first).
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Callable, Hashable
+
+from showme.schema.acts import Question
+from showme.service.knowledge.learner import LearnerState
+
+KNOWLEDGE_ONLY = frozenset({"best"})
+"""Policies whose choice is a function of `knowledge_key(state)` alone."""
+MAX_KEPT = 1 << 12
+
+
+def knowledge_key(state: LearnerState) -> Hashable:
+    """Everything of the state such a policy may read, and its name."""
+    rules = tuple(
+        (rule.id, rule.player, rule.base, frozenset(rule.beliefs.items())) for rule in state.rules
+    )
+    params = tuple(sorted(state.params.items()))
+    return (
+        state.policy,
+        state.game,
+        params,
+        state.no_more_rules,
+        state.doubted_no_more,
+        state.asked,
+        rules,
+    )
+
+
+class DecidedQuestions:
+    """Questions by knowledge, at most `size` of them."""
+
+    def __init__(self, size: int = MAX_KEPT) -> None:
+        self.size = size
+        self._kept: OrderedDict[Hashable, Question] = OrderedDict()
+
+    def get(self, state: LearnerState, decide: Callable[[LearnerState], Question]) -> Question:
+        if state.policy not in KNOWLEDGE_ONLY:
+            return decide(state)
+        key = knowledge_key(state)
+        question = self._kept.get(key)
+        if question is not None:
+            self._kept.move_to_end(key)
+            return question
+        question = self._kept[key] = decide(state)
+        if len(self._kept) > self.size:
+            self._kept.popitem(last=False)
+        return question
+
+
+DECIDED = DecidedQuestions()

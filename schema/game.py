@@ -171,6 +171,16 @@ def game_spec(name: str) -> GameSpec:
     return load_spec(path, resolved) if resolved == name else game_spec(resolved)
 
 
+def spec_key(spec: GameSpec) -> str | GameSpec:
+    """A spec as a cache key: a known game by its name, which hashes in no time (a game
+    spec hashes every field, nested models and all, on every lookup); any other spec as
+    itself. `game_spec(key)` of a name gives the very spec back."""
+    try:
+        return spec.name if game_spec(spec.name) is spec else spec
+    except ValueError:  # a game of no known name or file (UnknownGameError among them)
+        return spec
+
+
 def __getattr__(attribute: str) -> GameSpec:
     """`CONNECT4`, `TICTACTOE`, `QUARTO`, `GOBBLET`: the shipped specs by their old names,
     read from their files when first asked for (nothing is loaded at import)."""

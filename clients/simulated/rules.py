@@ -17,7 +17,7 @@ from functools import cache, lru_cache
 from showme.clients.simulated.true_rules import STEPS, WinShape, true_rules
 from showme.schema.acts import Claim
 from showme.schema.board import Board
-from showme.schema.game import WILDCARD, GameSpec
+from showme.schema.game import WILDCARD, GameSpec, game_spec, spec_key
 
 Pattern = tuple[tuple[int, str], ...]
 NOT = "~"
@@ -115,11 +115,16 @@ def _feature_lines(spec: GameSpec, board: Board) -> set[tuple[int, ...]]:
     return found
 
 
-@lru_cache(maxsize=1 << 18)
 def winning_lines(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int, ...], ...]:
     """The cells of every win `player` has on `board`, by the true rules: every place all
     `player`'s, not lengthened by more of theirs (exact), not closed by the other's at both
-    ends (blocked)."""
+    ends (blocked). Kept per board, the game by its name (`spec_key`)."""
+    return _winning_lines(spec_key(spec), board, player)
+
+
+@lru_cache(maxsize=1 << 18)
+def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tuple[int, ...], ...]:
+    spec = game_spec(game) if isinstance(game, str) else game
     found: set[tuple[int, ...]] = set()
     if spec.owner_feature is None:
         return tuple(sorted(_feature_lines(spec, board)))

@@ -7,7 +7,7 @@ for its game (see `realize`); a variation that cannot stand on the table is neve
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from functools import lru_cache
 from itertools import combinations, product
 
@@ -23,7 +23,7 @@ from showme.schema.functions import (
     Translate,
     WinProperty,
 )
-from showme.schema.game import GameSpec, game_spec
+from showme.schema.game import GameSpec, game_spec, spec_key
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import (
     Pattern,
@@ -116,13 +116,24 @@ def _neighbourhood(spec: GameSpec, cells: set[int]) -> set[int]:
     return found
 
 
-def rearranged(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
+def rearranged(spec: GameSpec, base: Pattern) -> tuple[tuple[Placement, ...], ...]:
     """The same pieces with one moved next to the others, into a shape no rotation or shift
-    makes: the smallest change that keeps the count and breaks the shape."""
-    congruent = {
-        m.cells
-        for m in closure(base, Moves(translate_all=True, rotate_all=True), spec.rows, spec.cols)
-    }
+    makes: the smallest change that keeps the count and breaks the shape. Asked of a new
+    rule by both the search for a board and the question, so kept per base."""
+    return _rearranged(spec_key(spec), base)
+
+
+@lru_cache(maxsize=1 << 12)
+def _cell_sets(members: frozenset[Pattern]) -> frozenset[tuple[int, ...]]:
+    return frozenset(m.cells for m in members)
+
+
+@lru_cache(maxsize=1 << 12)
+def _rearranged(game: str | GameSpec, base: Pattern) -> tuple[tuple[Placement, ...], ...]:
+    spec = game_spec(game) if isinstance(game, str) else game
+    congruent = _cell_sets(
+        closure(base, Moves(translate_all=True, rotate_all=True), spec.rows, spec.cols)
+    )
     pieces = sorted(base.pieces)
     occupied = {cell for cell, _ in pieces}
     near = sorted(_neighbourhood(spec, occupied) - occupied)
@@ -131,8 +142,8 @@ def rearranged(spec: GameSpec, base: Pattern) -> list[list[Placement]]:
         for target in near:
             candidate = [p for p in pieces if p[0] != moved_cell] + [(target, code)]
             if tuple(sorted(c for c, _ in candidate)) not in congruent:
-                found.append(candidate)
-    return found
+                found.append(tuple(candidate))
+    return tuple(found)
 
 
 def varied(
@@ -175,7 +186,9 @@ def replaced(spec: GameSpec, base: Pattern, feature: str) -> list[list[Placement
     ]
 
 
-def _boards(spec: GameSpec, candidates: list[list[Placement]], spare: int = 0) -> list[Board]:
+def _boards(
+    spec: GameSpec, candidates: Iterable[Sequence[Placement]], spare: int = 0
+) -> list[Board]:
     """The distinct legal boards showing these candidates, in order (`spare`: pieces of
     the other player the question adds to each)."""
     boards: dict[Board, None] = {}
@@ -186,11 +199,20 @@ def _boards(spec: GameSpec, candidates: list[list[Placement]], spare: int = 0) -
     return list(boards)
 
 
-def lengthened(spec: GameSpec, base: Pattern) -> list[list[list[Placement]]]:
+def lengthened(spec: GameSpec, base: Pattern) -> tuple[tuple[tuple[Placement, ...], ...], ...]:
     """The line made one longer at either end with one more of the player's pieces, for
     every place it may stand, lowest first (under gravity the fewest supports to fill):
     a line reaching the edge at both ends is shown moved (an anti-diagonal corner to
-    corner), and a place whose board cannot be set up gives way to the next."""
+    corner), and a place whose board cannot be set up gives way to the next. Kept per
+    base, as `rearranged`."""
+    return _lengthened(spec_key(spec), base)
+
+
+@lru_cache(maxsize=1 << 12)
+def _lengthened(
+    game: str | GameSpec, base: Pattern
+) -> tuple[tuple[tuple[Placement, ...], ...], ...]:
+    spec = game_spec(game) if isinstance(game, str) else game
     moved = closure(base, Moves(translate_all=True), spec.rows, spec.cols)
 
     def height(member: Pattern) -> int:
@@ -204,8 +226,8 @@ def lengthened(spec: GameSpec, base: Pattern) -> list[list[list[Placement]]]:
         ends = continuation(member, spec.rows, spec.cols)
         if ends:
             pieces = sorted(member.pieces)
-            options.append([[*pieces, (end, pieces[0][1])] for end in ends])
-    return options
+            options.append(tuple((*pieces, (end, pieces[0][1])) for end in ends))
+    return tuple(options)
 
 
 def reshared(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[list[Placement]]:

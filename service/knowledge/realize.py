@@ -16,7 +16,7 @@ from collections.abc import Iterable
 from functools import lru_cache
 
 from showme.schema.board import Board, is_possible
-from showme.schema.game import GameSpec, game_spec
+from showme.schema.game import GameSpec, game_spec, spec_key
 from showme.service.knowledge.geometry import Placement
 
 _DIRECTIONS = ((0, 1), (1, 0), (1, 1), (1, -1))
@@ -220,15 +220,7 @@ def realize(spec: GameSpec, pieces: Iterable[Placement], spare: int = 0) -> Boar
     """The board showing these pieces as a position of play: supported where needed, the
     move counts alternating (`spare`: pieces of the other player still to be added by the
     question); None when none can be shown."""
-    return _realize(_cache_key(spec), tuple(sorted(pieces)), spare)
-
-
-def _cache_key(spec: GameSpec) -> str | GameSpec:
-    """A known game by its name, which hashes in no time; a game spec hashes every field."""
-    try:
-        return spec.name if game_spec(spec.name) is spec else spec
-    except ValueError:  # a game of no known name or file (UnknownGameError among them)
-        return spec
+    return _realize(spec_key(spec), tuple(sorted(pieces)), spare)
 
 
 def stack_onto(spec: GameSpec, board: Board, cell: int, piece: str) -> Board | None:

@@ -74,16 +74,13 @@ def game_lines(spec: GameSpec) -> tuple[tuple[int, ...], ...]:
     return tuple(sorted({p.cells for _, p in game_places(spec)}))
 
 
-def _owners(spec: GameSpec, board: Board) -> dict[int, frozenset[str]]:
-    """The owner of every piece that counts at each cell: the top one, or every piece of
-    the stack with covering = "any"."""
+def _held(spec: GameSpec, board: Board, owner: str) -> set[int]:
+    """The cells where a piece of `owner` counts: the top one, or any piece of the stack
+    with covering = "any"."""
     index = spec.feature_index(spec.owner_feature or "")
-    every = true_rules(spec).covering == "any"
-    return {
-        cell: frozenset(p[index] for p in (stack if every else stack[-1:]))
-        for cell, stack in enumerate(board.cells)
-        if stack
-    }
+    if true_rules(spec).covering == "any":
+        return {c for c, stack in enumerate(board.cells) if any(p[index] == owner for p in stack)}
+    return {c for c, stack in enumerate(board.cells) if stack and stack[-1][index] == owner}
 
 
 def _share_indices(spec: GameSpec, win: WinShape) -> tuple[int, ...]:
@@ -128,11 +125,8 @@ def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tup
     found: set[tuple[int, ...]] = set()
     if spec.owner_feature is None:
         return tuple(sorted(_feature_lines(spec, board)))
-    owners = _owners(spec, board)
-    own = spec.player(player).owns or ""
-    other = spec.opponent(player).owns or ""
-    mine = {cell for cell, held in owners.items() if own in held}
-    theirs = {cell for cell, held in owners.items() if other in held}
+    mine = _held(spec, board, spec.player(player).owns or "")
+    theirs = _held(spec, board, spec.opponent(player).owns or "")
     for win, place in game_places(spec):
         cells = place.cells
         if cells[0] not in mine or not mine.issuperset(cells):

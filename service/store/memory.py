@@ -9,6 +9,7 @@ snapshots) so the engine cannot tell, and it encodes a payload only when one is 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from datetime import datetime
 
 from showme.schema.events import Event
@@ -23,7 +24,7 @@ from showme.service.store.port import (
     StateSource,
     StoredRecord,
 )
-from showme.service.store.projection import project
+from showme.service.store.projection import advances, project
 from showme.service.store.rows import decode_record, record_of, utc_now
 
 
@@ -50,18 +51,33 @@ class InMemoryEventStore(EventStore):
         if len(stream) != expected_version:
             raise ConcurrencyError(stream_id, expected_version, len(stream))
         now = utc_now()
-        positions = [self._add(stream_id, stream, now, e) for e in events]
         new_version = expected_version + len(events)
+        placed = [(expected_version + i, now, e) for i, e in enumerate(events, 1)]
+        plan = advances(placed)
+        if plan is not None and all(a.session_id in self._sessions for a in plan):
+            # Plain events only advance their rows (turns, clock, version), as in SQL.
+            positions = [self._record(stream_id, stream, now, e) for e in events]
+            for a in plan:
+                row = self._sessions[a.session_id]
+                self._sessions[a.session_id] = replace(
+                    row, turns=row.turns + a.turns, updated_at=a.at, last_version=a.last_version
+                )
+        else:
+            positions = [self._add(stream_id, stream, now, e) for e in events]
         if state is not None and self.policy.due(expected_version, new_version):
             self.save_snapshot(stream_id, new_version, state())
         return positions
 
     def _add(self, stream_id: str, stream: list[RecordedEvent], at: datetime, e: Event) -> int:
+        position = self._record(stream_id, stream, at, e)
+        row = self._sessions.get(e.session_id)
+        self._sessions[e.session_id] = project(row, stream_id, len(stream), at, e)
+        return position
+
+    def _record(self, stream_id: str, stream: list[RecordedEvent], at: datetime, e: Event) -> int:
         recorded = RecordedEvent(len(self._events) + 1, stream_id, len(stream) + 1, at, e)
         self._events.append(recorded)
         stream.append(recorded)
-        row = self._sessions.get(e.session_id)
-        self._sessions[e.session_id] = project(row, stream_id, recorded.stream_version, at, e)
         return recorded.position
 
     def import_records(self, records: Sequence[StoredRecord]) -> list[int]:

@@ -17,6 +17,8 @@ from showme.service.store import (
     mapper,
     resolve_db_url,
 )
+from showme.service.store.memory import InMemoryEventStore
+from showme.service.store.port import SessionSummary
 from showme.service.store.projection import project
 
 
@@ -65,3 +67,26 @@ def test_the_projection_counts_turns_and_closes_sessions() -> None:
         row = project(row, "L", 2, at, e)
     row = project(row, "L", 7, at, SessionFinished(session_id="s", reason="done"))
     assert (row.learner, row.turns, row.status, row.last_version) == ("ada", 1, "finished", 7)
+
+
+def test_the_memory_store_rows_are_the_fold_of_its_log() -> None:
+    """Plain appends advance a row (turns, clock, version) without `project`; after every
+    append the rows must still be what folding the stored events with `project` gives."""
+    store = InMemoryEventStore()
+    rng = random.Random(3)
+    version = 0
+    for session in ("s1", "s2"):
+        batches = [[session_started(session, learner="L")]]
+        batches += [exchange(session, turn, rng) for turn in range(1, 5)]
+        batches.append([SessionFinished(session_id=session, reason="done")])
+        for batch in batches:
+            store.append("L", version, batch)
+            version += len(batch)
+            folded: dict[str, SessionSummary | None] = {}
+            for r in store.read("L"):
+                sid = r.event.session_id
+                folded[sid] = project(
+                    folded.get(sid), "L", r.stream_version, r.recorded_at, r.event
+                )
+            assert {row.session_id: row for row in store.sessions()} == folded
+    assert [row.turns for row in store.sessions()] == [4, 4]

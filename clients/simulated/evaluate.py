@@ -29,16 +29,18 @@ def evaluate(
 ) -> dict[str, Any]:
     """The policy's learning figures, and `decide_ms_median`, the median time the engine
     took to decide a question (the policy and the question's boards, as recorded in every
-    exchange); with `play`, also its `play_score` against the
-    reference (`match.play_score`), which is not part of `sessions_per_s`."""
+    exchange); with `play`, also its `play_score` against the reference
+    (`match.play_score`). `sessions_per_s` counts the sessions' wall clock only: neither
+    their scoring against the true rules nor the play is part of it."""
     turns: list[int] = []
     learners: list[LearnerState] = []
     coverage: list[float] = []
     precision: list[float] = []
     full = 0
     decide_ms: list[float] = []
-    started = time.perf_counter()
+    elapsed = 0.0  # the sessions' own wall clock: scoring them is not teaching them
     for episode in range(episodes):
+        started = time.perf_counter()
         result = run_session(
             game,
             policy,
@@ -48,6 +50,7 @@ def evaluate(
             max_turns=max_turns,
             p_u=p_u,
         )
+        elapsed += time.perf_counter() - started
         learners.append(result.state)
         report = knowledge_report(result.state)
         turns.append(result.question_turns)
@@ -61,7 +64,6 @@ def evaluate(
         ]
         if progress:
             progress()
-    elapsed = time.perf_counter() - started
     row: dict[str, Any] = {
         "game": game,
         "policy": policy,

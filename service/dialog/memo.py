@@ -13,6 +13,7 @@ or counts turns, must not. The memory is bounded (least recently used out first)
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 from collections.abc import Callable, Hashable
 
@@ -42,23 +43,28 @@ def knowledge_key(state: LearnerState) -> Hashable:
 
 
 class DecidedQuestions:
-    """Questions by knowledge, at most `size` of them."""
+    """Questions by knowledge, at most `size` of them; safe to share between threads (a
+    question is decided outside the lock, at worst twice, to the same value)."""
 
     def __init__(self, size: int = MAX_KEPT) -> None:
         self.size = size
         self._kept: OrderedDict[Hashable, Question] = OrderedDict()
+        self._lock = threading.Lock()
 
     def get(self, state: LearnerState, decide: Callable[[LearnerState], Question]) -> Question:
         if state.policy not in KNOWLEDGE_ONLY:
             return decide(state)
         key = knowledge_key(state)
-        question = self._kept.get(key)
-        if question is not None:
-            self._kept.move_to_end(key)
-            return question
-        question = self._kept[key] = decide(state)
-        if len(self._kept) > self.size:
-            self._kept.popitem(last=False)
+        with self._lock:
+            question = self._kept.get(key)
+            if question is not None:
+                self._kept.move_to_end(key)
+                return question
+        question = decide(state)
+        with self._lock:
+            self._kept[key] = question
+            if len(self._kept) > self.size:
+                self._kept.popitem(last=False)
         return question
 
 

@@ -1,5 +1,7 @@
+import random
+
 from showme.schema.game import CONNECT4, TICTACTOE
-from showme.service.knowledge.extension import Moves, closure
+from showme.service.knowledge.extension import Moves, _fixpoint, closure
 from showme.service.knowledge.geometry import (
     offsets,
     pattern_from,
@@ -52,3 +54,22 @@ def test_closure_of_a_line_under_both_moves_is_every_line() -> None:
     diagonal = pattern_from([(0, "X"), (4, "X"), (8, "X")])
     tic = closure(diagonal, Moves(translate_all=True, rotate_all=True), 3, 3)
     assert len({m.cells for m in tic}) == 8 == TICTACTOE.rows + TICTACTOE.cols + 2
+
+
+def test_a_closure_under_translate_all_is_its_shapes_whatever_the_place() -> None:
+    """`closure` works a Translate(All) closure out once per shape; it must be the very
+    fixpoint of the base wherever the base stands, on every board size."""
+    rng = random.Random(5)
+    every = [
+        Moves(translate_all=True),
+        Moves(translate_all=True, rotate_all=True),
+        Moves(translate_all=True, angles=frozenset({90, -45})),
+        Moves(translate_all=True, offsets=frozenset({(0, 1)}), rotate_all=True),
+    ]
+    for rows, cols in [(6, 7), (4, 4), (3, 3), (5, 5)]:
+        for size in (1, 2, 3, 4):
+            for _ in range(40):
+                cells = rng.sample(range(rows * cols), size)
+                base = pattern_from([(c, rng.choice("XO")) for c in cells])
+                for moves in every:
+                    assert closure(base, moves, rows, cols) == _fixpoint(base, moves, rows, cols)

@@ -301,7 +301,7 @@ def _pictured(
         return (), "all"
     adds = [f for f in act.functions if isinstance(f, AddPiece)]
     spare = 1 if adds else 0
-    groups: list[list[list[Placement]]] = [[sorted(placed.pieces)]]
+    groups: Sequence[Sequence[Sequence[Placement]]] = [[sorted(placed.pieces)]]
     for f in act.functions:
         if isinstance(f, WinProperty) and f.feature == FREE_FEATURES:
             groups = [[_all_free_changed(spec, placed, free)]] if free else []

@@ -76,6 +76,7 @@ def play_sequence(
     if not pieces or (players[(len(pieces) - 1) % 2] != player and not shared):
         return None
     index = {(cell, level): i for i, (cell, level, _) in enumerate(pieces)}
+    movers = {code: _mover(spec, code) for _, _, code in pieces}  # asked at every step
     last = len(pieces) - 1
     seen: set[tuple[int, int]] = set()
 
@@ -95,7 +96,7 @@ def play_sequence(
         seen.add((mask, done))
         mover = players[step % 2]
         for cell, level, code in _choices(mask, step, done):
-            if _mover(spec, code) not in (None, mover) or not placeable(mask, cell, level):
+            if movers[code] not in (None, mover) or not placeable(mask, cell, level):
                 continue
             bit = 1 << index[(cell, level)]
             rest = search(mask | bit, step + 1, done + (tops.get(cell) == level))

@@ -145,8 +145,14 @@ def is_win(spec: GameSpec, board: Board, player: int) -> bool:
 
 def sequence_holds(spec: GameSpec, moves: Iterable[tuple[int, str]], player: int) -> bool:
     """A game played move by move reaches a win for `player` at its last move, and no
-    win for anybody before it."""
-    moves = list(moves)
+    win for anybody before it. Kept per game (`spec_key`), moves and player: the same
+    games of a pattern are judged session after session."""
+    return _sequence_holds(spec_key(spec), tuple((cell, code) for cell, code in moves), player)
+
+
+@lru_cache(maxsize=1 << 14)
+def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], player: int) -> bool:
+    spec = game_spec(game) if isinstance(game, str) else game
     board = Board.empty(spec)
     for step, (cell, code) in enumerate(moves):
         board = board.place(cell, code)

@@ -23,6 +23,7 @@ test: $(STAMP)
 TYPECHECK := .typecheck
 lint: $(STAMP)
 	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 	rm -rf $(TYPECHECK) && mkdir -p $(TYPECHECK)/showme
 	cp showme/*.py showme/py.typed $(TYPECHECK)/showme/
 	for d in schema service clients robotd migrations games; do [ -d $$d ] && ln -s ../../$$d $(TYPECHECK)/showme/$$d || true; done

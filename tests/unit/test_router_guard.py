@@ -10,8 +10,14 @@ from showme.clients.cli.router import on_loopback, router_refusal
 
 @pytest.mark.parametrize(
     "endpoint",
-    ["tcp/127.0.0.1:7447", "tcp/127.0.0.2:0", "tcp/localhost:7447", "tcp/[::1]:7447",
-     "tls/127.0.0.1:7447#iface=lo", "unixsock-stream//tmp/showme.sock"],
+    [
+        "tcp/127.0.0.1:7447",
+        "tcp/127.0.0.2:0",
+        "tcp/localhost:7447",
+        "tcp/[::1]:7447",
+        "tls/127.0.0.1:7447#iface=lo",
+        "unixsock-stream//tmp/showme.sock",
+    ],
 )
 def test_loopback_endpoints(endpoint: str) -> None:
     assert on_loopback(endpoint)
@@ -19,8 +25,14 @@ def test_loopback_endpoints(endpoint: str) -> None:
 
 @pytest.mark.parametrize(
     "endpoint",
-    ["tcp/0.0.0.0:7447", "tcp/[::]:7447", "tcp/10.0.0.2:7447", "tls/showme-router:7447",
-     "udp/192.168.1.4:7447", "tcp/127.example.org:7447"],
+    [
+        "tcp/0.0.0.0:7447",
+        "tcp/[::]:7447",
+        "tcp/10.0.0.2:7447",
+        "tls/showme-router:7447",
+        "udp/192.168.1.4:7447",
+        "tcp/127.example.org:7447",
+    ],
 )
 def test_endpoints_beyond_loopback(endpoint: str) -> None:
     assert not on_loopback(endpoint)

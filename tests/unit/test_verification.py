@@ -47,10 +47,12 @@ CASES = {
     # a longer line wins too (Gomoku: exactly five)
     "gomoku": lambda act: "WinProperty(longer)" in _functions(act),
     # the one feature the pieces share does not matter: any four pieces would win
-    "quarto": lambda act: "WinProperty(" in _functions(act)
-    and any(
-        f.kind == "WinProperty" and f.feature in ("height", "color", "shape", "fill")
-        for f in act.functions
+    "quarto": lambda act: (
+        "WinProperty(" in _functions(act)
+        and any(
+            f.kind == "WinProperty" and f.feature in ("height", "color", "shape", "fill")
+            for f in act.functions
+        )
     ),
 }
 

@@ -20,7 +20,7 @@ from showme.clients.simulated.referee import GameRecord
 from showme.clients.simulated.sessions import local_engine, run_session
 from showme.clients.teachers.game_link import GameLeft, Send, bus_sender, play_one
 from showme.clients.teachers.terminal import TerminalTeacher
-from showme.clients.teachers.terminal_player import GAMES, TerminalPlayer
+from showme.clients.teachers.terminal_player import TerminalPlayer, typed_as_one_number
 from showme.schema.game import GameSpec
 from showme.schema.wire import GameView, StartGame, StartSession
 from showme.service.knowledge.learner import LearnerState, replay
@@ -48,20 +48,26 @@ def record_of(rules: MoveRules, view: GameView) -> GameRecord:
 def play_hosted(args: argparse.Namespace, spec: GameSpec) -> int:
     from showme.clients.cli.play_runs import print_match, robot_store
 
-    if spec.name not in GAMES:
-        raise PlayError(f"--opponent terminal plays {' and '.join(GAMES)} for now")
+    rules = MoveRules(spec)
+    if not typed_as_one_number(rules):
+        raise PlayError(
+            "--opponent terminal plays games whose move is a column or a cell (Connect Four,"
+            " tic-tac-toe and their like), not a choice of pieces"
+        )
     if args.robot:
         raise PlayError("--robot plays the simulated opponents; a person plays at the terminal")
-    rules = MoveRules(spec)
     person = TerminalPlayer(rules)
     with contextlib.ExitStack() as held:
         if args.connect or args.config:
             if args.db or not args.learner:
                 raise PlayError("--connect plays a learner of dialogd's store: --learner, no --db")
-            name = args.learner
-            send, learn, state_now = _over_zenoh(args, held, spec, person)
+            from showme.clients.cli.wire_commands import wire_name
+
+            name, game = args.learner, wire_name(args.game)  # dialogd takes games by name
+            send, learn, state_now = _over_zenoh(args, held, game, person)
         else:
             store, name = robot_store(args)
+            game = spec.name
             held.callback(store.close)
             lease = held.enter_context(LearnerLease(store, name)) if args.learner else None
             engine = local_engine(store, holder=lease.holder if lease else "")
@@ -83,7 +89,7 @@ def play_hosted(args: argparse.Namespace, spec: GameSpec) -> int:
                 return load_learner(store, name)
 
         start = StartGame(
-            learner=name, game=spec.name, depth=args.depth, seed=args.seed, opponent="terminal"
+            learner=name, game=game, depth=args.depth, seed=args.seed, opponent="terminal"
         )
         result = MatchResult(game=spec.name)
         for _ in range(args.games):
@@ -107,8 +113,10 @@ def play_hosted(args: argparse.Namespace, spec: GameSpec) -> int:
 
 
 def _over_zenoh(
-    args: argparse.Namespace, held: contextlib.ExitStack, spec: GameSpec, person: TerminalPlayer
+    args: argparse.Namespace, held: contextlib.ExitStack, game: str, person: TerminalPlayer
 ) -> tuple[Send, Callable[[], None], Callable[[], LearnerState]]:
+    """`send` to dialogd, a learning turn through it and the learner's state as its stream
+    has it; `game` is the game as dialogd names it (`wire_name`)."""
     from showme.bus import bus_from_args, wait_alive
     from showme.clients.cli.wire_commands import DEFAULT_ENDPOINT
     from showme.clients.teachers.link import TeacherLink, open_session, session_events
@@ -120,10 +128,10 @@ def _over_zenoh(
 
     def learn() -> None:
         opening = StartSession(
-            learner=args.learner, game=spec.name, policy="play", seed=args.seed, teacher="terminal"
+            learner=args.learner, game=game, policy="play", seed=args.seed, teacher="terminal"
         )
         info = open_session(bus, opening, None, args.learner)
-        link = TeacherLink(bus, TerminalTeacher(spec.name), info)
+        link = TeacherLink(bus, TerminalTeacher(args.game), info)
         link.attach()
         link.run()
 

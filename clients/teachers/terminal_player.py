@@ -19,9 +19,15 @@ from showme.schema.wire import GameView, PlayMove
 from showme.service.play.decide import board_of, move_of
 from showme.service.play.position import NO_PIECE, MoveRules, Position
 
-GAMES = ("connect4", "tictactoe")
 YES = {"yes", "y"}
 NO = {"no", "n"}
+
+
+def typed_as_one_number(rules: MoveRules) -> bool:
+    """Whether a move is typed as one number (a column under gravity, else a cell): when
+    each player has one kind of piece, so no piece is chosen or handed over. Decided by
+    the spec, not the game's name, so a game file plays too."""
+    return len(rules.pieces) == 2 and not rules.shared
 
 
 class TerminalPlayer:

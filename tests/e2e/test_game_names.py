@@ -7,14 +7,17 @@ from __future__ import annotations
 
 import json
 import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
+import pexpect
 from conftest import Processes
 
 from showme.bus import Bus, wait_alive
 from showme.clients.cli.stack import showme_cmd
-from showme.schema.wire import ErrorReply, SessionInfo, decode
+from showme.schema.events import GameStarted, MovePlayed
+from showme.schema.wire import ErrorReply, ReadStream, SessionInfo, StreamEvents, decode
 from showme.service.store import open_store
 
 GAME = """
@@ -164,3 +167,46 @@ def test_a_teacher_names_its_own_file_to_a_dialogd_that_has_it(
     )
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["knowledge"]["full_knowledge"]
+
+
+def test_play_names_its_own_file_to_a_dialogd_that_has_it(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    """`showme play --connect --game PATH` sends the game as `teach` does, by the file's
+    name: dialogd hosts the game of the learner it taught from that file."""
+    games = tmp_path / "games"
+    games.mkdir()
+    path = games / "three.toml"
+    path.write_text(GAME)
+    procs.dialogd("--no-robot", "--db", str(tmp_path / "events.db"), "--games-dir", str(games))
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    teach = ["simteacher", "--connect", procs.endpoint, "--game", str(path), "--learner", "s1"]
+    taught = subprocess.run(
+        showme_cmd(*teach, "--seed", "1", "--json"),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert taught.returncode == 0, taught.stderr
+    argv = ["-m", "showme.clients.cli", "play", "--connect", procs.endpoint, "--game",
+            str(path), "--learner", "s1", "--opponent", "terminal", "--games", "1",
+            "--depth", "2"]  # fmt: skip
+    child = pexpect.spawn(sys.executable, argv, encoding="utf-8", timeout=60,
+                          dimensions=(60, 160), env={"NO_COLOR": "1", "TERM": "dumb"})  # fmt: skip
+    move = r"your move \(a cell 0-15, add ' won' if it wins, or quit\)> "
+    child.expect(move)  # the robot moved first (the learner's first game)
+    stream = client.expect(client.keys.dialogd("stream"), ReadStream(learner="s1"), StreamEvents)
+    robot = [e.cell for e in stream.events if isinstance(e, MovePlayed)]
+    cell = next(c for c in range(16) if c not in robot)  # a free cell (no gravity here)
+    child.sendline(str(cell))
+    child.expect(move)
+    child.sendline("quit")
+    child.expect("the game waits where you left it")
+    child.expect(pexpect.EOF)
+    events = client.expect(
+        client.keys.dialogd("stream"), ReadStream(learner="s1"), StreamEvents
+    ).events
+    started = [e for e in events if isinstance(e, GameStarted)]
+    assert len(started) == 1
+    mine = [e for e in events if isinstance(e, MovePlayed) and e.by == "opponent"]
+    assert [e.cell for e in mine] == [cell]

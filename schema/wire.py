@@ -215,7 +215,9 @@ class GetGame(_Wire):
 class PlayMove(_Wire):
     """The teacher's move at ply `ply` (to `.../game-move`): `cell` a cell index (a
     column's lowest free cell under gravity), `piece`/`give` piece codes where the game has
-    a choice. `won`: the teacher says this move wins, with the winning `cells`."""
+    a choice. `won`: the teacher says this move wins, with the winning `cells`; without
+    them the robot offers the cells of the line it sees for a verdict, and where it sees
+    none the move is refused (`bad_answer`) until they are named."""
 
     type: Literal["PlayMove"] = "PlayMove"
     learner: str

@@ -31,6 +31,11 @@ class GameTeacher(Protocol):
 
     def verdict(self, view: GameView) -> bool | None: ...
 
+    def cells(self, reason: str) -> tuple[int, ...] | None:
+        """The cells of the teacher's winning line, asked for when they said they won
+        without naming them and the robot sees no line there (`reason`)."""
+        ...
+
     def notice(self, text: str) -> None: ...
 
 
@@ -46,12 +51,21 @@ def play_one(send: Send, teacher: GameTeacher, start: StartGame) -> GameView:
     """Play the learner's game in play (or a new one) to its end. `GameLeft` when the
     teacher leaves; any other refusal ends in a `RuntimeError` with dialogd's line."""
     reply = send(start)
+    sent: BaseModel = start
     while True:
         if isinstance(reply, ErrorReply):
+            if reply.code == "bad_answer" and isinstance(sent, PlayMove) and not sent.cells:
+                cells = teacher.cells(reply.message)  # a win the robot does not see
+                if cells is None:
+                    raise GameLeft()
+                sent = sent.model_copy(update={"cells": cells})
+                reply = send(sent)
+                continue
             if reply.code not in ("illegal_move", "out_of_turn", "bad_answer"):
                 raise RuntimeError(f"{reply.code}: {reply.message}")
             teacher.notice(reply.message)
-            reply = send(GetGame(learner=start.learner))
+            sent = GetGame(learner=start.learner)
+            reply = send(sent)
             continue
         assert isinstance(reply, GameView)
         view = reply
@@ -61,11 +75,13 @@ def play_one(send: Send, teacher: GameTeacher, start: StartGame) -> GameView:
             verdict = teacher.verdict(view)
             if verdict is None:
                 raise GameLeft()
-            reply = send(JudgeClaim(learner=view.learner, ply=view.ply, verdict=verdict))
+            sent = JudgeClaim(learner=view.learner, ply=view.ply, verdict=verdict)
+            reply = send(sent)
             continue
         move = teacher.move(view)
         if move is None:
             raise GameLeft()
+        sent = move
         reply = send(move)
 
 

@@ -2,8 +2,9 @@
 
 The board is shown after every move, row 0 at the bottom; the person types a column
 (Connect Four) or a cell (tic-tac-toe: row * 3 + col), with ` won` after it when the move
-wins (then the cells of the line). When the robot says a move won (its own or the
-person's), or does not see the person's win, it asks, and the person answers yes or no.
+wins. When the robot says a move won (its own or the person's: then it names the cells
+of the line it sees), or does not see the person's win (then the person names the cells),
+it asks, and the person answers yes or no.
 A move that is not legal is named in one line and asked again; `quit` stops: the game
 stays unfinished in the learner's stream, and the same command takes it up at its last
 move. Nothing times out.
@@ -96,12 +97,6 @@ class TerminalPlayer:
                 self.console.print(f"{words[0]} is not a legal move now (type {what})")
                 continue
             cell, piece, give = choice
-            cells: tuple[int, ...] = ()
-            if won:
-                line = self._read("which cells make your line? (row * columns + column)> ")
-                if line is None:
-                    return None
-                cells = tuple(int(c) for c in line.split() if c.isdigit())
             return PlayMove(
                 learner=view.learner,
                 ply=view.ply,
@@ -109,5 +104,11 @@ class TerminalPlayer:
                 piece=None if piece == NO_PIECE else rules.pieces[piece],
                 give=None if give == NO_PIECE else rules.pieces[give],
                 won=won,
-                cells=cells,
             )
+
+    def cells(self, reason: str) -> tuple[int, ...] | None:
+        """The cells of the line the person says they won with: asked only when the robot
+        sees no line there (`reason`); where it sees one, it asks to confirm its cells."""
+        self.console.print(reason)
+        line = self._read("which cells make your line? (row * columns + column)> ")
+        return None if line is None else tuple(int(c) for c in line.split() if c.isdigit())

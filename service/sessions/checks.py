@@ -102,7 +102,7 @@ def legal_move(rules: MoveRules, legal: list[Move], m: PlayMove) -> Move | Error
 def line_problem(rules: MoveRules, pos: Position, player: int, cells: Sequence[int]) -> str | None:
     """Why `cells` cannot be the line the teacher says they won with (None: they can)."""
     if not cells:
-        return "say which cells make your line (PlayMove.cells)"
+        return "the robot sees no line there: say which cells make yours (PlayMove.cells)"
     mine = set(rules.own_pieces[player]) if not rules.shared else set(range(len(rules.pieces)))
     for cell in cells:
         if not 0 <= cell < rules.cells or not pos.stacks[cell] or pos.stacks[cell][-1] not in mine:

@@ -10,9 +10,12 @@ game's a-priori move rules before anything is written.
 Learning from play with a person: whenever the robot's predicate says the move just made
 won (the robot's own, or the teacher's), the robot says so and the teacher confirms or
 denies; when the teacher says they won and the robot did not see it, the robot asks them
-to confirm. A move that waits for a verdict is not committed until the verdict comes, with
-it: the robot's is recomputed after a restart (it is a function of the state), the
-teacher's is held in memory and asked for again if dialogd restarted meanwhile. The first
+to confirm. A teacher who says they won without naming the cells is asked to confirm the
+robot's cells when it sees a line there, and refused (`bad_answer`: name them) when it
+does not, so a person types the cells only for a win the robot did not see. A move that
+waits for a verdict is not committed until the verdict comes, with it: the robot's is
+recomputed after a restart (it is a function of the state), the teacher's is held in
+memory and asked for again if dialogd restarted meanwhile. The first
 denied claim, or a confirmed win the robot did not see, is the game's lesson
 (`GameEnded.lesson`), which a session of the `play` policy takes up.
 """
@@ -57,6 +60,8 @@ class _Held:
     move: MovePlayed
     cells: tuple[int, ...]
     robot_saw: bool
+    said_won: bool
+    """The teacher said the move won (and left the cells to the robot, which saw a line)."""
 
 
 @dataclass(frozen=True)
@@ -151,7 +156,7 @@ class HostedGames:
         after = rules.play(pos, move)
         seen = learned_predicate(state, rules).completed_cells(after, pos.to_move, move[0])
         played = _played(rules, game, pos.ply, pos.to_move, "opponent", move)
-        if seen is not None and m.won:
+        if seen is not None and m.won and m.cells:  # both name the line: the win is agreed
             return self._end(state, [played.model_copy(update={"claim": True})], "opponent")
         if seen is None and not m.won:
             return self._advance(self._commit(state, [played]))
@@ -159,7 +164,8 @@ class HostedGames:
             problem = line_problem(rules, after, pos.to_move, m.cells)
             if problem:
                 return ErrorReply(code="bad_answer", message=problem)
-        self.held[m.learner] = _Held(played, seen or tuple(sorted(m.cells)), seen is not None)
+        cells = seen or tuple(sorted(m.cells))
+        self.held[m.learner] = _Held(played, cells, seen is not None, m.won)
         return self._advance(state)
 
     def judge(self, m: JudgeClaim, caller: str) -> BaseModel:
@@ -232,7 +238,12 @@ class HostedGames:
                 if held is None or held.move.ply != pos.ply:
                     self.held.pop(state.learner, None)
                     return _view(state, "move")
-                if held.robot_saw:
+                if held.robot_saw and held.said_won:
+                    question = (
+                        f"You say you won: the robot sees your line on cells {_cells(held.cells)}."
+                        " Is that it?"
+                    )
+                elif held.robot_saw:
                     question = (
                         f"The robot sees a line of yours on cells {_cells(held.cells)}: "
                         "have you won?"

@@ -25,6 +25,7 @@ from showme.schema.events import (
 )
 from showme.schema.functions import WinProperty
 from showme.schema.game import CONNECT4
+from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate
 from showme.service.play.players import RandomPlayer
 from showme.service.play.position import MoveRules
@@ -41,9 +42,9 @@ YES_NO = r"(?<!or quit\)> )yes/no > "
 DONE = r"game 1 \(.*first\): "
 
 
-def _play(db: Path, learner: str) -> pexpect.spawn:
+def _play(db: Path, learner: str, depth: int = 2) -> pexpect.spawn:
     argv = ["-m", "showme.clients.cli", "play", "--game", "connect4", "--learner", learner,
-            "--db", str(db), "--opponent", "terminal", "--games", "1", "--depth", "2",
+            "--db", str(db), "--opponent", "terminal", "--games", "1", "--depth", str(depth),
             "--learn"]  # fmt: skip
     return pexpect.spawn(sys.executable, argv, encoding="utf-8", timeout=TIMEOUT_S,
                          dimensions=(60, 160), env={"NO_COLOR": "1", "TERM": "dumb"})  # fmt: skip
@@ -63,20 +64,26 @@ def _replays(db: Path, learner: str, tmp_path: Path) -> None:
     assert main(["replay", str(log)]) == 0
 
 
+def _paper_learner(db: Path) -> LearnerState:
+    """The paper's robot `ada` in `db`, after one game, so that the person moves first."""
+    store = open_store(f"sqlite:///{db}")
+    try:
+        run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, learner="ada",
+                    store=store)  # fmt: skip
+        rules = MoveRules(CONNECT4)
+        RecordedPlay(store, "ada", CONNECT4, "random", RandomPlayer("r", rules), 2, 1).play(1)
+        return load_learner(store, "ada")
+    finally:
+        store.close()
+
+
 def test_a_win_the_robot_did_not_see_is_confirmed_and_then_shown(tmp_path: Path) -> None:
     """The paper's robot knows no vertical line in column 0. The person (moving first)
     stacks four discs there and says they won; the robot, which saw nothing, asks; the
     person confirms, and in the learning turn shows that line when asked for a way to win."""
     db = tmp_path / "learners.db"
-    store = open_store(f"sqlite:///{db}")
-    try:
-        run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, learner="ada",
-                    store=store)  # fmt: skip
-        rules = MoveRules(CONNECT4)  # one game first, so that the person moves first now
-        RecordedPlay(store, "ada", CONNECT4, "random", RandomPlayer("r", rules), 2, 1).play(1)
-        before = load_learner(store, "ada")
-    finally:
-        store.close()
+    before = _paper_learner(db)
+    rules = MoveRules(CONNECT4)
     line = (0, 7, 14, 21)
     child = _play(db, "ada")
     for placed in range(1, 5):
@@ -172,3 +179,30 @@ def test_a_claim_the_person_denies_is_asked_about(tmp_path: Path) -> None:
         store.close()
     assert len(learned_predicate(mended, MoveRules(CONNECT4)).patterns[1]) == 69
     _replays(db, "liar", tmp_path)
+
+
+def test_a_win_the_robot_saw_is_confirmed_on_its_cells(tmp_path: Path) -> None:
+    """The paper's robot knows the line four up the last column. The person (moving
+    first; the robot searches one ply, so it does not block) stacks four discs there and
+    says they won: the robot names the cells it sees and the person confirms them, without
+    typing any; the game ends with the person's win, the robot's claim confirmed, and no
+    lesson."""
+    db = tmp_path / "learners.db"
+    _paper_learner(db)
+    child = _play(db, "ada", depth=1)
+    for placed in range(1, 5):
+        child.expect(MOVE)
+        child.sendline("6 won" if placed == 4 else "6")
+    index = child.expect([VERDICT, r"which cells make your line\?"])
+    assert index == 0, "the person was asked for cells the robot had seen"
+    assert child.match.group(1).startswith("You say you won")
+    assert re.findall(r"\d+", child.match.group(1)) == ["6", "13", "20", "27"]
+    child.sendline("yes")
+    child.expect(DONE + "the opponent won")
+    child.expect(pexpect.EOF)
+    last = _events(db, "ada", MovePlayed)[-1]
+    assert last.by == "opponent" and last.cell == 27 and last.claim is True
+    ended = _events(db, "ada", GameEnded)[-1]
+    assert ended.result == "opponent" and ended.lesson is None
+    assert not [e for e in _events(db, "ada", SessionStarted) if e.policy == "play"]
+    _replays(db, "ada", tmp_path)

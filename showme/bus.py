@@ -34,9 +34,14 @@ LOOPBACK_ANY_PORT = "tcp/127.0.0.1:0"
 class BusError(RuntimeError):
     """A request that got no usable reply: nobody answered, or the reply was an error."""
 
-    def __init__(self, message: str, reply: ErrorReply | None = None) -> None:
+    def __init__(
+        self, message: str, reply: ErrorReply | None = None, *, dropped: bool = False
+    ) -> None:
         super().__init__(message)
         self.reply = reply
+        self.dropped = dropped
+        """No reply, and the query ended long before its timeout: nothing that serves the
+        key heard it (none is there, or the router's access control dropped it)."""
 
 
 def zenoh_config(
@@ -109,7 +114,10 @@ class Bus:
         self._held.append(self.session.declare_queryable(key, on_query))
 
     def request(self, key: str, message: BaseModel, timeout: float = 10.0) -> Message:
-        """One query, its first reply decoded; `BusError` when none comes or it is an error."""
+        """One query, its first reply decoded; `BusError` when none comes or it is an error.
+        Zenoh ends a query at once when nothing that serves the key can hear it, so a query
+        that ends early without a reply was dropped (`BusError.dropped`), not unanswered."""
+        started = time.monotonic()
         for reply in self.session.get(key, payload=encode(message), timeout=timeout):
             if reply.ok is None:
                 raise BusError(f"{key}: {_payload(reply.err)!r}")
@@ -117,6 +125,9 @@ class Bus:
             if isinstance(answer, ErrorReply):
                 raise BusError(f"{key}: {answer.code}: {answer.message}", answer)
             return answer
+        if time.monotonic() - started < timeout / 2:
+            unheard = f"{key}: nobody answered (nothing that serves it heard it)"
+            raise BusError(unheard, dropped=True)
         raise BusError(f"{key}: nobody answered within {timeout:g} s")
 
     def expect(self, key: str, message: BaseModel, kind: type[M], timeout: float = 10.0) -> M:

@@ -25,6 +25,8 @@ from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
 from showme.clients.teachers.link import (
     Outcome,
     TeacherLink,
+    identity_hint,
+    identity_refused,
     open_session,
     session_events,
 )
@@ -100,13 +102,8 @@ def run_remote(args: argparse.Namespace, make_teacher: Any, kind: str) -> tuple[
     try:
         info = open_session(bus, start_request(args, kind), args.session, args.learner or "learner")
     except BusError as error:
+        hint = identity_hint(bus) if identity_refused(bus, error) else ""
         bus.close()
-        hint = ""
-        if error.reply is None:  # dialogd is there, yet nothing came back: the router's ACL
-            hint = (
-                f" (dialogd is up: under the TLS router, --identity {bus.keys.identity} "
-                "must be the common name of your certificate)"
-            )
         raise SystemExit(f"showme: {error}{hint}") from error
     except BaseException:
         bus.close()

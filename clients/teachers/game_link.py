@@ -17,6 +17,7 @@ from typing import Protocol
 from pydantic import BaseModel
 
 from showme.bus import Bus, BusError, wait_alive
+from showme.clients.teachers.link import identity_hint, identity_refused
 from showme.schema.wire import ErrorReply, GameView, GetGame, JudgeClaim, PlayMove, StartGame
 from showme.service.daemon.dialogd import COMMAND_OF
 
@@ -88,15 +89,22 @@ def play_one(send: Send, teacher: GameTeacher, start: StartGame) -> GameView:
 def bus_sender(bus: Bus, notice: Callable[[str], None], wait_s: float = 600.0) -> Send:
     """`send` over Zenoh, to the key each message goes to. A request nobody answers
     waits for dialogd (up to `wait_s`) and then asks where the game stands, so a move or
-    a verdict sent as dialogd died is asked for again rather than lost or sent twice."""
+    a verdict sent as dialogd died is asked for again rather than lost or sent twice. A
+    request the router refuses for this identity while dialogd is up ends the game at
+    once with the hint (a `RuntimeError`), instead of waiting for a dialogd that is there."""
 
-    def request(message: BaseModel) -> BaseModel:
+    def request(message: BaseModel, again: bool = True) -> BaseModel:
         key = bus.keys.dialogd(COMMAND_OF[type(message).__name__])
         try:
             return bus.request(key, message, COMMAND_TIMEOUT_S)
         except BusError as error:
             if error.reply is not None:
                 return error.reply
+            if identity_refused(bus, error):
+                if again:  # once more a moment later: a dialogd dying now is no refusal
+                    time.sleep(1.0)
+                    return request(message, again=False)
+                raise RuntimeError(f"{error}{identity_hint(bus)}") from error
             raise DialogdGone(str(error)) from error
 
     def send(message: BaseModel) -> BaseModel:

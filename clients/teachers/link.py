@@ -54,6 +54,22 @@ class Outcome:
     whether the robot worked on the turn: read a demonstration or drew a picture)."""
 
 
+def identity_refused(bus: Bus, error: BusError) -> bool:
+    """Whether a request nothing heard was refused for this identity: dialogd is up, so the
+    router's access control dropped it (under the TLS router, a process may use only the
+    keys of its certificate's common name). The router drops such a request at once, so
+    this is known at once, not after the command's timeout."""
+    return error.dropped and bus.is_alive(bus.keys.alive("dialogd"), timeout=2.0)
+
+
+def identity_hint(bus: Bus) -> str:
+    """The one line that follows a request `identity_refused`."""
+    return (
+        f" (dialogd is up: under the TLS router, --identity {bus.keys.identity} "
+        "must be the common name of your certificate)"
+    )
+
+
 def open_session(
     bus: Bus, start: StartSession | None, session_id: str | None, learner: str | None
 ) -> SessionInfo:

@@ -24,7 +24,7 @@ from typing import Any, TypeVar
 from pydantic import BaseModel
 
 from showme.bus import Bus, BusError
-from showme.clients.teachers.link import COMMAND_TIMEOUT_S
+from showme.clients.teachers.link import COMMAND_TIMEOUT_S, identity_hint, identity_refused
 from showme.clients.web.answering import (
     Refused,
     check_demonstration,
@@ -197,7 +197,10 @@ class WebBridge:
             return self.bus.expect(self.bus.keys.dialogd(command), message, kind, COMMAND_TIMEOUT_S)
         except BusError as error:
             reply = error.reply
-            raise Refused(reply.message if isinstance(reply, ErrorReply) else str(error)) from error
+            if isinstance(reply, ErrorReply):
+                raise Refused(reply.message) from error
+            hint = identity_hint(self.bus) if identity_refused(self.bus, error) else ""
+            raise Refused(f"{error}{hint}") from error
 
     # --- watching one session ---------------------------------------------------------
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -159,3 +160,26 @@ def test_a_router_config_that_zenoh_refuses_is_one_line(tmp_path: Path) -> None:
         )
         assert out.returncode == 2 and out.stderr.count("\n") == 1, out.stderr
         assert out.stderr.startswith(f"showme router: {config}: ")
+
+
+@NEEDS_OPENSSL
+def test_a_wrong_identity_is_told_at_once(procs: Processes, tmp_path: Path) -> None:
+    """Ada's certificate under bob's name: the router drops every request on bob's keys at
+    once, and each client says so at once in one line with the hint, instead of waiting
+    for a command's timeout (or, playing, for a dialogd that is there all along)."""
+    config = deployment_configs(tmp_path, procs.port)
+    start_router(procs, config)
+    start_dialogd(procs, config, "--no-robot")
+    as_bob = ["--config", str(config["teacher-ada"]), "--identity", "teacher-bob"]
+    for argv in (
+        ["simteacher", *as_bob, "--learner", "bob1", "--game", "tictactoe", "--json"],
+        ["play", *as_bob, "--learner", "bob1", "--game", "tictactoe", "--opponent", "terminal"],
+    ):
+        started = time.monotonic()
+        out = subprocess.run(
+            showme_cmd(*argv), capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL
+        )
+        took = time.monotonic() - started
+        assert out.returncode != 0 and out.stderr.count("\n") == 1, (argv[0], out.stderr)
+        assert "--identity teacher-bob must be the common name of your certificate" in out.stderr
+        assert "within 30 s" not in out.stderr and took < 20, (argv[0], took)

@@ -12,6 +12,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from showme.schema.acts import Claim, Demonstration, RobotAct, TeacherAct
+from showme.schema.keys import DEFAULT_IDENTITY
 
 
 class _Event(BaseModel):
@@ -30,8 +31,9 @@ class SessionStarted(_Event):
     params: dict[str, Any] = {}
     teacher: str = "sim"
     resumed_from: str | None = None
-    owner: str = "local"
-    """The identity that started the session; the learner belongs to whoever first taught it."""
+    owner: str = DEFAULT_IDENTITY
+    """The identity that started the session; the learner belongs to whoever first taught it.
+    A SessionStarted written before identities existed reads as the default identity's."""
 
 
 class SpokenAct(BaseModel):

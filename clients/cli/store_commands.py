@@ -18,6 +18,7 @@ from showme.schema.game import game_spec
 from showme.service.dialog.replay import check_log
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.report import belief_report
+from showme.service.sessions.learners import load_learner
 from showme.service.sessions.writers import refuse_if_served
 from showme.service.store import open_store, resolve_db_url, upgrade_database
 from showme.service.store.jsonl import export_jsonl, import_jsonl, parse_jsonl
@@ -31,17 +32,23 @@ def _store(args: argparse.Namespace) -> Any:
 def cmd_sessions(args: argparse.Namespace) -> int:
     store = _store(args)
     rows = store.sessions(learner=args.learner)
+    # Whose each learner is: the identity that started its first session (`local`, the
+    # default identity, for one trusted host and for every session from before identities).
+    owners = {stream: load_learner(store, stream).owner for stream in {r.stream_id for r in rows}}
     store.close()
     if args.json:
-        print(json.dumps([_summary(r) for r in rows], indent=2, default=str))
+        listed = [{**_summary(r), "owner": owners[r.stream_id]} for r in rows]
+        print(json.dumps(listed, indent=2, default=str))
         return 0
     table = Table(title=f"sessions in {resolve_db_url(args.db)}")
-    for column in ("session", "learner", "game", "policy", "status", "turns", "started", "reason"):
+    columns = ("session", "learner", "owner", "game", "policy", "status", "turns", "started")
+    for column in (*columns, "reason"):
         table.add_column(column, no_wrap=column != "reason")
     for r in rows:
         table.add_row(
             r.session_id,
             r.learner,
+            owners[r.stream_id],
             r.game,
             r.policy,
             r.status,
@@ -183,7 +190,9 @@ def _db(p: argparse.ArgumentParser) -> None:
 
 
 def register(sub: Any) -> None:
-    p = sub.add_parser("sessions", help="list teaching sessions")
+    p = sub.add_parser(
+        "sessions", help="list teaching sessions and games, and whose each learner is (owner)"
+    )
     _db(p)
     p.add_argument("--learner", help="only this learner's sessions")
     p.add_argument("--json", action="store_true")

@@ -31,7 +31,11 @@ class Live:
 
     @property
     def owner(self) -> str:
-        return self.state.owner or "local"
+        """The learner's owner, as the engine's `owner_of` has it: a session starts with
+        its SessionStarted, which names one, so a live session's learner is never unowned
+        (no default here that could disagree with the stream)."""
+        assert self.state.owner, f"session {self.session_id} of a learner without an owner"
+        return self.state.owner
 
     @property
     def status(self) -> SessionState:

@@ -8,7 +8,9 @@ import pytest
 from showme.clients.cli import main
 from showme.clients.cli.learners import teach_learner
 from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import run_session
+from showme.clients.simulated.sessions import local_engine, run_session
+from showme.schema.keys import DEFAULT_IDENTITY
+from showme.schema.wire import SessionInfo, StartSession
 from showme.service.knowledge.learner import replay
 from showme.service.sessions.learners import load_learner
 from showme.service.store import open_store
@@ -93,3 +95,35 @@ def test_a_corrupt_log_is_refused_by_line_and_nothing_imported(
     store = open_store(f"sqlite:///{fresh}")
     assert store.sessions() == []
     store.close()
+
+
+def test_sessions_says_whose_each_learner_is(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A learner belongs to the identity that started its first session; one taught in this
+    process belongs to the default identity, `local`. The listing says which, and a later
+    session by the owner keeps it."""
+    db = f"sqlite:///{tmp_path / 'owners.db'}"
+    store = open_store(db)
+    try:
+        engine = local_engine(store)
+        start = StartSession(
+            learner="bee", game="tictactoe", policy="best", seed=1, session_id="bee-1"
+        )
+        assert isinstance(engine.handle(start, caller="teacher-ada"), SessionInfo)
+        again = start.model_copy(update={"seed": 2, "session_id": "bee-2"})
+        assert isinstance(engine.handle(again, caller="teacher-ada"), SessionInfo)
+        run_session("tictactoe", "best", 1, learner="cat", store=store)
+    finally:
+        store.close()
+    capsys.readouterr()
+    assert main(["sessions", "--db", db, "--json"]) == 0
+    listed = json.loads(capsys.readouterr().out)
+    assert [(s["learner"], s["owner"]) for s in listed] == [
+        ("bee", "teacher-ada"),
+        ("bee", "teacher-ada"),
+        ("cat", DEFAULT_IDENTITY),
+    ]
+    assert main(["sessions", "--db", db]) == 0
+    table = capsys.readouterr().out
+    assert "owner" in table and "teacher-ada" in table and DEFAULT_IDENTITY == "local"

@@ -238,6 +238,44 @@ def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
     until(lambda: status() == "running", 60, "the session to go on with its teacher back")
 
 
+def shown_games(page: Any) -> list[list[list[Any]]]:
+    """Each game the page draws for a question about order: [cell, move number, piece
+    drawn there] for every numbered cell, as the page's SVG has them."""
+    return list(
+        page.evaluate(
+            """() => [...document.querySelectorAll('[data-testid=game]')].map((game) =>
+                [...game.querySelectorAll('.move-number')].map((n) => [Number(n.dataset.cell),
+                    Number(n.dataset.move), n.parentNode.querySelector('.piece')?.dataset.piece])
+                .sort((a, b) => a[0] - b[0]))"""
+        )
+    )
+
+
+def teach_checking_games(page: Any, client: Bus, teacher: PageTeacher) -> int:
+    """Teach the page's session to its end, and at every question about order check that
+    the page shows its games as dialogd asks them (its first three, each piece numbered by
+    its move, the last piece of a cell on top); returns how many such questions came."""
+    checked = 0
+    ask = shown_question(page)
+    while ask is not None:
+        pending = GetPending(session_id=ask.session_id)
+        asked = client.expect(client.keys.dialogd("pending"), pending, PendingQuestion).question
+        assert asked is not None and asked.correlation_id == ask.correlation_id
+        sequences = asked.question.sequences
+        if sequences:
+            expected = []
+            for moves in sequences[:3]:
+                last = {cell: (n, code) for n, (cell, code) in enumerate(moves, 1)}
+                expected.append([[cell, n, code] for cell, (n, code) in sorted(last.items())])
+            assert shown_games(page) == expected
+            counted = page.locator(".order .count").text_content() or ""
+            assert counted.startswith(f"{len(sequences)} game"), counted
+            checked += 1
+        teacher.answer(ask)
+        ask = wait_for_question(page, ask.correlation_id)
+    return checked
+
+
 def test_the_other_games_are_drawn_from_their_specs_and_taught_by_clicking_cells(
     procs: Processes, client: Bus, chromium: Any, tmp_path: Path
 ) -> None:
@@ -256,7 +294,7 @@ def test_the_other_games_are_drawn_from_their_specs_and_taught_by_clicking_cells
         assert page.locator(".palette button").count() == len(spec.supply)
         if game == "quarto":
             continue  # 31 exchanges: its board and 16 pieces are what is checked here
-        teacher.teach(shown_question(page))
+        assert teach_checking_games(page, reading(client), teacher) >= 1, game
         learner = ReadStream(learner=f"web-{game}")
         events = reading(client).expect(client.keys.dialogd("stream"), learner, StreamEvents).events
         assert knowledge_report(replay(events))["full_knowledge"], game

@@ -82,7 +82,8 @@ export function drawPiece(parent, spec, code, cx, cy, r) {
 }
 
 // The whole board. opts: cell (px), marks (Set of cells ringed as the win), highlight
-// (Set), onCell(cell), onColumn(col), labels (row/column numbers).
+// (Set), numbers (Map cell -> move number, written on the piece), onCell(cell),
+// onColumn(col), labels (row/column numbers).
 export function drawBoard(spec, board, opts = {}) {
   const cell = opts.cell ?? 40;
   const pad = opts.labels ? 22 : 6;
@@ -114,6 +115,12 @@ export function drawBoard(spec, board, opts = {}) {
     if (stack.length > 1) {
       el("text", { x: cx + cell * 0.3, y: cy - cell * 0.25, class: "stack", "font-size": cell * 0.26 }, g)
         .textContent = `${stack.length}`;
+    }
+    if (opts.numbers?.has(i)) {
+      el("text", {
+        x: cx + cell * 0.34, y: cy + cell * 0.4, class: "move-number", "font-size": cell * 0.34,
+        "text-anchor": "middle", "data-cell": i, "data-move": opts.numbers.get(i),
+      }, g).textContent = `${opts.numbers.get(i)}`;
     }
     if (highlight.has(i)) el("circle", { cx, cy, r: cell * 0.46, class: "highlight" }, g);
     if (marks.has(i)) el("circle", { cx, cy, r: cell * 0.47, class: "marked" }, g);
@@ -152,4 +159,16 @@ export function landingCell(spec, board, col) {
 
 export function emptyBoard(spec) {
   return { rows: spec.rows, cols: spec.cols, cells: Array.from({ length: spec.rows * spec.cols }, () => []) };
+}
+
+// A game played from the empty board, [cell, piece code] per move, players alternating:
+// its last position, every piece numbered by the move that placed it.
+export function drawGame(spec, moves, opts = {}) {
+  const board = emptyBoard(spec);
+  const numbers = new Map();
+  moves.forEach(([cell, code], i) => {
+    board.cells[cell] = [...board.cells[cell], code];
+    numbers.set(cell, i + 1);
+  });
+  return drawBoard(spec, board, { ...opts, numbers });
 }

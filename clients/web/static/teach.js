@@ -1,9 +1,10 @@
 // The robot's question and the teacher's answer: words and formal form, the boards it is
 // about, the camera image, yes/no buttons, and a demonstration made by clicking.
 
-import { describePiece, drawBoard, drawPiece, el, emptyBoard, landingCell } from "./board.js";
+import { describePiece, drawBoard, drawGame, drawPiece, el, emptyBoard, landingCell } from "./board.js";
 
 const SHOWN_BOARDS = 4;
+const SHOWN_GAMES = 3;
 const CLAIMS = {
   all: "claim: every one of these boards is a win",
   none: "claim: none of these boards is a win",
@@ -61,15 +62,17 @@ export class QuestionPanel {
     card.appendChild(node("p", "nl", ask.nl));
     card.appendChild(node("code", "formal", ask.formal));
     const boards = ask.question.boards;
+    const cell = Math.min(36, Math.floor(156 / spec.cols));
     if (boards.length) {
       card.appendChild(node("p", "claim", CLAIMS[ask.question.claim] ?? ask.question.claim));
       const strip = node("div", "boards");
-      const cell = Math.min(36, Math.floor(156 / spec.cols));
       for (const board of boards.slice(0, SHOWN_BOARDS)) strip.appendChild(drawBoard(spec, board, { cell }));
       card.appendChild(strip);
       const more = boards.length > SHOWN_BOARDS ? `, ${SHOWN_BOARDS} shown` : "";
       card.appendChild(node("p", "count", `${boards.length} board${boards.length === 1 ? "" : "s"} in all${more}`));
     }
+    const games = ask.question.sequences ?? [];
+    if (games.length) card.appendChild(this.games(spec, games, cell));
     if (ask.image_png_b64) {
       const figure = node("figure", "camera");
       const img = node("img");
@@ -85,6 +88,26 @@ export class QuestionPanel {
     this.root.replaceChildren(card);
     this.answers(answers, act);
     return true;
+  }
+
+  // A question about order: the games it is about, each from the empty board with its
+  // pieces numbered in the order they were played (players alternating from the first).
+  games(spec, games, cell) {
+    const box = node("div", "order");
+    box.appendChild(node("p", "claim",
+      "and each of these games, played in the order of its numbers, reaches the win at its last move and no win before"));
+    const strip = node("div", "games");
+    games.slice(0, SHOWN_GAMES).forEach((moves, k) => {
+      const figure = node("figure", "game");
+      figure.dataset.testid = "game";
+      figure.appendChild(drawGame(spec, moves, { cell }));
+      figure.appendChild(node("figcaption", "", `game ${k + 1}: ${moves.length} moves`));
+      strip.appendChild(figure);
+    });
+    box.appendChild(strip);
+    const more = games.length > SHOWN_GAMES ? `, ${SHOWN_GAMES} shown` : "";
+    box.appendChild(node("p", "count", `${games.length} game${games.length === 1 ? "" : "s"} in all${more}`));
+    return box;
   }
 
   answers(box, act) {

@@ -27,6 +27,8 @@ from deployment import (
 
 from showme.bus import Bus, wait_alive, zenoh_config
 from showme.clients.cli.stack import showme_cmd
+from showme.clients.web.answering import Refused
+from showme.clients.web.bridge import WebBridge
 from showme.schema.keys import Keys
 from showme.schema.wire import (
     Observe,
@@ -183,3 +185,12 @@ def test_a_wrong_identity_is_told_at_once(procs: Processes, tmp_path: Path) -> N
         assert out.returncode != 0 and out.stderr.count("\n") == 1, (argv[0], out.stderr)
         assert "--identity teacher-bob must be the common name of your certificate" in out.stderr
         assert "within 30 s" not in out.stderr and took < 20, (argv[0], took)
+    bob = bus_as(config, "teacher-ada", identity="teacher-bob")  # the web server's bridge
+    try:
+        assert wait_alive(bob, bob.keys.alive("dialogd"), 20)
+        started = time.monotonic()
+        with pytest.raises(Refused, match="--identity teacher-bob must be the common name"):
+            WebBridge(bob).sessions()
+        assert time.monotonic() - started < 10
+    finally:
+        bob.close()

@@ -43,6 +43,11 @@ against each, and a belief heard once is turned and asked again in words
 (`actions.doubtful`), while one heard twice the same way is kept (`outvoted`): the
 picture's one answer never outweighs two words.
 
+Where "turned" or "moved" has already heard a "no" (the teacher contradicted themselves
+on it), the picture is of the one more likely wrong alone: a picture of both that
+disagrees would not say which, and counted against both it wore the right one down while
+the wrong one, heard twice, was kept (connect4-straight seed 119: twenty pictures).
+
 A demonstration the robot recognises but for its features (a square sharing the shape
 where the first square's rule wants the colour) says that a narrowing feature belief is
 wrong ("no other shared feature wins", "its other value does not win"), or the teacher
@@ -68,7 +73,7 @@ from showme.schema.functions import (
     WinProperty,
 )
 from showme.service.dialog.actions import Candidate, Effect, doubtful, effects_of, prior_of
-from showme.service.knowledge.beliefs import believed, denied, resolved, update
+from showme.service.knowledge.beliefs import believed, conflicting, denied, resolved, update
 from showme.service.knowledge.denotation import FREE_FEATURES, denote
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import Pattern, offsets, rotate, translate
@@ -207,15 +212,40 @@ def _rule_picture(state: LearnerState, rule: Rule) -> Candidate | None:
         free = []  # carried from the first rule, or checked with "any shared feature"
     if not (turn or move or free or shares):
         return None
+    if turn and move and any(conflicting(v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k))):
+        alone = _one_move_picture(state, rule)
+        if alone is not None:
+            return alone
+    feature: tuple[Function, ...] = ()
+    if shares or free:  # pieces that share another feature differ in every free one
+        feature = (WinProperty(feature="shared" if shares else FREE_FEATURES),)
+    return _picture(state, rule, turn, move, feature)
+
+
+def _one_move_picture(state: LearnerState, rule: Rule) -> Candidate | None:
+    """The picture of "turned" or "moved" alone, whichever is more likely wrong for the
+    answers it heard, after one of them heard a "no": its answer is then about that one
+    (a single move's picture counts as a word on it, `actions.effects_of`)."""
+    turn, move = (
+        chance_wrong(prior_of(state, *key), value)
+        if (value := rule.belief(*key)) is not None
+        else 0.0
+        for key in (ROTATE, TRANSLATE)
+    )
+    return _picture(state, rule, turn >= move, move > turn, ())
+
+
+def _picture(
+    state: LearnerState, rule: Rule, turn: bool, move: bool, feature: tuple[Function, ...]
+) -> Candidate | None:
+    """The first place the rule's picture may stand (turned, moved, `feature`), at a place
+    no other belief makes the robot recognise."""
+    spec = state.spec
     flips = [(rule, k, v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k)) is not None]
     without = _cells(recognised_patterns(spec, _flipped(state.rules, flips)))
     if turn:  # a turn must show a new shape, not the same line elsewhere (180 degrees)
         moved = closure(rule.base, Moves(translate_all=True), spec.rows, spec.cols)
         without |= {m.cells for m in moved}
-    # Pieces that share another feature differ in every free one: that picture checks both.
-    feature: tuple[Function, ...] = ()
-    if shares or free:
-        feature = (WinProperty(feature="shared" if shares else FREE_FEATURES),)
     tried = 0
     for functions, placed in _places(state, rule, turn, move):
         if (functions and placed.cells in without) or not functions + feature:

@@ -34,7 +34,7 @@ from showme.service.knowledge.geometry import (
 )
 from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.realize import realize, stack_onto
-from showme.service.knowledge.rules import carried_features, rule_features
+from showme.service.knowledge.rules import Rule, carried_features, rule_features
 
 Denotation = tuple[tuple[Board, ...], Claim]
 NO_MOVES = Moves()
@@ -386,10 +386,23 @@ def free_features_of(state: LearnerState, act: RequestInfo | RequestOtherPlayer)
     return free
 
 
+def held_moves(rule: Rule, act: RequestInfo) -> Moves:
+    """The moves of `rule` a question takes for granted besides its own `All` shifts
+    (`Rule.assumed_moves`: only those heard before the shifts it asks about)."""
+    asked = [
+        (f.kind.lower(), "All")
+        for f in act.functions
+        if (isinstance(f, Translate) and f.offset is None)
+        or (isinstance(f, Rotate) and f.angle is None)
+    ]
+    return rule.assumed_moves(asked)
+
+
 def denote(state: LearnerState, act: RobotAct) -> Denotation:
     """The boards and claim of a question; a pure function of the rule it is about, cached."""
     if isinstance(act, RequestOtherPlayer | RequestInfo):
         rule = state.rule(act.rule)
         free = free_features_of(state, act)
-        return _denote(state.game, rule.base, free, rule.player, act, rule.moves())
+        held = held_moves(rule, act) if isinstance(act, RequestInfo) else NO_MOVES
+        return _denote(state.game, rule.base, free, rule.player, act, held)
     return (), "all"

@@ -16,7 +16,7 @@ must not match `code` (an empty cell never does).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
@@ -57,6 +57,10 @@ RecognisedKey = tuple[WinTerms, frozenset[str], frozenset[str]]
 
 @dataclass(frozen=True)
 class Rule:
+    """A rule and its beliefs, in the order first heard: the fold adds a component when
+    its first answer comes and `with_belief` keeps its place (the snapshot keeps the
+    order), so `assumed_moves` can tell what was heard before what."""
+
     id: int
     player: int
     base: Pattern
@@ -76,18 +80,31 @@ class Rule:
         # again while it weighs every question.
         found: Moves | None = self.__dict__.get("_moves")
         if found is None:
-            found = self._moves()
+            found = self._believed_moves(self.beliefs)
             self.__dict__["_moves"] = found
         return found
 
-    def _derived(self, spec: GameSpec, name: str) -> frozenset[str] | None:
-        kept = self.__dict__.get(name)
-        return kept[1] if kept is not None and kept[0] is spec else None
+    def assumed_moves(self, asked: Collection[BeliefKey]) -> Moves:
+        """The moves a question about the components `asked` takes for granted (the
+        boards of a shift question show what a yes would make the rule recognise, these
+        moves included: `denotation.shifted_patterns`). Asked again, it assumes only what
+        was heard before it was first asked: a move heard since was heard on boards that
+        took the asked one for granted, so assuming it would make the question rest on
+        its own answer. One wrong "turned wins too", heard after a "no" on "any row" that
+        the robot asks once more, would otherwise show that question turned rows as well:
+        truly answered "no", the row loses its moves for a belief it never asked about."""
+        order = list(self.beliefs)
+        heard = [order.index(key) for key in asked if key in self.beliefs]
+        if not heard:
+            return self.moves()
+        return self._believed_moves(order[: min(heard)])
 
-    def _moves(self) -> Moves:
+    def _believed_moves(self, keys: Collection[BeliefKey]) -> Moves:
+        """The moves believed among the components `keys`."""
+        beliefs = {key: self.beliefs[key] for key in keys}
         offsets = set()
         angles = set()
-        for (component, position), value in self.beliefs.items():
+        for (component, position), value in beliefs.items():
             if not believed(value) or position == "All":
                 continue
             if component == "translate":
@@ -96,11 +113,15 @@ class Rule:
             elif component == "rotate":
                 angles.add(int(position))
         return Moves(
-            translate_all=believed(self.belief("translate", "All")),
+            translate_all=believed(beliefs.get(("translate", "All"))),
             offsets=frozenset(offsets),
-            rotate_all=believed(self.belief("rotate", "All")),
+            rotate_all=believed(beliefs.get(("rotate", "All"))),
             angles=frozenset(angles),
         )
+
+    def _derived(self, spec: GameSpec, name: str) -> frozenset[str] | None:
+        kept = self.__dict__.get(name)
+        return kept[1] if kept is not None and kept[0] is spec else None
 
     def free_features(self, spec: GameSpec) -> frozenset[str]:
         found = self._derived(spec, "_free")

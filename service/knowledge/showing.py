@@ -29,6 +29,7 @@ from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.denotation import (
     denote,
     free_features_of,
+    held_moves,
     lengthened,
     rearranged,
     reduced,
@@ -120,4 +121,4 @@ def shows_a_board(state: LearnerState, act: RequestInfo, *, other_than_base: boo
         only_base = len(boards) == 1 and boards[0] == realize(state.spec, rule.base.pieces)
         return bool(boards) and (not only_base or not other_than_base)
     free = free_features_of(state, act)
-    return _shows(state.game, rule.base, free, act, rule.moves(), other_than_base)
+    return _shows(state.game, rule.base, free, act, held_moves(rule, act), other_than_base)

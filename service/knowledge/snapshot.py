@@ -15,7 +15,7 @@ from showme.service.knowledge.geometry import Pattern
 from showme.service.knowledge.learner import GameInPlay, LearnerState
 from showme.service.knowledge.rules import Rule
 
-SNAPSHOT_VERSION = 1
+SNAPSHOT_VERSION = 2  # 2: a rule's beliefs in the order first heard
 
 
 def _rule_to_json(rule: Rule) -> dict[str, Any]:
@@ -26,7 +26,7 @@ def _rule_to_json(rule: Rule) -> dict[str, Any]:
         "pieces": sorted([cell, piece] for cell, piece in rule.base.pieces),
         "beliefs": [
             [component, position, value.model_dump()]
-            for (component, position), value in sorted(rule.beliefs.items())
+            for (component, position), value in rule.beliefs.items()  # as first heard
         ],
     }
 

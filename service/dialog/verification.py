@@ -46,7 +46,8 @@ picture's one answer never outweighs two words.
 Where "turned" or "moved" has already heard a "no" (the teacher contradicted themselves
 on it), the picture is of the one more likely wrong alone: a picture of both that
 disagrees would not say which, and counted against both it wore the right one down while
-the wrong one, heard twice, was kept (connect4-straight seed 119: twenty pictures).
+the wrong one, heard twice, was kept (connect4-straight seed 119 at noise 0.1: two
+dozen pictures in a row, and the diagonals believed at the end).
 
 A demonstration the robot recognises but for its features (a square sharing the shape
 where the first square's rule wants the colour) says that a narrowing feature belief is

@@ -87,7 +87,7 @@ def state_from_json(data: dict[str, Any]) -> LearnerState:
         )
     return LearnerState(
         learner=data["learner"],
-        owner=data.get("owner", "local" if data["learner"] else ""),
+        owner=data["owner"],
         game=data["game"],
         session_id=data["session_id"],
         policy=data["policy"],

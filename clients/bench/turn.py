@@ -57,7 +57,7 @@ def _breakdown(profile: Path) -> dict[str, float]:
     }
 
 
-def bench_turn(as_json: bool, sessions: int, symbolic: bool) -> int:
+def bench_turn(as_json: bool, sessions: int, symbolic: bool, policy: str = "best") -> int:
     robotd_args = ["--symbolic"] if symbolic else []
     scratch = tempfile.TemporaryDirectory(prefix="bench-turn-")
     profile = Path(scratch.name) / "turns.json"
@@ -71,8 +71,8 @@ def bench_turn(as_json: bool, sessions: int, symbolic: bool) -> int:
             ):
                 raise SystemExit("showme bench: the daemons did not come up")
             robot = bus.expect(bus.keys.robot("observe"), Observe(), Observed).source
-            _round_trips(bus, "best", 1, False)  # warm up: first connections, imports
-            plain = _round_trips(bus, "best", sessions, False)
+            _round_trips(bus, policy, 1, False)  # warm up: first connections, imports
+            plain = _round_trips(bus, policy, sessions, False)
             visual = _round_trips(bus, "visual", max(1, sessions // 2), True)
         finally:
             bus.close()
@@ -84,6 +84,7 @@ def bench_turn(as_json: bool, sessions: int, symbolic: bool) -> int:
     every = [ms for ms, _, _ in plain]
     no_robot = [ms for ms, _, worked in plain if not worked]
     figures = {
+        "policy": policy,
         "turn_ms_median": round(statistics.median(every), 3),
         "turn_ms_p99": round(_p99(every), 3),
         "turn_ms_p99_no_robot": round(_p99(no_robot), 3) if no_robot else None,

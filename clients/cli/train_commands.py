@@ -8,7 +8,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-DEFAULT_EPISODES = 1000
+DEFAULT_EPISODES = 150
+DEFAULT_ROUNDS = 10
+DEFAULT_POPULATION = 14
+DEFAULT_VALIDATION = 200
 
 
 def cmd_train_policy(args: argparse.Namespace) -> int:
@@ -16,17 +19,20 @@ def cmd_train_policy(args: argparse.Namespace) -> int:
 
     from showme.clients.simulated.train_policy import steps_of, train
 
-    if args.episodes < 1 or args.rounds < 1 or args.validation < 1:
-        raise SystemExit("showme train-policy: --episodes, --rounds and --validation must be >= 1")
+    if min(args.episodes, args.rounds, args.validation, args.population) < 1:
+        raise SystemExit(
+            "showme train-policy: --episodes, --rounds, --population and --validation must be >= 1"
+        )
     started = time.perf_counter()
     with Progress(disable=args.json, transient=True) as progress:
-        total = steps_of(args.episodes, args.rounds, args.validation)
+        total = steps_of(args.episodes, args.rounds, args.validation, args.population)
         task = progress.add_task("training (episodes)", total=total)
         result = train(
             args.episodes,
             args.seed,
             rounds=args.rounds,
             validation=args.validation,
+            population=args.population,
             progress=lambda n: progress.advance(task, n),
         )
     seconds = time.perf_counter() - started
@@ -35,10 +41,12 @@ def cmd_train_policy(args: argparse.Namespace) -> int:
     summary: dict[str, Any] = {
         "output": str(args.output),
         "episodes": result["episodes"],
+        "rounds": result["rounds"],
+        "population": result["population"],
         "seed": result["seed"],
         "held_out": result["held_out"],
+        "params": result["params"],
         "validation_return": result["validation_return"],
-        "chosen_round": result["chosen_round"],
         "seconds": round(seconds, 1),
     }
     if args.json:
@@ -46,10 +54,10 @@ def cmd_train_policy(args: argparse.Namespace) -> int:
         return 0
     scores = result["validation_return"]
     print(
-        f"wrote {args.output}: {args.episodes} episodes, seed {args.seed}, {seconds:.0f} s; "
-        f"held out {result['held_out']}; validation return: best's imitation "
-        f"{scores['imitation']}, rounds {scores['rounds'][1:]}, kept round "
-        f"{result['chosen_round']}"
+        f"wrote {args.output}: {args.rounds} rounds of {args.episodes} episodes, seed "
+        f"{args.seed}, {seconds:.0f} s; held out {result['held_out']}; validation return: "
+        f"best {scores['imitation']}, searched {scores['rounds'][-1]}, shipped "
+        f"{scores['shipped']}: {result['params']}"
     )
     return 0
 
@@ -58,24 +66,43 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "train-policy",
         help="learn the `learned` dialog policy against the simulated teacher",
-        description="Approximate policy iteration over the dialog as a Gymnasium environment: "
-        "every episode draws a game (one variant held out), a seed and a teacher (noise 0-0.2, "
-        "reticent, or the yes-sayer); the reward is knowledge by the true rules minus a cost "
-        "per turn. The same seed and episodes write the same file. The package ships one "
-        "(service/dialog/learned_policy.json), which --policy learned reads.",
+        description="The cross-entropy method over the six numbers of the learned policy (how "
+        "it estimates the teacher's error rate within a dialog, the threshold of a check, the "
+        "turn cost), on episodes of the dialog as a Gymnasium environment: every episode draws "
+        "a game (one variant held out), a seed and a teacher (noise 0-0.2, reticent, or the "
+        "yes-sayer); the return is knowledge by the true rules minus a cost per turn. Every "
+        "candidate of a round plays the same episodes. The result ships only if it beats best "
+        "on the validation episodes (else best's numbers are written). The same arguments "
+        "write the same file. The package ships one (service/dialog/learned_policy.json), "
+        "which --policy learned reads.",
     )
     p.add_argument(
         "--episodes",
         type=int,
         default=DEFAULT_EPISODES,
-        help=f"training episodes (default {DEFAULT_EPISODES}: about 5 minutes on 2 cores)",
+        help=f"episodes every candidate of a round plays (default {DEFAULT_EPISODES}; the "
+        "defaults take about 10 minutes on 2 cores)",
     )
     p.add_argument("--seed", type=int, default=1, help="seeds every draw of the training")
     p.add_argument(
-        "--rounds", type=int, default=2, help="rounds of policy iteration (rollouts, then a fit)"
+        "--rounds",
+        type=int,
+        default=DEFAULT_ROUNDS,
+        help=f"rounds of the search (default {DEFAULT_ROUNDS})",
     )
     p.add_argument(
-        "--validation", type=int, default=60, help="episodes that score each round's policy"
+        "--population",
+        type=int,
+        default=DEFAULT_POPULATION,
+        help=f"candidates drawn per round, besides the mean and best (default "
+        f"{DEFAULT_POPULATION})",
+    )
+    p.add_argument(
+        "--validation",
+        type=int,
+        default=DEFAULT_VALIDATION,
+        help=f"episodes that compare the result with best at the end (default "
+        f"{DEFAULT_VALIDATION})",
     )
     p.add_argument(
         "-o",

@@ -193,6 +193,13 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     turn.add_argument("--json", action="store_true", help="print one JSON object")
     turn.add_argument("--sessions", type=int, default=12, help="sessions per kind of turn")
     turn.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
+    turn.add_argument(
+        "--policy",
+        type=policy_type,
+        default="best",
+        help="the policy of the plain (not visual) sessions: its decide step is in "
+        "steps_ms_median_no_robot (default best)",
+    )
     turn.set_defaults(run=cmd_bench)
     memory = benches.add_parser(
         "memory", help="dialogd's RSS after 100 and after N sessions through it"
@@ -212,7 +219,7 @@ def cmd_bench_memory(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     from showme.clients.bench.turn import bench_turn
 
-    return int(bench_turn(args.json, args.sessions, args.symbolic))
+    return int(bench_turn(args.json, args.sessions, args.symbolic, args.policy))
 
 
 def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int:

@@ -60,14 +60,15 @@ def _training(path: Path) -> Figure:
 
     try:
         data = json.loads(path.read_text())
-        curve, validation = data["curve"], data["validation_return"]
+        curve, history, validation = data["curve"], data["history"], data["validation_return"]
     except (OSError, ValueError, KeyError) as error:
         raise PlotError(f"{path}: not a policy file of showme train-policy ({error})") from None
     title = (
-        f"Training the learned policy: {data['episodes']} episodes, seed {data['seed']}, "
+        f"Training the learned policy: {data['rounds']} rounds of {data['episodes']} episodes, "
+        f"seed {data['seed']}, "
         f"held out {data['held_out']}"
     )
-    return figures.training_figure(curve, validation, title)
+    return figures.training_figure(curve, history, validation, title)
 
 
 def cmd_plot(args: argparse.Namespace) -> int:

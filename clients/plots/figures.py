@@ -144,9 +144,15 @@ def learning_figure(curves: Sequence[Curve], title: str) -> Figure:
     return figure
 
 
-def training_figure(curve: Sequence[float], validation: dict[str, Any], title: str) -> Figure:
-    """A training run of the learned policy: each episode's return (dots) and its moving
-    mean, and the validation return of each round against `best`'s imitation."""
+def training_figure(
+    curve: Sequence[float],
+    history: Sequence[dict[str, Any]],
+    validation: dict[str, Any],
+    title: str,
+) -> Figure:
+    """A training run of the learned policy: the return of each episode the search's mean
+    played (dots) and its moving mean, and by round the mean's return against `best`'s on
+    the same episodes (common random numbers), with the final validation returns."""
     figure = Figure(figsize=(7.5, 5.5), layout="constrained")
     top, bottom = figure.subplots(2, 1)
     figure.suptitle(title, fontsize=12)
@@ -157,16 +163,18 @@ def training_figure(curve: Sequence[float], validation: dict[str, Any], title: s
         kernel = [1.0 / window] * window
         smooth = np.convolve(np.asarray(curve, dtype=float), kernel, mode="valid")
         top.plot(range(window, len(curve) + 1), smooth, color="#2563eb", label="moving mean")
-    top.set_xlabel("training episode")
+    top.set_xlabel("training episode (the search's mean policy)")
     top.set_ylabel("return")
     top.grid(alpha=0.3)
     top.legend(loc="lower right")
-    rounds = validation["rounds"]
-    bottom.plot(range(len(rounds)), rounds, marker="o", color="#2563eb", label="learned")
-    bottom.axhline(validation["imitation"], color="#ea580c", linestyle="--", label="best")
-    bottom.set_xticks(range(len(rounds)))
-    bottom.set_xlabel("round (0: best's imitation)")
-    bottom.set_ylabel("validation return (mean)")
+    rounds = [h["round"] for h in history]
+    gain = [h["mean_return"] - h["best_return"] for h in history]
+    bottom.plot(rounds, gain, marker="o", color="#2563eb", label="learned (mean) - best, batch")
+    bottom.axhline(0.0, color="#ea580c", linestyle="--", label="best")
+    final = validation["rounds"][-1] - validation["imitation"]
+    bottom.axhline(final, color="#16a34a", linestyle=":", label="learned - best, validation")
+    bottom.set_xlabel("round of the search")
+    bottom.set_ylabel("return over best's (mean)")
     bottom.grid(alpha=0.3)
     bottom.legend(loc="lower right")
     return figure

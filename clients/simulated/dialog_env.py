@@ -2,11 +2,13 @@
 
 It lives with the simulated teacher because its reward reads the true rules: knowledge is
 scored by `measure.knowledge_report` (coverage, precision, properties, full knowledge),
-never by the robot's own denotation. The observation and the action catalogue are the
-learned policy's own (`service.dialog.learned_policy.observe`), so what is trained is what
-runs. Each episode draws a game of the family (the variants included, one held out), a
-seed, and a teacher: the oracle with noise 0-0.2, one that shows fewer ways to win, or
-the yes-sayer.
+never by the robot's own denotation. The observation and the action catalogue are those
+of `service.dialog.observation`, the interface a slot-choosing agent learns on. `run`
+plays a whole episode with a policy of the state instead (the `learned` policy's own
+choice, whose pictures need not be `best`'s): the same teacher, exchanges and reward, the
+score taken once at the end, which is what the step rewards sum to. Each episode draws a
+game of the family (the variants included, one held out), a seed, and a teacher: the
+oracle with noise 0-0.2, one that shows fewer ways to win, or the yes-sayer.
 
 The dialog is driven by the pure manager (`decide_answer`, `evolve`) with no store: the
 same events a session commits, without the engine's bookkeeping, which is the
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import random
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -38,8 +41,8 @@ from showme.schema.acts import (
 from showme.schema.events import SessionStarted, SpokenAct, TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.dialog.actions import Candidate
-from showme.service.dialog.learned_policy import OBS_SIZE, SLOTS, Observation, mask, observe
 from showme.service.dialog.manager import decide_answer
+from showme.service.dialog.observation import OBS_SIZE, SLOTS, Observation, mask, observe
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.learner import LearnerState, evolve
 
@@ -114,7 +117,7 @@ def knowledge_score(state: LearnerState) -> float:
 
 
 class DialogEnv(gym.Env[np.ndarray, Any]):
-    """One teaching session per episode. Action: a slot of `learned_policy.SLOTS` (0 is
+    """One teaching session per episode. Action: a slot of `observation.SLOTS` (0 is
     finish); `info["action_mask"]` says which are present. A masked action is a turn
     wasted: it costs the turn penalty and asks nothing. Reward: the change in
     `knowledge_score` minus `TURN_PENALTY` per question."""
@@ -204,6 +207,23 @@ class DialogEnv(gym.Env[np.ndarray, Any]):
         self._exchange(Question(act=Start()))
         self._score = knowledge_score(self.state)
         return self._obs()
+
+    def run(self, policy: Callable[[LearnerState], Candidate | None]) -> float:
+        """Play the episode `reset` began to its end with `policy` (None: finish), and
+        return its return: the same sum `step` would have paid, knowledge by the true rules
+        less `turn_penalty` a question, truncated after `max_turns` like `step`."""
+        start, questions = self._score, 0
+        while self.state.turn <= self.max_turns:
+            candidate = policy(self.state)
+            if candidate is None:
+                self._exchange(Question(act=Finish()))
+                break
+            boards, claim = denote(self.state, candidate.act)
+            self._exchange(Question(act=candidate.act, boards=boards, claim=claim))
+            questions += 1
+        self._score = knowledge_score(self.state)
+        self._observation = None
+        return self._score - start - self.turn_penalty * questions
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         assert self._observation is not None, "call reset() first"

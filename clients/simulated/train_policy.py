@@ -1,190 +1,154 @@
-"""`showme train-policy`: approximate policy iteration of the learned dialog policy.
+"""`showme train-policy`: the `learned` policy's six numbers by direct policy search.
 
-Fitting Q-values of whole dialogs with a linear function failed here: the value of a state
-varies far more than the difference between its questions, and a linear fit of it chose
-worse than `best` (about half the return on validation episodes). So the policy learns
-*advantages* over a base policy instead, by rollouts in `DialogEnv`:
+The policy (`service/dialog/learned_policy.py`) is `best` with its doubt of the teacher
+estimated within the dialog; what is learned is how that estimate is made (a prior error
+rate and its weight in answers, what a contradiction and a surprise count for), the
+threshold a picture must reach, and the turn cost. An earlier round fitted linear
+advantages over 21 action slots by rollouts and never beat `best` on validation: the
+states where checking pays are rare and a linear fit of them over slots had false
+positives. Six numbers that set *how much to verify* are few enough to search directly.
 
-1. Play an episode with the base policy (the first round: `best`, imitated exactly).
-2. At a few of its states, try every slot the policy decides among (finish, `best`'s pick,
-   verifying an answer: `learned_policy.decisions`): ask it (or finish), then let the base
-   policy go on to the end, on a clone of the episode so the teacher's draws are shared
-   (common random numbers). The slot's advantage is its return minus the base choice's.
-3. Fit a linear advantage on the difference of Q-features (ridge: shrunk towards "no
-   better than the base"): the next round's policy chooses the slot of the highest
-   advantage, with a margin for `best`'s own pick (of `MARGINS`, the one that scores
-   highest on the validation episodes).
+The search is the cross-entropy method over `DialogEnv` episodes (training games only:
+`HELD_OUT` is never drawn), with common random numbers: every round draws a batch of
+episode seeds, and every candidate of the round (the current mean, `best` itself, and
+`population` draws around the mean) plays the same episodes, so their returns differ by
+what they asked, not by the teacher's luck. The `elite` best candidates set the next mean
+and spread. The return is knowledge by the true rules minus `TURN_PENALTY` a question.
 
-Each round's policy is scored on the same validation episodes as `best`'s imitation; the
-file keeps the round that scored highest (the imitation itself when none beat it).
-Everything is drawn from the seed, so the same seed and episodes write the same file.
+At the end the final mean and `best` play the same validation episodes (their own seeds,
+drawn before training); the file keeps the mean only when it scores higher, else
+`best`'s numbers, so the shipped policy is never worse than `best` there. Everything is
+drawn from the seed: the same arguments write the same file.
 """
 
 from __future__ import annotations
 
+import math
 import random
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from statistics import mean
 from typing import Any
 
 import numpy as np
 
-from showme.clients.simulated.dialog_env import (
-    HELD_OUT,
-    TRAINING_GAMES,
-    TURN_PENALTY,
-    DialogEnv,
-)
+from showme.clients.simulated.dialog_env import HELD_OUT, TRAINING_GAMES, TURN_PENALTY, DialogEnv
 from showme.service.dialog.learned_policy import (
-    Q_SIZE,
-    SLOTS,
-    choose,
-    decisions,
-    imitation_weights,
-    q_features,
+    BEST,
+    PARAM_NAMES,
+    Params,
+    decide,
+    params_to_json,
 )
 
-RIDGE = 20.0
-#: States per episode at which every allowed slot is tried.
-BRANCH_STATES = 3
-#: What a deviation from `best`'s pick must be expected to gain, tried from the least:
-#: a linear fit of rare gains has false positives, and a larger margin keeps fewer.
-MARGINS = (TURN_PENALTY / 2, 3 * TURN_PENALTY, 6 * TURN_PENALTY)
+#: Where the search starts and how widely, in its own coordinates (`to_params`): near
+#: `best` (error 0.1, threshold 0.01, turn cost 0.3), with the evidence weighing in.
+START = np.array([math.log(0.1), math.log(10.0), 1.0, 0.0, math.log(0.01), 0.3])
+SPREAD = np.array([1.0, 1.0, 1.0, 0.3, 1.0, 0.1])
+#: No coordinate's spread falls below this share of its start: the search keeps looking.
+FLOOR = 0.05
+POPULATION = 10
+ELITE = 4
 
 
-@dataclass
-class Samples:
-    """Rows: Q-features of a slot minus those of the base choice; targets: its advantage."""
-
-    rows: list[np.ndarray] = field(default_factory=list)
-    targets: list[float] = field(default_factory=list)
-
-
-def finish_episode(env: DialogEnv, weights: Sequence[float], vector: list[float]) -> float:
-    """Play the policy of `weights` from here to the end; the return."""
-    total = 0.0
-    while True:
-        obs, reward, terminated, truncated, _ = env.step(choose(vector, weights))
-        total += reward
-        vector = obs.tolist()
-        if terminated or truncated:
-            return total
+def to_params(z: np.ndarray) -> Params:
+    """Search coordinates to parameters: logs for the rates and the pseudo-count (they
+    span decades), weights and the turn cost kept from going negative."""
+    return Params(
+        prior_error=math.exp(float(z[0])),
+        prior_answers=math.exp(float(z[1])),
+        per_contradiction=max(0.0, float(z[2])),
+        per_surprise=max(0.0, float(z[3])),
+        threshold=math.exp(float(z[4])),
+        turn_cost=max(0.0, float(z[5])),
+    )
 
 
-def branch(env: DialogEnv, weights: Sequence[float], vector: list[float], slot: int) -> float:
-    """The return of asking `slot` here, then following the policy of `weights`."""
-    twin = env.clone()
-    obs, reward, terminated, truncated, _ = twin.step(slot)
-    if terminated or truncated:
-        return float(reward)
-    return float(reward) + finish_episode(twin, weights, obs.tolist())
+def episode_return(env: DialogEnv, params: Params, seed: int) -> float:
+    env.reset(seed=seed)
+    return env.run(lambda state: decide(state, params))
 
 
-def play_episode(
-    env: DialogEnv,
-    weights: Sequence[float],
-    seed: int,
-    rng: random.Random,
-    samples: Samples | None = None,
-) -> float:
-    """One episode of the policy of `weights`, its return; with `samples`, every allowed
-    slot is also tried at `BRANCH_STATES` of its states and the advantages kept."""
-    obs, _ = env.reset(seed=seed)
-    vector = obs.tolist()
-    branch_at = set(rng.sample(range(12), BRANCH_STATES)) if samples is not None else set()
-    total, turn = 0.0, 0
-    while True:
-        base = choose(vector, weights)
-        if samples is not None and turn in branch_at:
-            allowed = [s for s in decisions(vector) if s != base]
-            if allowed:
-                base_return = branch(env, weights, vector, base)
-                base_x = np.asarray(q_features(vector, base))
-                for slot in allowed:
-                    gain = branch(env, weights, vector, slot) - base_return
-                    samples.rows.append(np.asarray(q_features(vector, slot)) - base_x)
-                    samples.targets.append(gain)
-        obs, reward, terminated, truncated, _ = env.step(base)
-        total += reward
-        turn += 1
-        vector = obs.tolist()
-        if terminated or truncated:
-            return total
-
-
-def fit_advantage(samples: Samples) -> np.ndarray:
-    """Ridge regression of the advantages on feature differences (no intercept: the base
-    choice's advantage is zero by construction)."""
-    x = np.vstack(samples.rows)
-    y = np.asarray(samples.targets)
-    return np.linalg.solve(x.T @ x + RIDGE * np.eye(Q_SIZE), x.T @ y)
-
-
-def validate(weights: Sequence[float], seeds: Sequence[int]) -> float:
-    env = DialogEnv()
-    return mean(play_episode(env, weights, s, random.Random(0)) for s in seeds)
+def batch_return(env: DialogEnv, params: Params, seeds: Sequence[int]) -> list[float]:
+    return [episode_return(env, params, s) for s in seeds]
 
 
 def train(
     episodes: int,
     seed: int,
-    rounds: int = 2,
+    rounds: int = 8,
     validation: int = 60,
+    population: int = POPULATION,
+    turn_penalty: float = TURN_PENALTY,
     progress: Callable[[int], None] | None = None,
 ) -> dict[str, Any]:
-    """Train; the policy file's content (weights, provenance, the training curve), the
-    same for the same arguments (no clock in it)."""
+    """Search; the policy file's content (parameters, provenance, the training curve),
+    the same for the same arguments (no clock in it). `episodes`: the batch every
+    candidate of a round plays."""
     rng = random.Random(f"train:{seed}")
-    imitation = np.asarray(imitation_weights(), dtype=np.float64)
-    env = DialogEnv()
+    draws = np.random.default_rng(rng.randrange(1 << 30))
+    env = DialogEnv(turn_penalty=turn_penalty)
     validation_seeds = [rng.randrange(1 << 30) for _ in range(validation)]
-    weights = imitation.copy()
-    best_weights, best_score = imitation.copy(), validate(imitation.tolist(), validation_seeds)
-    imitation_score = best_score
-    if progress:
-        progress(validation)
+    mu, sigma = START.copy(), SPREAD.copy()
+    elite = min(ELITE, population)
     curve: list[float] = []
-    scores: list[float] = [round(best_score, 4)]
-    chosen_round = 0
-    per_round = [episodes // rounds + (i < episodes % rounds) for i in range(rounds)]
-    for index, count in enumerate(per_round):
-        samples = Samples()
-        for _ in range(count):
-            episode_seed = rng.randrange(1 << 30)
-            curve.append(play_episode(env, weights.tolist(), episode_seed, rng, samples))
+    history: list[dict[str, Any]] = []
+    for index in range(rounds):
+        seeds = [rng.randrange(1 << 30) for _ in range(episodes)]
+        zs = [mu.copy()] + [mu + sigma * draws.standard_normal(len(mu)) for _ in range(population)]
+        returns = []
+        for z in zs:
+            returns.append(batch_return(env, to_params(z), seeds))
             if progress:
-                progress(1)
-        if not samples.rows:
-            continue
-        advantage = fit_advantage(samples)
-        tried = []
-        for margin in MARGINS:
-            candidate = advantage + margin * imitation
-            tried.append((validate(candidate.tolist(), validation_seeds), -margin, candidate))
-            if progress:
-                progress(validation)
-        score, _, weights = max(tried, key=lambda t: (t[0], t[1]))
-        scores.append(round(score, 4))
-        if score > best_score + 1e-9:
-            best_weights, best_score, chosen_round = weights.copy(), score, index + 1
+                progress(episodes)
+        baseline = batch_return(env, BEST, seeds)
+        if progress:
+            progress(episodes)
+        # The mean's episodes are the curve: the policy the search stands at, round by round.
+        curve += returns[0]
+        scored = [(mean(r), z) for r, z in zip(returns, zs, strict=True)]
+        ranked = sorted(scored, key=lambda t: -t[0])[:elite]
+        top = np.vstack([z for _, z in ranked])
+        history.append(
+            {
+                "round": index + 1,
+                "mean_return": round(scored[0][0], 4),
+                "best_return": round(mean(baseline), 4),
+                "elite_return": round(ranked[0][0], 4),
+                "mean": params_to_json(to_params(mu)),
+            }
+        )
+        mu = top.mean(axis=0)
+        sigma = np.maximum(top.std(axis=0), FLOOR * np.maximum(np.abs(START), SPREAD))
+    found = to_params(mu)
+    found_score = mean(batch_return(env, found, validation_seeds))
+    best_score = mean(batch_return(env, BEST, validation_seeds))
+    if progress:
+        progress(2 * validation)
+    shipped = found if found_score > best_score + 1e-9 else BEST
     return {
-        "slots": list(SLOTS),
-        "q_size": Q_SIZE,
-        "weights": [round(float(w), 8) for w in best_weights],
-        "method": "approximate policy iteration: rollout advantages over best, linear",
+        "params": params_to_json(shipped),
+        "param_names": list(PARAM_NAMES),
+        "method": "cross-entropy method over the doubt of the teacher, common random numbers",
         "seed": seed,
         "episodes": episodes,
         "rounds": rounds,
+        "population": population,
         "held_out": HELD_OUT,
         "games": [g for g, _ in TRAINING_GAMES],
-        "turn_penalty": TURN_PENALTY,
-        "validation_return": {"imitation": round(imitation_score, 4), "rounds": scores},
-        "chosen_round": chosen_round,
+        "turn_penalty": turn_penalty,
+        "validation_return": {
+            "imitation": round(best_score, 4),
+            "rounds": [round(best_score, 4), round(found_score, 4)],
+            "searched": params_to_json(found),
+            "shipped": "searched" if shipped is found else "best",
+        },
+        "history": history,
         "curve": [round(r, 3) for r in curve],
     }
 
 
-def steps_of(episodes: int, rounds: int = 2, validation: int = 60) -> int:
-    """How many episodes `train` plays in all (branches aside), for a progress bar."""
-    return episodes + validation * (rounds * len(MARGINS) + 1)
+def steps_of(
+    episodes: int, rounds: int = 8, validation: int = 60, population: int = POPULATION
+) -> int:
+    """How many episodes `train` plays in all, for a progress bar."""
+    return rounds * episodes * (population + 2) + 2 * validation

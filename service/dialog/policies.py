@@ -9,7 +9,8 @@
 * `best`: the question with the most expected knowledge, compound ones included; stops
   when nothing is left to learn or a turn costs more than it can teach.
 * `play`: the one learning turn a game left behind (`lessons`).
-* `learned`: question values learned in simulation (`learned_policy`).
+* `learned`: `best`'s greedy choice with its doubt of the teacher and its turn cost
+  estimated from the dialog so far, by parameters learned in simulation (`learned_policy`).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from showme.service.dialog.actions import (
     visual_candidates,
 )
 from showme.service.dialog.lessons import from_play
-from showme.service.dialog.verification import revisit, verification
+from showme.service.dialog.verification import Doubt, revisit, verification
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -137,6 +138,13 @@ def expected_knowledge(
 
 
 def best(state: LearnerState, rng: SeededDraws) -> Candidate | None:
+    return greedy(state, TURN_COST, Doubt())
+
+
+def greedy(state: LearnerState, turn_cost: float, doubt: Doubt) -> Candidate | None:
+    """`best`'s choice for a turn cost and a doubt of the teacher: the question of most
+    expected knowledge while it is worth `turn_cost`, a picture (`verification`, weighed
+    by `doubt`) before a rule is left, else finish. `learned` sets both per dialog."""
     again = revisit(state)  # a demonstration known but for its features: doubt them first
     if again is not None:
         return again
@@ -144,12 +152,12 @@ def best(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     known_now = len(state.recognised()) if state.rules else 0
     scored = [(expected_knowledge(state, c, known_now), -i, c) for i, c in enumerate(candidates)]
     if not scored:
-        return verification(state)
+        return verification(state, doubt)
     value, _, choice = max(scored, key=lambda s: (s[0], s[1]))
-    worth = choice if value > TURN_COST else None
+    worth = choice if value > turn_cost else None
     if worth is None or isinstance(worth.act, RequestNewWinCondition):
         # Before leaving a rule: check what one answer settled and much depends on.
-        return verification(state) or worth
+        return verification(state, doubt) or worth
     return worth
 
 

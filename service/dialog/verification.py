@@ -60,6 +60,7 @@ makes the teacher show square after square, each a new rule asking its features 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import dataclass
 
 from showme.schema.acts import RequestInfo, RobotAct
 from showme.schema.events import BeliefValue
@@ -87,6 +88,19 @@ ASSUMED_ERROR = 0.1
 #: controls) is at least this: a "yes" agreeing with a 0.8 prior (2.7 % wrong) that
 #: decides half of what the robot recognises is worth a look.
 VERIFY_VALUE = 0.01
+
+
+@dataclass(frozen=True)
+class Doubt:
+    """How much the robot doubts its teacher: the error it assumes of each yes or no
+    (`chance_wrong`), and what (chance wrong) x (stake) a belief must reach to be checked.
+    `best` holds the constants; the `learned` policy estimates the error of the teacher
+    it is talking to from the dialog so far (`learned_policy.Params.doubt`)."""
+
+    error: float = ASSUMED_ERROR
+    threshold: float = VERIFY_VALUE
+
+
 #: How many places a picture may try before it gives up (each is a filler search).
 PLACES = 24
 
@@ -95,11 +109,12 @@ TRANSLATE: BeliefKey = ("translate", "All")
 ROTATE: BeliefKey = ("rotate", "All")
 
 
-def chance_wrong(prior: float, value: BeliefValue) -> float:
+def chance_wrong(prior: float, value: BeliefValue, error: float = ASSUMED_ERROR) -> float:
     """P(the belief as held is wrong | the answers it heard), the prior being on yes
-    (Bayes, each answer wrong with `ASSUMED_ERROR`): 4.5 % after one yes agreeing with a
-    0.7 prior, 4.7 % after two noes against a 0.8 one, 0.5 % after two agreeing yeses."""
-    e = ASSUMED_ERROR
+    (Bayes, each answer wrong with `error`): at `ASSUMED_ERROR`, 4.5 % after one yes
+    agreeing with a 0.7 prior, 4.7 % after two noes against a 0.8 one, 0.5 % after two
+    agreeing yeses."""
+    e = error
     if_yes = prior * (1 - e) ** value.yes * e**value.no
     if_no = (1 - prior) * e**value.yes * (1 - e) ** value.no
     yes = if_yes / (if_yes + if_no)
@@ -133,13 +148,18 @@ def widens(state: LearnerState, key: BeliefKey, value: BeliefValue) -> bool:
     return believed(value)
 
 
-def _worth_checking(state: LearnerState, holder: Rule, key: BeliefKey) -> BeliefValue | None:
+def _worth_checking(
+    state: LearnerState, holder: Rule, key: BeliefKey, doubt: Doubt
+) -> BeliefValue | None:
     """The belief, when it widens and may well be wrong for how much depends on it."""
     value = holder.belief(*key)
     if value is None or not resolved(value) or not widens(state, key, value):
         return None
-    worth = chance_wrong(prior_of(state, *key), value) * stake(state, holder, key, value)
-    return value if worth >= VERIFY_VALUE else None
+    wrong = chance_wrong(prior_of(state, *key), value, doubt.error)
+    if wrong < doubt.threshold:
+        return None  # the stake is at most 1: no need to count patterns
+    worth = wrong * stake(state, holder, key, value)
+    return value if worth >= doubt.threshold else None
 
 
 def _cells(patterns: frozenset[Recognised]) -> set[tuple[int, ...]]:
@@ -197,17 +217,19 @@ def _ask(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Ca
     return Candidate(act, "verify", effects_of(state, act)) if len(boards) == 1 else None
 
 
-def _rule_picture(state: LearnerState, rule: Rule) -> Candidate | None:
+def _rule_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
     spec = state.spec
-    turn = _worth_checking(state, rule, ROTATE) is not None
-    move = _worth_checking(state, rule, TRANSLATE) is not None
+    turn = _worth_checking(state, rule, ROTATE, doubt) is not None
+    move = _worth_checking(state, rule, TRANSLATE, doubt) is not None
     free = [
         f.name
         for f in spec.piece_features()
-        if _worth_checking(state, rule, ("property", f.name)) is not None
+        if _worth_checking(state, rule, ("property", f.name), doubt) is not None
     ]
     shared = state.game_belief_rule("property", "shared")
-    shares = shared is rule and _worth_checking(state, rule, ("property", "shared")) is not None
+    shares = (
+        shared is rule and _worth_checking(state, rule, ("property", "shared"), doubt) is not None
+    )
     held = shared.belief("property", "shared") if shared is not None else None
     if rule.carries_features() or (held is not None and believed(held) and held.yes >= 2):
         free = []  # carried from the first rule, or checked with "any shared feature"
@@ -258,11 +280,15 @@ def _picture(
     return None
 
 
-def _game_picture(state: LearnerState, rule: Rule) -> Candidate | None:
+def _game_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
     longer = state.game_belief_rule("property", "longer")
     other = state.game_belief_rule("other_player", "no_effect")
-    asks_longer = longer is not None and _worth_checking(state, longer, ("property", "longer"))
-    asks_other = other is not None and _worth_checking(state, other, ("other_player", "no_effect"))
+    asks_longer = longer is not None and _worth_checking(
+        state, longer, ("property", "longer"), doubt
+    )
+    asks_other = other is not None and _worth_checking(
+        state, other, ("other_player", "no_effect"), doubt
+    )
     if not (asks_longer or asks_other):
         return None
     return _longer_and_other(state, rule, bool(asks_longer), bool(asks_other))
@@ -305,32 +331,33 @@ def _longer_and_other(
     return None
 
 
-def _own_pictures(state: LearnerState, rule: Rule) -> Iterator[Candidate | None]:
+def _own_pictures(state: LearnerState, rule: Rule, doubt: Doubt) -> Iterator[Candidate | None]:
     """The beliefs with a picture of their own: "one fewer wins too", "any shared
     feature", "the other value wins too". A game's belief is shown on the rule that
     holds it, so that every answer about it counts on the one belief (asked on the
     current rule, a "no" there would outweigh two yeses on an earlier one)."""
     quantity = state.game_belief_rule("property", "quantity")
-    if quantity is not None and _worth_checking(state, quantity, ("property", "quantity")):
+    if quantity is not None and _worth_checking(state, quantity, ("property", "quantity"), doubt):
         yield _ask(state, quantity, (RemovePiece(position=min(quantity.base.cells)),))
     shared = state.game_belief_rule("property", "shared")
-    if shared is not None and _worth_checking(state, shared, ("property", "shared")):
+    if shared is not None and _worth_checking(state, shared, ("property", "shared"), doubt):
         yield _ask(state, shared, (WinProperty(feature="shared"),))
     for f in state.spec.piece_features():
-        if _worth_checking(state, rule, ("property", f"{f.name}:either")):
+        if _worth_checking(state, rule, ("property", f"{f.name}:either"), doubt):
             yield _ask(state, rule, (ReplacePieces(feature=f.name),))
 
 
-def verification(state: LearnerState) -> Candidate | None:
-    """The next picture worth showing before the robot leaves the current rule, or None."""
+def verification(state: LearnerState, doubt: Doubt = Doubt()) -> Candidate | None:
+    """The next picture worth showing before the robot leaves the current rule, or None
+    (`doubt`: `best`'s constants unless a policy knows better)."""
     rule = state.current_rule
     if rule is None:
         return None
     return (
         _doubt_conditions(state, rule)
-        or _rule_picture(state, rule)
-        or _game_picture(state, rule)
-        or next((c for c in _own_pictures(state, rule) if c is not None), None)
+        or _rule_picture(state, rule, doubt)
+        or _game_picture(state, rule, doubt)
+        or next((c for c in _own_pictures(state, rule, doubt) if c is not None), None)
     )
 
 

@@ -2,6 +2,7 @@
 adapts to the teacher within a dialog. Knowledge is judged by the true rules."""
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
@@ -16,14 +17,24 @@ from showme.schema.acts import RequestInfo, RequestOtherPlayer
 from showme.schema.events import TurnExchanged
 from showme.schema.game import builtin_games
 from showme.service.dialog.learned_policy import (
-    OBS_SIZE,
-    SLOTS,
+    BEST,
+    Params,
     PolicyFileError,
-    choose,
-    imitation_weights,
-    read_weights,
-    shipped_weights,
+    decide,
+    read_params,
+    shipped_params,
 )
+from showme.service.dialog.observation import GLOBAL_FEATURES, OBS_SIZE, SLOT_FEATURES, SLOTS
+from showme.service.knowledge.learner import LearnerState
+
+
+def best_slot(vector: Sequence[float]) -> int:
+    """The slot `best` picks in an observation (its pick is marked), 0 when it finishes."""
+    g, w = len(GLOBAL_FEATURES), len(SLOT_FEATURES)
+    pick = SLOT_FEATURES.index("best_pick")
+    picked = [i for i in range(1, len(SLOTS)) if vector[g + i * w + pick] > 0.5]
+    assert len(picked) <= 1
+    return picked[0] if picked else 0
 
 
 def test_the_dialog_environment_passes_gymnasiums_checker() -> None:
@@ -40,10 +51,9 @@ def test_an_episode_is_rewarded_by_the_true_rules() -> None:
     masked = [i for i, ok in enumerate(info["action_mask"]) if not ok]
     obs, reward, terminated, _, _ = env.step(masked[0])
     assert reward == pytest.approx(-env.turn_penalty) and not terminated
-    weights = shipped_weights()
     total, done, vector = reward, False, obs.tolist()
     while not done:
-        obs, reward, terminated, truncated, _ = env.step(choose(vector, weights))
+        obs, reward, terminated, truncated, _ = env.step(best_slot(vector))
         vector, total, done = obs.tolist(), total + reward, terminated or truncated
     report = knowledge_report(env.state)
     assert report["full_knowledge"]
@@ -60,12 +70,36 @@ def test_the_held_out_variant_is_never_drawn_in_training() -> None:
     assert HELD_OUT not in drawn and len(drawn) >= 5
 
 
-def test_the_shipped_file_loads_and_fits_the_catalogue(tmp_path: Path) -> None:
-    assert len(shipped_weights()) > len(SLOTS)
+@pytest.mark.parametrize(("game", "noise"), [("connect4-straight", 0.2), ("quarto", 0.1)])
+def test_a_whole_episode_run_pays_what_its_steps_would(game: str, noise: float) -> None:
+    """`run` (the learned policy's way through the environment) and `step` (a slot at a
+    time) are two paths to one reward: `best` played both ways earns the same return."""
+    draw = TeacherDraw("sim", noise)
+    for seed in range(3):
+        stepped = DialogEnv(games=((game, 1.0),), teacher=draw)
+        obs, _ = stepped.reset(options={"seed": seed})
+        total, done = 0.0, False
+        while not done:
+            obs, reward, terminated, truncated, _ = stepped.step(best_slot(obs.tolist()))
+            total, done = total + reward, terminated or truncated
+        ran = DialogEnv(games=((game, 1.0),), teacher=draw)
+        ran.reset(options={"seed": seed})
+        assert ran.run(lambda state: decide(state, BEST)) == pytest.approx(total)
+        assert ran.state.turn == stepped.state.turn
+
+
+def test_the_shipped_file_loads_and_an_old_one_is_refused(tmp_path: Path) -> None:
+    assert isinstance(shipped_params(), Params)
     bad = tmp_path / "old.json"
     bad.write_text(json.dumps({"slots": ["finish"], "q_size": 3, "weights": [0, 0, 0]}))
-    with pytest.raises(PolicyFileError):
-        read_weights(bad)
+    with pytest.raises(PolicyFileError, match="not a policy file"):
+        read_params(bad)
+    negative = tmp_path / "negative.json"
+    raw = json.loads((Path(__file__).parents[2] / "service/dialog/learned_policy.json").read_text())
+    raw["params"]["threshold"] = -1
+    negative.write_text(json.dumps(raw))
+    with pytest.raises(PolicyFileError, match="not negative"):
+        read_params(negative)
 
 
 @pytest.mark.parametrize("game", sorted(builtin_games()))
@@ -79,12 +113,14 @@ def test_learned_runs_every_game(game: str) -> None:
 def test_training_is_reproducible_from_the_seed(tmp_path: Path) -> None:
     one, two = tmp_path / "one.json", tmp_path / "two.json"
     for path in (one, two):
-        args = ["train-policy", "--episodes", "4", "--rounds", "2", "--validation", "2"]
+        args = ["train-policy", "--episodes", "3", "--rounds", "2", "--validation", "2"]
+        args += ["--population", "2"]
         assert main([*args, "--seed", "5", "-o", str(path), "--json"]) == 0
     assert one.read_bytes() == two.read_bytes()
     data = json.loads(one.read_text())
-    assert data["held_out"] == HELD_OUT and len(data["curve"]) == 4
-    other = train(4, 6, rounds=2, validation=2)
+    assert data["held_out"] == HELD_OUT and len(data["curve"]) == 6  # the mean's, 2 x 3
+    assert len(data["history"]) == 2 and set(data["params"]) == set(BEST.__dataclass_fields__)
+    other = train(3, 6, rounds=2, validation=2, population=2)
     assert other["curve"] != data["curve"]  # another seed, other episodes
     picture = tmp_path / "curve.png"
     assert main(["plot", "training", str(one), "-o", str(picture)]) == 0
@@ -117,17 +153,23 @@ def test_a_teacher_who_contradicts_themselves_is_asked_again_and_a_reliable_one_
 
 
 @pytest.mark.parametrize(("game", "noise"), [("connect4", 0.2), ("quarto", 0.1)])
-def test_the_imitation_weights_ask_exactly_what_best_asks(game: str, noise: float) -> None:
-    """Training starts from `best` and falls back to it: the observation must carry best's
-    own choice, its pictures included, for the imitation to be exact."""
-    weights = imitation_weights()
+def test_best_is_a_member_of_the_learned_family_and_its_pick_is_in_the_observation(
+    game: str, noise: float
+) -> None:
+    """The search starts from `best` and falls back to it: `BEST` must ask exactly what
+    `best` asks, pictures included, and the environment's observation must mark that pick
+    (the slot interface an agent learns on carries best's own choice)."""
     for seed in range(3):
         env = DialogEnv(games=((game, 1.0),), teacher=TeacherDraw("sim", noise))
         obs, _ = env.reset(options={"seed": seed})
         asked, done = [], False
         while not done:
-            slot = choose(obs.tolist(), weights)
+            slot = best_slot(obs.tolist())
             candidate = env.candidate(slot)
+            mine = decide(env.state, BEST)
+            assert (mine.act.formal() if mine else None) == (
+                candidate.act.formal() if candidate else None
+            )
             asked.append(candidate.act.formal() if candidate else "Finish()")
             obs, _, terminated, truncated, _ = env.step(slot)
             done = terminated or truncated
@@ -138,3 +180,29 @@ def test_the_imitation_weights_ask_exactly_what_best_asks(game: str, noise: floa
             if isinstance(e, TurnExchanged) and e.agent.act.type != "Start"
         ]
         assert asked == spoken
+
+
+def test_the_error_estimate_falls_with_clean_answers_and_rises_with_contradictions() -> None:
+    """The adaptation itself, on real dialogs: against the oracle every answer heard is
+    evidence of reliability; a contradiction is evidence of an error."""
+    params = Params(
+        prior_error=0.1,
+        prior_answers=10.0,
+        per_contradiction=1.0,
+        per_surprise=0.0,
+        threshold=0.01,
+        turn_cost=0.3,
+    )
+    assert params.error(LearnerState()) == pytest.approx(0.1)
+    for seed in range(4):
+        reliable = run_session("connect4", "best", seed).state
+        assert params.error(reliable) < 0.1
+    contradicted = [run_session("connect4", "best", seed, noise=0.2).state for seed in range(12)]
+    seen = [
+        s for s in contradicted if any(v.yes and v.no for r in s.rules for v in r.beliefs.values())
+    ]
+    assert seen, "a teacher wrong one time in five contradicts themselves in 12 sessions"
+    assert all(
+        params.error(s) > params.error(run_session("connect4", "best", 0).state) for s in seen
+    )
+    assert BEST.error(seen[0]) == BEST.error(LearnerState()) == pytest.approx(0.1)

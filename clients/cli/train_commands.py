@@ -8,10 +8,10 @@ import time
 from pathlib import Path
 from typing import Any
 
-DEFAULT_EPISODES = 150
+DEFAULT_EPISODES = 200
 DEFAULT_ROUNDS = 10
 DEFAULT_POPULATION = 14
-DEFAULT_VALIDATION = 200
+DEFAULT_VALIDATION = 300
 
 
 def cmd_train_policy(args: argparse.Namespace) -> int:

@@ -41,7 +41,7 @@ from showme.schema.acts import (
 from showme.schema.events import SessionStarted, SpokenAct, TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.dialog.actions import Candidate
-from showme.service.dialog.manager import decide_answer
+from showme.service.dialog.manager import DEFAULT_MAX_TURNS, decide_answer
 from showme.service.dialog.observation import OBS_SIZE, SLOTS, Observation, mask, observe
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.learner import LearnerState, evolve
@@ -60,8 +60,13 @@ TRAINING_GAMES: tuple[tuple[str, float], ...] = (
 #: The variant no episode of training ever sees, so the figures show how the policy
 #: carries over to a game whose false generalisation it was not trained on.
 HELD_OUT = "connect4-straight"
-TURN_PENALTY = 0.02
-MAX_TURNS = 40
+#: A question costs this much knowledge (of 4 points): knowledge comes first, as in the
+#: issue's targets, and a turn only breaks ties (at 0.02 the search traded precision at
+#: noise for turns).
+TURN_PENALTY = 0.005
+#: The session engine's own limit, so an episode ends where `showme eval`'s session does
+#: (at 40, `best`'s long noisy Quarto dialogs were cut short in training only).
+MAX_TURNS = DEFAULT_MAX_TURNS
 
 
 @dataclass(frozen=True)

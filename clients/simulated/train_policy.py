@@ -46,7 +46,7 @@ START = np.array([math.log(0.1), math.log(10.0), 1.0, 0.0, math.log(0.01), 0.3])
 SPREAD = np.array([1.0, 1.0, 1.0, 0.3, 1.0, 0.1])
 #: No coordinate's spread falls below this share of its start: the search keeps looking.
 FLOOR = 0.05
-POPULATION = 10
+POPULATION = 14
 ELITE = 4
 
 
@@ -75,8 +75,8 @@ def batch_return(env: DialogEnv, params: Params, seeds: Sequence[int]) -> list[f
 def train(
     episodes: int,
     seed: int,
-    rounds: int = 8,
-    validation: int = 60,
+    rounds: int = 10,
+    validation: int = 300,
     population: int = POPULATION,
     turn_penalty: float = TURN_PENALTY,
     progress: Callable[[int], None] | None = None,
@@ -148,7 +148,7 @@ def train(
 
 
 def steps_of(
-    episodes: int, rounds: int = 8, validation: int = 60, population: int = POPULATION
+    episodes: int, rounds: int = 10, validation: int = 300, population: int = POPULATION
 ) -> int:
     """How many episodes `train` plays in all, for a progress bar."""
     return rounds * episodes * (population + 2) + 2 * validation

@@ -206,3 +206,23 @@ def test_the_error_estimate_falls_with_clean_answers_and_rises_with_contradictio
         params.error(s) > params.error(run_session("connect4", "best", 0).state) for s in seen
     )
     assert BEST.error(seen[0]) == BEST.error(LearnerState()) == pytest.approx(0.1)
+
+
+def _pictures(game: str, policy: str, seed: int, noise: float = 0.0) -> int:
+    result = run_session(game, policy, seed, noise=noise)
+    return sum(
+        isinstance(e, TurnExchanged)
+        and isinstance(e.agent.act, RequestInfo)
+        and e.agent.act.visual
+        and e.agent.act.win_value is True
+        for e in result.events
+    )
+
+
+def test_the_shipped_policy_shows_a_reliable_teacher_fewer_pictures_than_best() -> None:
+    """The held-out variant with the oracle: every picture agrees, so each is a turn
+    wasted; what the policy learned saves some of them (and knowledge is checked by the
+    table, `make bench-learn`)."""
+    mine = [_pictures(HELD_OUT, "learned", seed) for seed in range(4)]
+    theirs = [_pictures(HELD_OUT, "best", seed) for seed in range(4)]
+    assert all(a <= b for a, b in zip(mine, theirs, strict=True)) and sum(mine) < sum(theirs)

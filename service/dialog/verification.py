@@ -236,7 +236,7 @@ def _rule_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | 
     if not (turn or move or free or shares):
         return None
     if turn and move and any(conflicting(v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k))):
-        alone = _one_move_picture(state, rule)
+        alone = _one_move_picture(state, rule, doubt)
         if alone is not None:
             return alone
     feature: tuple[Function, ...] = ()
@@ -245,12 +245,12 @@ def _rule_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | 
     return _picture(state, rule, turn, move, feature)
 
 
-def _one_move_picture(state: LearnerState, rule: Rule) -> Candidate | None:
+def _one_move_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
     """The picture of "turned" or "moved" alone, whichever is more likely wrong for the
     answers it heard, after one of them heard a "no": its answer is then about that one
     (a single move's picture counts as a word on it, `actions.effects_of`)."""
     turn, move = (
-        chance_wrong(prior_of(state, *key), value)
+        chance_wrong(prior_of(state, *key), value, doubt.error)
         if (value := rule.belief(*key)) is not None
         else 0.0
         for key in (ROTATE, TRANSLATE)

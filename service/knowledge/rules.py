@@ -160,7 +160,8 @@ class Rule:
         key = (terms, free, either)
         found = kept.get(key)
         if found is None:
-            found = _recognised(spec.name, self.base, self.moves(), free, either, terms)
+            members = closure(self.base, self.moves(), spec.rows, spec.cols)
+            found = _recognised(spec.name, members, free, either, terms)
             kept[key] = found
         return found
 
@@ -268,16 +269,19 @@ def _conditions(spec: GameSpec, member: Pattern, terms: WinTerms) -> list[tuple[
 @lru_cache(maxsize=1 << 14)
 def _recognised(
     game: str,
-    base: Pattern,
-    moves: Moves,
+    members: frozenset[Pattern],
     free: frozenset[str],
     either: frozenset[str],
     terms: WinTerms,
 ) -> frozenset[Recognised]:
+    """What the members of a closure recognise. Kept per closure, not per base: under
+    Translate(All) every translation of a base has the same closure (the same object,
+    `extension._shape_closure`, whose hash a frozenset keeps), so a line demonstrated in
+    another place costs a lookup, not its conditions worked out for every member again."""
     spec = game_spec(game)
     indices = sorted(spec.feature_index(name) for name in free)
     found: set[Recognised] = set()
-    for member in closure(base, moves, spec.rows, spec.cols):
+    for member in members:
         shown = {generalise(member.key(), indices)}
         for name in sorted(either):
             index = spec.feature_index(name)

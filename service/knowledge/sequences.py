@@ -76,46 +76,45 @@ def play_sequence(
     if not pieces or (players[(len(pieces) - 1) % 2] != player and not shared):
         return None
     index = {(cell, level): i for i, (cell, level, _) in enumerate(pieces)}
-    movers = {code: _mover(spec, code) for _, _, code in pieces}  # asked at every step
+    # Each piece once, as the search reads it: its bit, its move, whose it is, and the
+    # bit it stands on (a piece below in its stack, or under gravity the cell below;
+    # -1: nothing can hold it). The search tries thousands of steps per pattern.
+    entries: list[tuple[int, Move, int | None, int]] = []
+    for cell, level, code in pieces:
+        need = 0
+        below = cell - spec.cols
+        if level > 0:
+            need = 1 << index[(cell, level - 1)]
+        elif spec.gravity and below >= 0:
+            need = 1 << index[(below, 0)] if board.cells[below] else -1
+        entries.append((1 << index[(cell, level)], (cell, code), _mover(spec, code), need))
+    others = [entries[i] for i, (cell, level, _) in enumerate(pieces) if tops.get(cell) != level]
+    ordered = [entries[index[(cell, tops[cell])]] for cell in order]
     last = len(pieces) - 1
     seen: set[tuple[int, int]] = set()
 
-    def placeable(mask: int, cell: int, level: int) -> bool:
-        if level > 0 and not mask >> index[(cell, level - 1)] & 1:
-            return False
-        below = cell - spec.cols
-        if spec.gravity and level == 0 and below >= 0:
-            return bool(board.cells[below]) and bool(mask >> index[(below, 0)] & 1)
-        return True
-
     def search(mask: int, step: int, done: int) -> list[Move] | None:
+        """The pattern's next piece first (never its last before the last move), then
+        every other piece not yet placed, each where it can stand and by whose it is."""
         if step == len(pieces):
             return []
         if (mask, done) in seen:
             return None
         seen.add((mask, done))
         mover = players[step % 2]
-        for cell, level, code in _choices(mask, step, done):
-            if movers[code] not in (None, mover) or not placeable(mask, cell, level):
+        if done < len(order) and (done < len(order) - 1 or step == last):
+            bit, move, owner, need = ordered[done]
+            if owner in (None, mover) and need >= 0 and mask & need == need:
+                rest = search(mask | bit, step + 1, done + 1)
+                if rest is not None:
+                    return [move, *rest]
+        for bit, move, owner, need in others:
+            if mask & bit or owner not in (None, mover) or need < 0 or mask & need != need:
                 continue
-            bit = 1 << index[(cell, level)]
-            rest = search(mask | bit, step + 1, done + (tops.get(cell) == level))
+            rest = search(mask | bit, step + 1, done)
             if rest is not None:
-                return [(cell, code), *rest]
+                return [move, *rest]
         return None
-
-    def _choices(mask: int, step: int, done: int) -> list[tuple[int, int, str]]:
-        """The pattern's next piece first (never its last before the last move), then
-        every other piece not yet placed."""
-        found = []
-        nxt = order[done] if done < len(order) else None
-        if nxt is not None and (done < len(order) - 1 or step == last):
-            found.append((nxt, tops[nxt], board.cells[nxt][tops[nxt]]))
-        for cell, level, code in pieces:
-            if tops.get(cell) == level or mask >> index[(cell, level)] & 1:
-                continue
-            found.append((cell, level, code))
-        return found
 
     moves = search(0, 0, 0)
     return tuple(moves) if moves is not None else None

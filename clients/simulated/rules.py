@@ -64,9 +64,22 @@ def places(rows: int, cols: int, win: WinShape) -> tuple[Place, ...]:
     return tuple(sorted(set(found), key=lambda p: p.cells))
 
 
-@cache
 def game_places(spec: GameSpec) -> tuple[tuple[WinShape, Place], ...]:
+    """Every place of every way to win, kept per game by its name (`spec_key`): the judge
+    asks for them on every board, and a `GameSpec` hashes every nested field per lookup."""
+    return _game_places(spec_key(spec))
+
+
+@cache
+def _game_places(game: str | GameSpec) -> tuple[tuple[WinShape, Place], ...]:
+    spec = game_spec(game) if isinstance(game, str) else game
     return tuple((w, p) for w in true_rules(spec).wins for p in places(spec.rows, spec.cols, w))
+
+
+@cache
+def _covering_any(game: str | GameSpec) -> bool:
+    spec = game_spec(game) if isinstance(game, str) else game
+    return true_rules(spec).covering == "any"
 
 
 def game_lines(spec: GameSpec) -> tuple[tuple[int, ...], ...]:
@@ -78,7 +91,7 @@ def _held(spec: GameSpec, board: Board, owner: str) -> set[int]:
     """The cells where a piece of `owner` counts: the top one, or any piece of the stack
     with covering = "any"."""
     index = spec.feature_index(spec.owner_feature or "")
-    if true_rules(spec).covering == "any":
+    if _covering_any(spec_key(spec)):
         return {c for c, stack in enumerate(board.cells) if any(p[index] == owner for p in stack)}
     return {c for c, stack in enumerate(board.cells) if stack and stack[-1][index] == owner}
 
@@ -154,11 +167,26 @@ def sequence_holds(spec: GameSpec, moves: Iterable[tuple[int, str]], player: int
 def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], player: int) -> bool:
     spec = game_spec(game) if isinstance(game, str) else game
     board = Board.empty(spec)
+    smallest = _smallest_win(game)
+    index = spec.feature_index(spec.owner_feature) if spec.owner_feature else None
+    placed: dict[str | None, int] = {}  # pieces placed, by owner (None: shared pieces)
     for step, (cell, code) in enumerate(moves):
         board = board.place(cell, code)
-        if step < len(moves) - 1 and any(is_win(spec, board, p.id) for p in spec.players):
+        owner = code[index] if index is not None else None
+        placed[owner] = placed.get(owner, 0) + 1
+        if step == len(moves) - 1 or max(placed.values()) < smallest:
+            continue  # a win needs a place's every cell holding a piece of one owner
+        if any(is_win(spec, board, p.id) for p in spec.players if placed.get(p.owns, 0) >= smallest):
             return False
     return bool(moves) and is_win(spec, board, player)
+
+
+@cache
+def _smallest_win(game: str | GameSpec) -> int:
+    """The fewest cells any way to win has: no player wins with fewer pieces of theirs
+    on the board (with shared pieces, fewer pieces at all)."""
+    spec = game_spec(game) if isinstance(game, str) else game
+    return min(len(place.cells) for _, place in game_places(spec))
 
 
 def claim_holds(spec: GameSpec, boards: Iterable[Board], claim: Claim, player: int) -> bool:

@@ -87,13 +87,51 @@ def game_lines(spec: GameSpec) -> tuple[tuple[int, ...], ...]:
     return tuple(sorted({p.cells for _, p in game_places(spec)}))
 
 
-def _held(spec: GameSpec, board: Board, owner: str) -> set[int]:
-    """The cells where a piece of `owner` counts: the top one, or any piece of the stack
-    with covering = "any"."""
+def _held(spec: GameSpec, board: Board, owner: str) -> int:
+    """The cells where a piece of `owner` counts, as a bitmask (bit `cell`): the top
+    one, or any piece of the stack with covering = "any"."""
     index = spec.feature_index(spec.owner_feature or "")
+    held = 0
     if _covering_any(spec_key(spec)):
-        return {c for c, stack in enumerate(board.cells) if any(p[index] == owner for p in stack)}
-    return {c for c, stack in enumerate(board.cells) if stack and stack[-1][index] == owner}
+        for cell, stack in enumerate(board.cells):
+            if any(p[index] == owner for p in stack):
+                held |= 1 << cell
+        return held
+    for cell, stack in enumerate(board.cells):
+        if stack and stack[-1][index] == owner:
+            held |= 1 << cell
+    return held
+
+
+@dataclass(frozen=True, slots=True)
+class _Mask:
+    """A place of one player's pieces as bitmasks: its cells, and the ends on the board."""
+
+    cells: tuple[int, ...]
+    mask: int
+    ends: int
+    both_ends: bool  # neither end is off the board
+    exact: bool
+    blocked: bool
+
+
+@cache
+def _owner_masks(game: str | GameSpec) -> tuple[_Mask, ...]:
+    spec = game_spec(game) if isinstance(game, str) else game
+    found = []
+    for win, place in game_places(spec):
+        ends = [e for e in place.ends if e is not None]
+        found.append(
+            _Mask(
+                cells=place.cells,
+                mask=sum(1 << c for c in place.cells),
+                ends=sum(1 << e for e in ends),
+                both_ends=len(ends) == len(place.ends),
+                exact=win.exact,
+                blocked=win.blocked,
+            )
+        )
+    return tuple(found)
 
 
 def _share_indices(spec: GameSpec, win: WinShape) -> tuple[int, ...]:
@@ -140,15 +178,14 @@ def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tup
         return tuple(sorted(_feature_lines(spec, board)))
     mine = _held(spec, board, spec.player(player).owns or "")
     theirs = _held(spec, board, spec.opponent(player).owns or "")
-    for win, place in game_places(spec):
-        cells = place.cells
-        if cells[0] not in mine or not mine.issuperset(cells):
+    for place in _owner_masks(game):
+        if mine & place.mask != place.mask:
             continue
-        if win.exact and any(e is not None and e in mine for e in place.ends):
-            continue
-        if win.blocked and all(e is not None and e in theirs for e in place.ends):
-            continue
-        found.add(cells)
+        if place.exact and mine & place.ends:
+            continue  # lengthened by another of mine
+        if place.blocked and place.both_ends and theirs & place.ends == place.ends:
+            continue  # closed at both ends by theirs
+        found.add(place.cells)
     return tuple(sorted(found))
 
 

@@ -79,6 +79,7 @@ def play_sequence(
     # Each piece once, as the search reads it: its bit, its move, whose it is, and the
     # bit it stands on (a piece below in its stack, or under gravity the cell below;
     # -1: nothing can hold it). The search tries thousands of steps per pattern.
+    movers = {code: _mover(spec, code) for _, _, code in pieces}
     entries: list[tuple[int, Move, int | None, int]] = []
     for cell, level, code in pieces:
         need = 0
@@ -87,7 +88,7 @@ def play_sequence(
             need = 1 << index[(cell, level - 1)]
         elif spec.gravity and below >= 0:
             need = 1 << index[(below, 0)] if board.cells[below] else -1
-        entries.append((1 << index[(cell, level)], (cell, code), _mover(spec, code), need))
+        entries.append((1 << index[(cell, level)], (cell, code), movers[code], need))
     others = [entries[i] for i, (cell, level, _) in enumerate(pieces) if tops.get(cell) != level]
     ordered = [entries[index[(cell, tops[cell])]] for cell in order]
     last = len(pieces) - 1

@@ -140,14 +140,17 @@ def _share_indices(spec: GameSpec, win: WinShape) -> tuple[int, ...]:
     return tuple(spec.feature_index(n) for n in names)
 
 
-def _feature_lines(spec: GameSpec, board: Board) -> set[tuple[int, ...]]:
-    """Every place full of pieces that share a winning feature (shared pieces, Quarto).
-    The judge of every question asks this of every place on every board, so the
-    positions of each win's features are worked out once per call, not once per place."""
+def _feature_lines(
+    spec: GameSpec, board: Board, places: Iterable[tuple[WinShape, Place]]
+) -> set[tuple[int, ...]]:
+    """Every place of `places` full of pieces that share a winning feature (shared
+    pieces, Quarto). The judge of every question asks this of every place on every
+    board, so the positions of each win's features are worked out once per call, not
+    once per place."""
     cells = board.cells
     indices: dict[int, tuple[int, ...]] = {}
     found = set()
-    for win, place in game_places(spec):
+    for win, place in places:
         tops = []
         for cell in place.cells:
             stack = cells[cell]
@@ -175,18 +178,50 @@ def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tup
     spec = game_spec(game) if isinstance(game, str) else game
     found: set[tuple[int, ...]] = set()
     if spec.owner_feature is None:
-        return tuple(sorted(_feature_lines(spec, board)))
+        return tuple(sorted(_feature_lines(spec, board, game_places(spec))))
     mine = _held(spec, board, spec.player(player).owns or "")
     theirs = _held(spec, board, spec.opponent(player).owns or "")
     for place in _owner_masks(game):
-        if mine & place.mask != place.mask:
-            continue
-        if place.exact and mine & place.ends:
-            continue  # lengthened by another of mine
-        if place.blocked and place.both_ends and theirs & place.ends == place.ends:
-            continue  # closed at both ends by theirs
-        found.add(place.cells)
+        if _wins(place, mine, theirs):
+            found.add(place.cells)
     return tuple(sorted(found))
+
+
+def _wins(place: _Mask, mine: int, theirs: int) -> bool:
+    """The place is all mine, not lengthened by another of mine (exact), not closed at
+    both ends by theirs (blocked)."""
+    if mine & place.mask != place.mask:
+        return False
+    if place.exact and mine & place.ends:
+        return False
+    return not (place.blocked and place.both_ends and theirs & place.ends == place.ends)
+
+
+def _wins_through(game: str | GameSpec, board: Board, player: int, cell: int) -> bool:
+    """Whether `player` wins at a place through `cell` (`_winning_lines` on those places
+    alone; not kept: the boards of a game in play are asked once)."""
+    spec = game_spec(game) if isinstance(game, str) else game
+    if spec.owner_feature is None:
+        return bool(_feature_lines(spec, board, _places_through(game)[cell]))
+    mine = _held(spec, board, spec.player(player).owns or "")
+    theirs = _held(spec, board, spec.opponent(player).owns or "")
+    return any(_wins(place, mine, theirs) for place in _masks_through(game)[cell])
+
+
+@cache
+def _places_through(game: str | GameSpec) -> tuple[tuple[tuple[WinShape, Place], ...], ...]:
+    """Per cell, the places of every way to win that hold it."""
+    spec = game_spec(game) if isinstance(game, str) else game
+    places = game_places(spec)
+    return tuple(tuple(wp for wp in places if cell in wp[1].cells) for cell in range(spec.cells))
+
+
+@cache
+def _masks_through(game: str | GameSpec) -> tuple[tuple[_Mask, ...], ...]:
+    """Per cell, the places of one player's pieces that hold it."""
+    spec = game_spec(game) if isinstance(game, str) else game
+    masks = _owner_masks(game)
+    return tuple(tuple(m for m in masks if m.mask >> cell & 1) for cell in range(spec.cells))
 
 
 def is_win(spec: GameSpec, board: Board, player: int) -> bool:
@@ -208,13 +243,20 @@ def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], pl
     index = spec.feature_index(spec.owner_feature) if spec.owner_feature else None
     placed: dict[str | None, int] = {}  # pieces placed, by owner (None: shared pieces)
     for step, (cell, code) in enumerate(moves):
+        # Nobody has won before this move, so on an empty cell of a game without stacks
+        # a win now holds the cell just played: every other place is as it was, or
+        # lengthened or closed by this piece (exact, blocked), which wins nothing new.
+        through = not spec.stacking and not board.cells[cell]
         board = board.place(cell, code)
         owner = code[index] if index is not None else None
         placed[owner] = placed.get(owner, 0) + 1
         if step == len(moves) - 1 or max(placed.values()) < smallest:
             continue  # a win needs a place's every cell holding a piece of one owner
-        if any(is_win(spec, board, p.id) for p in spec.players if placed.get(p.owns, 0) >= smallest):
-            return False
+        for p in spec.players:
+            if placed.get(p.owns, 0) < smallest:
+                continue
+            if _wins_through(game, board, p.id, cell) if through else is_win(spec, board, p.id):
+                return False
     return bool(moves) and is_win(spec, board, player)
 
 

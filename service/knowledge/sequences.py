@@ -13,6 +13,7 @@ has 120, of which ORDERS, spread over all of them, are shown.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import lru_cache
 from itertools import permutations
 
@@ -65,6 +66,21 @@ def play_sequence(
     top pieces of `cells` in `order`, the last of them last of all (None: there is none).
     With shared pieces the pattern's pieces are anyone's to place, and it wins for
     whoever places the last."""
+    search = _searcher(spec, board, cells, player)
+    return search(order) if search is not None else None
+
+
+Entry = tuple[int, Move, int | None, int]
+"""A piece as the search reads it: its bit, its move, whose it is (None: anyone's) and
+the bit it stands on (a piece below in its stack, or under gravity the cell below; 0:
+nothing, -1: nothing can hold it)."""
+
+
+def _searcher(
+    spec: GameSpec, board: Board, cells: tuple[int, ...], player: int
+) -> Callable[[tuple[int, ...]], PlaySequence | None] | None:
+    """`play_sequence` for every order of one board's pattern: the board's pieces are
+    read once, each order is a search of its own (None: no order has a game)."""
     pieces = [
         (cell, level, code)
         for cell, stack in enumerate(board.cells)
@@ -76,11 +92,8 @@ def play_sequence(
     if not pieces or (players[(len(pieces) - 1) % 2] != player and not shared):
         return None
     index = {(cell, level): i for i, (cell, level, _) in enumerate(pieces)}
-    # Each piece once, as the search reads it: its bit, its move, whose it is, and the
-    # bit it stands on (a piece below in its stack, or under gravity the cell below;
-    # -1: nothing can hold it). The search tries thousands of steps per pattern.
-    movers = {code: _mover(spec, code) for _, _, code in pieces}
-    entries: list[tuple[int, Move, int | None, int]] = []
+    movers = {code: _mover(spec, code) for code in {code for _, _, code in pieces}}
+    entries: list[Entry] = []
     for cell, level, code in pieces:
         need = 0
         below = cell - spec.cols
@@ -90,35 +103,39 @@ def play_sequence(
             need = 1 << index[(below, 0)] if board.cells[below] else -1
         entries.append((1 << index[(cell, level)], (cell, code), movers[code], need))
     others = [entries[i] for i, (cell, level, _) in enumerate(pieces) if tops.get(cell) != level]
-    ordered = [entries[index[(cell, tops[cell])]] for cell in order]
     last = len(pieces) - 1
-    seen: set[tuple[int, int]] = set()
 
-    def search(mask: int, step: int, done: int) -> list[Move] | None:
-        """The pattern's next piece first (never its last before the last move), then
-        every other piece not yet placed, each where it can stand and by whose it is."""
-        if step == len(pieces):
-            return []
-        if (mask, done) in seen:
-            return None
-        seen.add((mask, done))
-        mover = players[step % 2]
-        if done < len(order) and (done < len(order) - 1 or step == last):
-            bit, move, owner, need = ordered[done]
-            if owner in (None, mover) and need >= 0 and mask & need == need:
-                rest = search(mask | bit, step + 1, done + 1)
+    def run(order: tuple[int, ...]) -> PlaySequence | None:
+        ordered = [entries[index[(cell, tops[cell])]] for cell in order]
+        seen: set[int] = set()  # a mask says which pattern pieces are down, hence `done`
+
+        def search(mask: int, step: int, done: int) -> list[Move] | None:
+            """The pattern's next piece first (never its last before the last move),
+            then every other piece not yet placed, where it can stand, by whose it is."""
+            if step == len(pieces):
+                return []
+            if mask in seen:
+                return None
+            seen.add(mask)
+            mover = players[step % 2]
+            if done < len(order) and (done < len(order) - 1 or step == last):
+                bit, move, owner, need = ordered[done]
+                if owner in (None, mover) and need >= 0 and mask & need == need:
+                    rest = search(mask | bit, step + 1, done + 1)
+                    if rest is not None:
+                        return [move, *rest]
+            for bit, move, owner, need in others:
+                if mask & bit or owner not in (None, mover) or need < 0 or mask & need != need:
+                    continue
+                rest = search(mask | bit, step + 1, done)
                 if rest is not None:
                     return [move, *rest]
-        for bit, move, owner, need in others:
-            if mask & bit or owner not in (None, mover) or need < 0 or mask & need != need:
-                continue
-            rest = search(mask | bit, step + 1, done)
-            if rest is not None:
-                return [move, *rest]
-        return None
+            return None
 
-    moves = search(0, 0, 0)
-    return tuple(moves) if moves is not None else None
+        moves = search(0, 0, 0)
+        return tuple(moves) if moves is not None else None
+
+    return run
 
 
 @lru_cache(maxsize=1 << 10)
@@ -127,9 +144,12 @@ def _sequences(game: str, base: Pattern, player: int) -> tuple[PlaySequence, ...
     board = realize(spec, sorted(base.pieces))
     if board is None:
         return ()
+    search = _searcher(spec, board, base.cells, player)
+    if search is None:
+        return ()
     found = []
     for order in pattern_orders(spec, base.cells):
-        sequence = play_sequence(spec, board, base.cells, order, player)
+        sequence = search(order)
         if sequence is not None:
             found.append(sequence)
     return tuple(found)

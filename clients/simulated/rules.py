@@ -197,14 +197,17 @@ def _wins(place: _Mask, mine: int, theirs: int) -> bool:
     return not (place.blocked and place.both_ends and theirs & place.ends == place.ends)
 
 
-def _wins_through(game: str | GameSpec, board: Board, player: int, cell: int) -> bool:
+def _wins_through(
+    game: str | GameSpec, board: Board, player: int, cell: int, held: dict[str, int]
+) -> bool:
     """Whether `player` wins at a place through `cell` (`_winning_lines` on those places
-    alone; not kept: the boards of a game in play are asked once)."""
+    alone), `held` the cells each owner holds (`_held`); not kept: the boards of a game
+    in play are asked once."""
     spec = game_spec(game) if isinstance(game, str) else game
     if spec.owner_feature is None:
         return bool(_feature_lines(spec, board, _places_through(game)[cell]))
-    mine = _held(spec, board, spec.player(player).owns or "")
-    theirs = _held(spec, board, spec.opponent(player).owns or "")
+    mine = held.get(spec.player(player).owns or "", 0)
+    theirs = held.get(spec.opponent(player).owns or "", 0)
     return any(_wins(place, mine, theirs) for place in _masks_through(game)[cell])
 
 
@@ -242,20 +245,28 @@ def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], pl
     smallest = _smallest_win(game)
     index = spec.feature_index(spec.owner_feature) if spec.owner_feature else None
     placed: dict[str | None, int] = {}  # pieces placed, by owner (None: shared pieces)
+    held: dict[str, int] = {}  # the cells each owner holds, while every move is on an empty one
+    through = not spec.stacking
     for step, (cell, code) in enumerate(moves):
         # Nobody has won before this move, so on an empty cell of a game without stacks
         # a win now holds the cell just played: every other place is as it was, or
         # lengthened or closed by this piece (exact, blocked), which wins nothing new.
-        through = not spec.stacking and not board.cells[cell]
+        through = through and not board.cells[cell]
         board = board.place(cell, code)
         owner = code[index] if index is not None else None
         placed[owner] = placed.get(owner, 0) + 1
+        if owner is not None:
+            held[owner] = held.get(owner, 0) | 1 << cell
         if step == len(moves) - 1 or max(placed.values()) < smallest:
             continue  # a win needs a place's every cell holding a piece of one owner
         for p in spec.players:
             if placed.get(p.owns, 0) < smallest:
                 continue
-            if _wins_through(game, board, p.id, cell) if through else is_win(spec, board, p.id):
+            if (
+                _wins_through(game, board, p.id, cell, held)
+                if through
+                else is_win(spec, board, p.id)
+            ):
                 return False
     return bool(moves) and is_win(spec, board, player)
 

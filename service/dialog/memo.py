@@ -27,9 +27,7 @@ MAX_KEPT = 1 << 12
 
 def knowledge_key(state: LearnerState) -> Hashable:
     """Everything of the state such a policy may read, and its name."""
-    rules = tuple(
-        (rule.id, rule.player, rule.base, frozenset(rule.beliefs.items())) for rule in state.rules
-    )
+    rules = tuple(rule.key() for rule in state.rules)
     params = tuple(sorted(state.params.items()))
     return (
         state.policy,

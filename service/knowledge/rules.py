@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 from showme.schema.events import BeliefValue
-from showme.schema.game import WILDCARD, GameSpec, game_spec
+from showme.schema.game import WILDCARD, GameSpec, game_spec, spec_key
 from showme.service.knowledge.beliefs import believed, denied
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import Pattern, continuation
@@ -73,6 +73,16 @@ class Rule:
         beliefs = dict(self.beliefs)
         beliefs[(component, position)] = value
         return replace(self, beliefs=beliefs)
+
+    def key(self) -> tuple[int, int, Pattern, frozenset[tuple[BeliefKey, BeliefValue]]]:
+        """The rule as a value, to key what is decided from it (`memo.knowledge_key`):
+        its id, player, base and beliefs; kept on the instance like what it derives."""
+        found: tuple[int, int, Pattern, frozenset[tuple[BeliefKey, BeliefValue]]] | None
+        found = self.__dict__.get("_key")
+        if found is None:
+            found = (self.id, self.player, self.base, frozenset(self.beliefs.items()))
+            self.__dict__["_key"] = found
+        return found
 
     def moves(self) -> Moves:
         # What a rule derives from its beliefs is kept on the instance: a rule is a value
@@ -178,7 +188,14 @@ class Rule:
 
 
 def shared_in(spec: GameSpec, base: Pattern) -> frozenset[str]:
-    """The piece features whose value every piece of the pattern shares."""
+    """The piece features whose value every piece of the pattern shares (kept per base:
+    every rule that carries its features asks it whenever the robot's rules are read)."""
+    return _shared_in(spec_key(spec), base)
+
+
+@lru_cache(maxsize=1 << 12)
+def _shared_in(game: str | GameSpec, base: Pattern) -> frozenset[str]:
+    spec = game_spec(game) if isinstance(game, str) else game
     return frozenset(
         f.name
         for f in spec.piece_features()
@@ -186,14 +203,23 @@ def shared_in(spec: GameSpec, base: Pattern) -> frozenset[str]:
     )
 
 
+@lru_cache(maxsize=256)
+def _feature_names(game: str | GameSpec) -> frozenset[str]:
+    spec = game_spec(game) if isinstance(game, str) else game
+    return frozenset(f.name for f in spec.piece_features())
+
+
 def carried_features(
-    spec: GameSpec, rules: tuple[Rule, ...], rule: Rule
+    spec: GameSpec, rules: tuple[Rule, ...], rule: Rule, any_shared: bool | None = None
 ) -> tuple[frozenset[str], frozenset[str]]:
     """(free, either) for `rule` as the first rule's features say: what the pieces share
-    matters as it did there (any shared feature, once that is believed), the rest is free."""
+    matters as it did there (any shared feature, once that is believed), the rest is free.
+    `any_shared`: whether "any shared feature wins" is believed, when the caller knows
+    (`win_terms(rules).shared`; every rule would otherwise look it up again)."""
     first = rules[0]
-    names = frozenset(f.name for f in spec.piece_features())
-    any_shared = believed(game_belief(rules, ("property", "shared")))
+    names = _feature_names(spec_key(spec))
+    if any_shared is None:
+        any_shared = believed(game_belief(rules, ("property", "shared")))
     mattered = names - first.free_features(spec)
     relevant = shared_in(spec, rule.base) & (names if any_shared else mattered)
     if not relevant and spec.owner_feature is None and (any_shared or mattered):
@@ -203,11 +229,11 @@ def carried_features(
 
 
 def rule_features(
-    spec: GameSpec, rules: tuple[Rule, ...], rule: Rule
+    spec: GameSpec, rules: tuple[Rule, ...], rule: Rule, any_shared: bool | None = None
 ) -> tuple[frozenset[str], frozenset[str]]:
     """(free, either) of a rule: its own beliefs, or carried from the first rule."""
     if rule.carries_features():
-        return carried_features(spec, rules, rule)
+        return carried_features(spec, rules, rule, any_shared)
     return rule.free_features(spec), rule.either_value(spec)
 
 
@@ -316,7 +342,7 @@ def recognised_patterns(spec: GameSpec, rules: tuple[Rule, ...]) -> frozenset[Re
     terms = win_terms(rules)
     found: set[Recognised] = set()
     for rule in rules:
-        found |= rule.recognised(spec, terms, rule_features(spec, rules, rule))
+        found |= rule.recognised(spec, terms, rule_features(spec, rules, rule, terms.shared))
     return frozenset(found)
 
 

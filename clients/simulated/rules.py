@@ -181,8 +181,10 @@ def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tup
         return tuple(sorted(_feature_lines(spec, board, game_places(spec))))
     mine = _held(spec, board, spec.player(player).owns or "")
     theirs = _held(spec, board, spec.opponent(player).owns or "")
-    for place in _owner_masks(game):
-        if _wins(place, mine, theirs):
+    for place in _owner_masks(game):  # `_wins`, written out: boards by the ten thousand
+        if mine & place.mask != place.mask or (place.exact and mine & place.ends):
+            continue
+        if not (place.blocked and place.both_ends and theirs & place.ends == place.ends):
             found.add(place.cells)
     return tuple(sorted(found))
 
@@ -327,22 +329,34 @@ def positive_cells(pattern: Pattern) -> tuple[int, ...]:
     return tuple(sorted(c for c, code in pattern if not code.startswith(NOT)))
 
 
+@lru_cache(maxsize=1 << 16)
 def _general(general: str, specific: str) -> bool:
-    """Every piece matching `specific` matches `general`."""
+    """Every piece matching `specific` matches `general` (kept: a game has few codes,
+    and scoring asks of every known pattern against every true one)."""
     return all(
         g == WILDCARD or (s != WILDCARD and g == s) for g, s in zip(general, specific, strict=True)
     )
 
 
+@lru_cache(maxsize=1 << 16)
 def _disjoint(one: str, two: str) -> bool:
     return any(a != WILDCARD and b != WILDCARD and a != b for a, b in zip(one, two, strict=True))
 
 
+def _by_cell(pattern: Pattern) -> dict[int, list[str]]:
+    have: dict[int, list[str]] = {}
+    for cell, code in pattern:
+        have.setdefault(cell, []).append(code)
+    return have
+
+
 def implies(specific: Pattern, general: Pattern) -> bool:
     """Every board that matches `specific` matches `general`."""
-    have: dict[int, list[str]] = {}
-    for cell, code in specific:
-        have.setdefault(cell, []).append(code)
+    return _implied(_by_cell(specific), general)
+
+
+def _implied(have: dict[int, list[str]], general: Pattern) -> bool:
+    """`implies`, the specific pattern's codes by cell (`_by_cell`) read once for many."""
     for cell, code in general:
         codes = have.get(cell, [])
         if code.startswith(NOT):
@@ -391,7 +405,8 @@ def _within(index: CellIndex, cells: tuple[int, ...]) -> list[Pattern]:
 
 def covered_by(truth: Pattern, known: CellIndex) -> bool:
     """`covers` over many known patterns, looking only at those inside the truth's cells."""
-    return any(covers(r, truth) for r in _within(known, positive_cells(truth)))
+    have = _by_cell(truth)
+    return any(_implied(have, r) for r in _within(known, positive_cells(truth)))
 
 
 def is_true_win(robot: Pattern, truths: CellIndex) -> bool:

@@ -61,6 +61,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass
+from functools import lru_cache
 
 from showme.schema.acts import RequestInfo, RobotAct
 from showme.schema.events import BeliefValue
@@ -207,10 +208,15 @@ def _places(
                 yield (Rotate(angle=angle), Translate(offset=shift)), placed
 
 
+@lru_cache(maxsize=1 << 12)
+def _picture_question(player: int, rule: int, functions: tuple[Function, ...]) -> RequestInfo:
+    """A picture's question, built (validated) once: the same few are weighed turn after
+    turn, place after place."""
+    return RequestInfo(player=player, rule=rule, functions=functions, win_value=True, visual=True)
+
+
 def _ask(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Candidate | None:
-    act = RequestInfo(
-        player=rule.player, rule=rule.id, functions=functions, win_value=True, visual=True
-    )
+    act = _picture_question(rule.player, rule.id, functions)
     if (rule.id, act.formal()) in state.asked:
         return None
     boards, _ = denote(state, act)

@@ -1,5 +1,8 @@
 """The one session engine: start, resume, answer, pause, and the robot and teachers
-coming and going.
+coming and going. The engine holds what is live and the one way to commit and to ask;
+the commands live beside it, each in its module: opening and pausing sessions
+(`opening.py`), the turn (`turns.py`), the robot and the teachers coming and going
+(`presence.py`), hosted games (`games_hosted.py`).
 
 dialogd is this engine behind Zenoh; `showme teach --in-process`, `eval`, the regression
 recorder and the benches are this engine with memory adapters. Every command takes a wire
@@ -50,13 +53,12 @@ from showme.schema.wire import (
 )
 from showme.service.dialog.manager import decide_next_question
 from showme.service.dialog.policies import policy_named
-from showme.service.knowledge.learner import LearnerState
-from showme.service.sessions import turns
-from showme.service.sessions.checks import ANY_GAME, name_refusal, start_refusal
+from showme.service.sessions import opening, presence, turns
+from showme.service.sessions.checks import ANY_GAME
 from showme.service.sessions.games import GameNames
 from showme.service.sessions.games_hosted import HostedGames
 from showme.service.sessions.learners import commit, load_learner
-from showme.service.sessions.live import NO_ROBOT, REASONS, Live, info_of_row
+from showme.service.sessions.live import REASONS, Live, info_of_row
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
 from showme.service.sessions.questions import RobotView, ask_for
 from showme.service.store import EventStore
@@ -258,97 +260,17 @@ class SessionEngine:
     # --- session commands -------------------------------------------------------------
 
     def start(self, m: StartSession, caller: str) -> BaseModel:
-        refusal = start_refusal(m, self.games)
-        if refusal is not None:
-            return refusal
-        m = m.model_copy(update={"game": self.games.resolve(m.game)})
-        owner = self.owner_of(m.learner)
-        if owner and owner != caller:
-            return ErrorReply(code="forbidden", message=f"learner {m.learner!r} is not {caller}'s")
-        session_id = m.session_id or self.ids.new()
-        if session_id in self.live or self.store.session(session_id) is not None:
-            return ErrorReply(code="session_exists", message=f"session {session_id} exists")
-        elsewhere = self.held_elsewhere(m.learner)
-        if elsewhere:
-            who = elsewhere.rsplit(":", 1)[0]
-            message = f"learner {m.learner!r} is being taught by {who}: wait, or pick another"
-            return ErrorReply(code="conflict", message=message)
-        current = next((v for v in self.live.values() if v.state.learner == m.learner), None)
-        state = current.state if current else load_learner(self.store, m.learner)
-        if state.game and state.game != m.game:
-            message = f"learner {m.learner!r} learns {state.game}, not {m.game}: pick another name"
-            return ErrorReply(code="learner_mismatch", message=message)
-        return self._start(m, caller, session_id, state, current)
-
-    def _start(
-        self, m: StartSession, caller: str, session_id: str, state: LearnerState, old: Live | None
-    ) -> BaseModel:
-        events: list[Event] = []
-        if state.status in ("running", "paused"):  # a learner is taught in one session at a time
-            reason = f"superseded by session {session_id}"
-            events.append(SessionFinished(session_id=state.session_id or "", reason=reason))
-            if old is not None:
-                self.forget(old.session_id)
-        events.append(
-            SessionStarted(
-                session_id=session_id,
-                learner=m.learner,
-                game=m.game,
-                policy=m.policy,
-                seed=m.seed,
-                params=dict(m.params),
-                teacher=m.teacher,
-                resumed_from=state.session_id,
-                owner=caller,
-            )
-        )
-        live = self.live[session_id] = Live(state)
-        self.commit(live, events)
-        for ended in events[:-1]:  # tell whoever waits on the superseded session
-            reason = getattr(ended, "reason", "")
-            self.publisher.status(
-                live.owner,
-                SessionStatus(session_id=ended.session_id, status="finished", reason=reason),
-            )
-        self.prepare(live)
-        return live.info()
+        return opening.start(self, m, caller)
 
     def current(self, learner: str) -> Live | None:
         """The learner's unfinished session, live or taken up from the store."""
-        live = next((v for v in self.live.values() if v.state.learner == learner), None)
-        if live is not None:
-            return live
-        state = load_learner(self.store, learner)
-        if state.session_id and state.status in ("running", "paused"):
-            return self.take(learner, state.session_id)
-        return None
+        return opening.current(self, learner)
 
     def resume(self, m: ResumeSession, caller: str) -> BaseModel:
-        refusal = name_refusal("session", m.session_id) if m.session_id else None
-        if refusal is None and m.learner is not None:
-            refusal = name_refusal("learner", m.learner)
-        if refusal is not None:
-            return refusal
-        live = self.get(m.session_id) if m.session_id else self.current(m.learner or "")
-        if live is None:
-            return ErrorReply(code="unknown_session", message="no such unfinished session")
-        if refused := self.forbidden(live, caller):
-            return refused
-        if live.status == "paused":
-            if live.state.paused_by == "robot" and not self.robot_alive:
-                return ErrorReply(code="robot_unavailable", message=NO_ROBOT)
-            self.resume_live(live, "the teacher resumed")
-        return live.info()
+        return opening.resume(self, m, caller)
 
     def pause(self, m: PauseSession, caller: str) -> BaseModel:
-        live = self.get(m.session_id)
-        if live is None:
-            return self.stored_info(m.session_id, caller)  # finished: nothing to pause
-        if refused := self.forbidden(live, caller):
-            return refused
-        if live.status == "running":
-            self.pause_live(live, "teacher", m.reason[:200])
-        return live.info()
+        return opening.pause(self, m, caller)
 
     def pending(self, m: GetPending, caller: str) -> BaseModel:
         return turns.pending(self, m, caller)
@@ -385,53 +307,17 @@ class SessionEngine:
         events = tuple(r.event for r in self.store.read(m.learner))
         return StreamEvents(learner=m.learner, events=events)
 
-    # --- the robot and the teachers coming and going ------------------------------------
+    # --- the robot and the teachers coming and going (`presence`) -------------------------
 
     def robot_changed(self, alive: bool) -> None:
-        self.robot_alive = alive and self.robot is not None
-        view = self.view()
-        for live in list(self.live.values()):
-            if not view.on_board(live.state.game):
-                continue
-            if not alive and live.status == "running":
-                log.warning("%s: robotd went away; pausing", live.session_id)
-                self.pause_live(live, "robot")
-            elif alive and live.status == "paused" and live.state.paused_by == "robot":
-                log.info("%s: robotd is back; going on", live.session_id)
-                self.resume_live(live, "robotd is back")
-        self.flush()
+        presence.robot_changed(self, alive)
 
     def teacher_seen(
         self, session_id: str, token: str, present: bool, identity: str = DEFAULT_IDENTITY
     ) -> None:
-        """A teacher's client for `session_id` appeared or vanished (its liveliness token).
-        Only the owner's own teachers count: another identity's token naming the session
-        neither keeps it going nor brings it back."""
-        live = self.live.get(session_id)
-        if live is None or live.owner != identity:
-            return
-        tokens = self.teachers.setdefault(session_id, set())
-        if present:
-            tokens.add(token)
-            self.teacher_gone_at.pop(session_id, None)
-            live = self.live.get(session_id)
-            if live and live.status == "paused" and live.state.paused_by == "teacher_gone":
-                self.resume_live(live, "the teacher is back")
-        else:
-            tokens.discard(token)
-            if not tokens:
-                self.teacher_gone_at[session_id] = self.clock()
-        self.flush()
+        """A teacher's client for `session_id` appeared or vanished (its liveliness token)."""
+        presence.teacher_seen(self, session_id, token, present, identity)
 
     def tick(self) -> None:
         """Pause the sessions whose teachers have been gone longer than the grace period."""
-        now = self.clock()
-        for session_id, since in list(self.teacher_gone_at.items()):
-            if now - since < self.teacher_grace_s:
-                continue
-            del self.teacher_gone_at[session_id]
-            live = self.live.get(session_id)
-            if live is not None and live.status == "running":
-                log.info("%s: its teacher is gone; pausing", session_id)
-                self.pause_live(live, "teacher_gone")
-        self.flush()
+        presence.tick(self)

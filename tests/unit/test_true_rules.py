@@ -6,14 +6,18 @@ import random
 import pytest
 
 from showme.clients.simulated.rules import (
+    game_places,
     implies,
     is_win,
+    sequence_holds,
     true_patterns,
     winning_lines,
 )
+from showme.clients.simulated.true_rules import true_rules
 from showme.schema.board import Board, board_problems
 from showme.schema.game import GameSpec, builtin_games, game_spec
 from showme.schema.notation import parse_board
+from showme.service.knowledge.rules import piece_matches
 
 
 def _matches(spec: GameSpec, board: Board, pattern: tuple[tuple[int, str], ...]) -> bool:
@@ -108,3 +112,112 @@ def test_tictactoe_4x4_wins_with_three() -> None:
     spec = game_spec("tictactoe-4x4")
     assert is_win(spec, Board.from_pieces(spec, [(5, "X"), (10, "X"), (15, "X")]), 1)
     assert len(true_patterns(spec, 1)) == 8 + 8 + 4 + 4
+
+
+def _lines_by_sets(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int, ...], ...]:
+    """`winning_lines` as the rules read, with sets: a second implementation to hold the
+    judge's bitmasks to (every place all the player's, not lengthened by more of theirs
+    when exact, not closed at both ends by the other's when blocked)."""
+    if spec.owner_feature is None:
+        found = set()
+        for win, place in game_places(spec):
+            tops = [board.top(c) for c in place.cells]
+            names = win.features or tuple(f.name for f in spec.piece_features())
+            indices = [spec.feature_index(n) for n in names]
+            if all(tops) and any(len({t[i] for t in tops if t}) == 1 for i in indices):
+                found.add(place.cells)
+        return tuple(sorted(found))
+    index = spec.feature_index(spec.owner_feature)
+    any_piece = true_rules(spec).covering == "any"
+
+    def held(owner: str | None) -> set[int]:
+        return {
+            c
+            for c, stack in enumerate(board.cells)
+            if stack
+            and (owner in {p[index] for p in stack} if any_piece else stack[-1][index] == owner)
+        }
+
+    mine, theirs = held(spec.player(player).owns), held(spec.opponent(player).owns)
+    found = set()
+    for win, place in game_places(spec):
+        if not mine.issuperset(place.cells):
+            continue
+        if win.exact and any(e in mine for e in place.ends if e is not None):
+            continue
+        if win.blocked and all(e is not None and e in theirs for e in place.ends):
+            continue
+        found.add(place.cells)
+    return tuple(sorted(found))
+
+
+def _planted_moves(spec: GameSpec, rng: random.Random) -> list[tuple[int, str]]:
+    """A few random pieces, then a true pattern of the first player's, its last cell last."""
+    codes = [c for c, _ in spec.supply]
+    pattern = [(c, code) for c, code in rng.choice(true_patterns(spec, 1)) if "~" not in code]
+    pieces = [
+        (cell, rng.choice([c for c in codes if piece_matches(code, c)])) for cell, code in pattern
+    ]
+    others = [c for c in range(spec.cells) if c not in {cell for cell, _ in pattern}]
+    before = [(cell, rng.choice(codes)) for cell in rng.sample(others, rng.randint(0, 6))]
+    return before + rng.sample(pieces[:-1], len(pieces) - 1) + pieces[-1:]
+
+
+def _random_moves(spec: GameSpec, rng: random.Random, repeats: bool) -> list[tuple[int, str]]:
+    codes = [c for c, _ in spec.supply]
+    count = rng.randint(1, min(spec.cells, 30))
+    cells = (
+        [rng.randrange(spec.cells) for _ in range(count)]
+        if repeats
+        else rng.sample(range(spec.cells), count)
+    )
+    return [(cell, rng.choice(codes)) for cell in cells]
+
+
+@pytest.mark.parametrize("name", builtin_games())
+def test_the_judge_agrees_with_the_rules_read_with_sets(name: str) -> None:
+    """Random boards, dense and stacked ones among them (illegal ones too: the judge
+    judges what it is shown), give the same wins both ways, for both players."""
+    spec = game_spec(name)
+    rng = random.Random(f"judge:{name}")
+    codes = [c for c, _ in spec.supply]
+    wins = 0
+    for _ in range(400):
+        pieces = [
+            (rng.randrange(spec.cells), rng.choice(codes))
+            for _ in range(rng.randint(0, 2 * spec.cells))
+        ]
+        board = Board.from_pieces(spec, pieces)
+        for player in spec.players:
+            expected = _lines_by_sets(spec, board, player.id)
+            assert winning_lines(spec, board, player.id) == expected
+            wins += bool(expected)
+    assert wins > 20  # the boards are not all without a win
+
+
+@pytest.mark.parametrize("name", builtin_games())
+def test_a_game_move_by_move_is_judged_as_its_every_board(name: str) -> None:
+    """`sequence_holds` looks only where a win can have appeared (enough pieces, the
+    places through the move); judged on every whole board instead, random games (on
+    empty cells, or playing on taken ones) and games ending in a true pattern give the
+    same answer."""
+    spec = game_spec(name)
+    rng = random.Random(f"games:{name}")
+    held = 0
+    for index in range(600):
+        planted = index % 3 == 2
+        moves = _planted_moves(spec, rng) if planted else _random_moves(spec, rng, index % 2 == 1)
+        for player in spec.players:
+            board = Board.empty(spec)
+            expected = True
+            for step, (cell, code) in enumerate(moves):
+                board = board.place(cell, code)
+                if step < len(moves) - 1 and any(
+                    _lines_by_sets(spec, board, p.id) for p in spec.players
+                ):
+                    expected = False
+                    break
+            expected = expected and bool(_lines_by_sets(spec, board, player.id))
+            assert sequence_holds(spec, moves, player.id) == expected
+            held += expected
+    assert held > 0

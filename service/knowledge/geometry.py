@@ -113,13 +113,18 @@ def _turned_cells(rows: int, cols: int, steps: int) -> tuple[tuple[int, ...], ..
     """Per pivot, per cell: where `steps` eighths of a turn about the pivot take the cell
     (-1: off the board). Closures rotate thousands of members; this is `_rotate_about`
     worked out once per board size and angle."""
+    # Each offset's turn once (a 15x15 board has 841 offsets and 50,625 pivot-cell pairs).
+    turned = {
+        (d_row, d_col): rotate_offset(d_row, d_col, steps * 45)
+        for d_row in range(1 - rows, rows)
+        for d_col in range(1 - cols, cols)
+    }
+    coords = [divmod(cell, cols) for cell in range(rows * cols)]
     table = []
-    for pivot in range(rows * cols):
-        p_row, p_col = divmod(pivot, cols)
+    for p_row, p_col in coords:
         row_of = []
-        for cell in range(rows * cols):
-            row, col = divmod(cell, cols)
-            d_row, d_col = rotate_offset(row - p_row, col - p_col, steps * 45)
+        for row, col in coords:
+            d_row, d_col = turned[(row - p_row, col - p_col)]
             row, col = p_row + d_row, p_col + d_col
             row_of.append(row * cols + col if 0 <= row < rows and 0 <= col < cols else -1)
         table.append(tuple(row_of))

@@ -122,12 +122,12 @@ def _king_distances(rows: int, cols: int) -> tuple[tuple[int, ...], ...]:
 def _by_distance(rows: int, cols: int, pattern: frozenset[int]) -> tuple[tuple[int, int], ...]:
     """Every cell off the pattern with its king distance to it, farthest first."""
     table = _king_distances(rows, cols)
-    ranked = [
-        (cell, min(map(table[cell].__getitem__, pattern)))
+    ranked = sorted(  # (-distance, cell) sorts as it should, without a key per item
+        (-min(map(table[cell].__getitem__, pattern)), cell)
         for cell in range(rows * cols)
         if cell not in pattern
-    ]
-    return tuple(sorted(ranked, key=lambda item: (-item[1], item[0])))
+    )
+    return tuple((cell, -negative) for negative, cell in ranked)
 
 
 def _open_cells(

@@ -55,6 +55,15 @@ class WinTerms:
 RecognisedKey = tuple[WinTerms, frozenset[str], frozenset[str]]
 
 
+_DERIVED_FROM: dict[str, frozenset[str]] = {
+    "_moves": frozenset({"translate", "rotate"}),
+    "_recognised": frozenset({"translate", "rotate"}),  # per (terms, features): base, moves
+    "_free": frozenset({"property"}),
+    "_either": frozenset({"property"}),
+}
+"""What a rule keeps on itself, and the belief components each is derived from."""
+
+
 @dataclass(frozen=True)
 class Rule:
     """A rule and its beliefs, in the order first heard: the fold adds a component when
@@ -70,9 +79,16 @@ class Rule:
         return self.beliefs.get((component, position))
 
     def with_belief(self, component: str, position: str, value: BeliefValue) -> Rule:
+        """The rule with one belief changed; what it derived from beliefs of another
+        component is still what it derives, so the new rule keeps it (the policy weighs
+        every question on rules one belief away from the current one)."""
         beliefs = dict(self.beliefs)
         beliefs[(component, position)] = value
-        return replace(self, beliefs=beliefs)
+        changed = replace(self, beliefs=beliefs)
+        for name, read in _DERIVED_FROM.items():
+            if component not in read and name in self.__dict__:
+                changed.__dict__[name] = self.__dict__[name]
+        return changed
 
     def key(self) -> tuple[int, int, Pattern, frozenset[tuple[BeliefKey, BeliefValue]]]:
         """The rule as a value, to key what is decided from it (`memo.knowledge_key`):

@@ -103,6 +103,11 @@ def _searcher(
             need = 1 << index[(below, 0)] if board.cells[below] else -1
         entries.append((1 << index[(cell, level)], (cell, code), movers[code], need))
     others = [entries[i] for i, (cell, level, _) in enumerate(pieces) if tops.get(cell) != level]
+    # Per mover, the other pieces they may play, each as (bit, move, bit it stands on).
+    playable = {
+        mover: [(bit, move, need) for bit, move, owner, need in others if owner in (None, mover)]
+        for mover in players
+    }
     last = len(pieces) - 1
 
     def run(order: tuple[int, ...]) -> PlaySequence | None:
@@ -124,8 +129,8 @@ def _searcher(
                     rest = search(mask | bit, step + 1, done + 1)
                     if rest is not None:
                         return [move, *rest]
-            for bit, move, owner, need in others:
-                if mask & bit or owner not in (None, mover) or need < 0 or mask & need != need:
+            for bit, move, need in playable[mover]:
+                if mask & bit or need < 0 or mask & need != need:
                     continue
                 rest = search(mask | bit, step + 1, done)
                 if rest is not None:

@@ -55,6 +55,9 @@ class WinTerms:
 RecognisedKey = tuple[WinTerms, frozenset[str], frozenset[str]]
 
 
+RuleKey = tuple[int, int, Pattern, frozenset[tuple[BeliefKey, tuple[float, float, int, int]]]]
+"""A rule as a value: id, player, base, and every belief as (p, confidence, yes, no)."""
+
 _DERIVED_FROM: dict[str, frozenset[str]] = {
     "_moves": frozenset({"translate", "rotate"}),
     "_recognised": frozenset({"translate", "rotate"}),  # per (terms, features): base, moves
@@ -90,13 +93,17 @@ class Rule:
                 changed.__dict__[name] = self.__dict__[name]
         return changed
 
-    def key(self) -> tuple[int, int, Pattern, frozenset[tuple[BeliefKey, BeliefValue]]]:
+    def key(self) -> RuleKey:
         """The rule as a value, to key what is decided from it (`memo.knowledge_key`):
-        its id, player, base and beliefs; kept on the instance like what it derives."""
-        found: tuple[int, int, Pattern, frozenset[tuple[BeliefKey, BeliefValue]]] | None
-        found = self.__dict__.get("_key")
+        its id, player, base and beliefs, each belief as the tuple of its fields (a
+        pydantic model compares field by field in Python on every lookup); kept on the
+        instance like what it derives."""
+        found: RuleKey | None = self.__dict__.get("_key")
         if found is None:
-            found = (self.id, self.player, self.base, frozenset(self.beliefs.items()))
+            beliefs = frozenset(
+                (key, (v.p, v.confidence, v.yes, v.no)) for key, v in self.beliefs.items()
+            )
+            found = (self.id, self.player, self.base, beliefs)
             self.__dict__["_key"] = found
         return found
 

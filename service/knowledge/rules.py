@@ -17,7 +17,7 @@ must not match `code` (an empty cell never does).
 from __future__ import annotations
 
 from collections.abc import Collection, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 from showme.schema.events import BeliefValue
@@ -87,7 +87,7 @@ class Rule:
         every question on rules one belief away from the current one)."""
         beliefs = dict(self.beliefs)
         beliefs[(component, position)] = value
-        changed = replace(self, beliefs=beliefs)
+        changed = Rule(self.id, self.player, self.base, beliefs)
         for name, read in _DERIVED_FROM.items():
             if component not in read and name in self.__dict__:
                 changed.__dict__[name] = self.__dict__[name]

@@ -55,8 +55,9 @@ class WinTerms:
 RecognisedKey = tuple[WinTerms, frozenset[str], frozenset[str]]
 
 
-RuleKey = tuple[int, int, Pattern, frozenset[tuple[BeliefKey, tuple[float, float, int, int]]]]
-"""A rule as a value: id, player, base, and every belief as (p, confidence, yes, no)."""
+RuleKey = tuple[int, int, Pattern, tuple[tuple[BeliefKey, tuple[float, float, int, int]], ...]]
+"""A rule as a value: id, player, base, and every belief as (p, confidence, yes, no), in
+the order first heard (`assumed_moves` reads it)."""
 
 _DERIVED_FROM: dict[str, frozenset[str]] = {
     "_moves": frozenset({"translate", "rotate"}),
@@ -95,12 +96,13 @@ class Rule:
 
     def key(self) -> RuleKey:
         """The rule as a value, to key what is decided from it (`memo.knowledge_key`):
-        its id, player, base and beliefs, each belief as the tuple of its fields (a
+        its id, player, base and beliefs in the order first heard (what a question
+        assumes depends on it: `assumed_moves`), each belief as the tuple of its fields (a
         pydantic model compares field by field in Python on every lookup); kept on the
         instance like what it derives."""
         found: RuleKey | None = self.__dict__.get("_key")
         if found is None:
-            beliefs = frozenset(
+            beliefs = tuple(
                 (key, (v.p, v.confidence, v.yes, v.no)) for key, v in self.beliefs.items()
             )
             found = (self.id, self.player, self.base, beliefs)

@@ -71,3 +71,15 @@ def test_policies_that_draw_are_never_kept_and_the_memory_is_bounded() -> None:
     memo.get(states[0], decide)  # long gone from a memory of two
     memo.get(states[-1], decide)  # still kept
     assert calls == [states[0]]
+
+
+def test_the_order_beliefs_were_heard_in_is_knowledge() -> None:
+    """What a question assumes depends on what was heard before what (`assumed_moves`),
+    so the same beliefs heard in another order are other knowledge."""
+    state = _states_before_each_question("connect4", 1, 0.0)[-1]
+    rule = state.rules[0]
+    assert len(rule.beliefs) > 1
+    reordered = replace(rule, beliefs=dict(reversed(list(rule.beliefs.items()))))
+    other = replace(state, rules=(reordered, *state.rules[1:]))
+    assert dict(reordered.beliefs) == dict(rule.beliefs)
+    assert knowledge_key(other) != knowledge_key(state)

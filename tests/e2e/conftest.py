@@ -16,6 +16,14 @@ import pytest
 
 from showme.bus import Bus, zenoh_config
 from showme.clients.cli.stack import Stack, dialogd_cmd, free_port, robotd_cmd, showme_cmd
+from showme.clients.simulated.games import RecordedPlay
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.schema.game import CONNECT4
+from showme.service.knowledge.learner import LearnerState
+from showme.service.play.players import RandomPlayer
+from showme.service.play.position import MoveRules
+from showme.service.sessions.learners import load_learner
+from showme.service.store import open_store
 
 T = TypeVar("T")
 WAIT_S = 20.0
@@ -93,3 +101,17 @@ def export_and_replay(db: str, learner: str, out: Path) -> Path:
         replay.stdout + replay.stderr
     )
     return log
+
+
+def paper_learner_after_a_game(db: Path) -> LearnerState:
+    """The paper's robot `ada` in `db`, after one game against a random player, so that the
+    person moves first in the next (colours alternate by the learner's game count)."""
+    store = open_store(f"sqlite:///{db}")
+    try:
+        run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, learner="ada",
+                    store=store)  # fmt: skip
+        rules = MoveRules(CONNECT4)
+        RecordedPlay(store, "ada", CONNECT4, "random", RandomPlayer("r", rules), 2, 1).play(1)
+        return load_learner(store, "ada")
+    finally:
+        store.close()

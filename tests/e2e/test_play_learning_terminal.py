@@ -12,9 +12,7 @@ from pathlib import Path
 
 import pexpect
 
-from showme.clients.cli import main
-from showme.clients.simulated.games import RecordedPlay
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.simulated.sessions import run_session
 from showme.schema.acts import RequestInfo, RequestNewWinCondition
 from showme.schema.events import (
     DemonstrationObserved,
@@ -25,12 +23,11 @@ from showme.schema.events import (
 )
 from showme.schema.functions import WinProperty
 from showme.schema.game import CONNECT4
-from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate
-from showme.service.play.players import RandomPlayer
 from showme.service.play.position import MoveRules
 from showme.service.sessions.learners import load_learner
 from showme.service.store import open_store
+from tests.e2e.conftest import export_and_replay, paper_learner_after_a_game
 from tests.integration.play.test_learning_from_play import QuantityLiar
 
 TIMEOUT_S = 60
@@ -58,31 +55,12 @@ def _events(db: Path, learner: str, kind: type) -> list:  # type: ignore[type-ar
         store.close()
 
 
-def _replays(db: Path, learner: str, tmp_path: Path) -> None:
-    log = tmp_path / f"{learner}.jsonl"
-    assert main(["export", "--learner", learner, "--db", str(db), "-o", str(log)]) == 0
-    assert main(["replay", str(log)]) == 0
-
-
-def _paper_learner(db: Path) -> LearnerState:
-    """The paper's robot `ada` in `db`, after one game, so that the person moves first."""
-    store = open_store(f"sqlite:///{db}")
-    try:
-        run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, learner="ada",
-                    store=store)  # fmt: skip
-        rules = MoveRules(CONNECT4)
-        RecordedPlay(store, "ada", CONNECT4, "random", RandomPlayer("r", rules), 2, 1).play(1)
-        return load_learner(store, "ada")
-    finally:
-        store.close()
-
-
 def test_a_win_the_robot_did_not_see_is_confirmed_and_then_shown(tmp_path: Path) -> None:
     """The paper's robot knows no vertical line in column 0. The person (moving first)
     stacks four discs there and says they won; the robot, which saw nothing, asks; the
     person confirms, and in the learning turn shows that line when asked for a way to win."""
     db = tmp_path / "learners.db"
-    before = _paper_learner(db)
+    before = paper_learner_after_a_game(db)
     rules = MoveRules(CONNECT4)
     line = (0, 7, 14, 21)
     child = _play(db, "ada")
@@ -125,7 +103,7 @@ def test_a_win_the_robot_did_not_see_is_confirmed_and_then_shown(tmp_path: Path)
         pos = rules.play(pos, next(m for m in rules.moves(pos) if m[0] % 7 == column))
     assert now.completed_cells(pos, rules.player_ids[0], 21) == line  # it sees it now
     assert learned_predicate(before, rules).completed_cells(pos, rules.player_ids[0], 21) is None
-    _replays(db, "ada", tmp_path)
+    export_and_replay(str(db), "ada", tmp_path)
 
 
 def test_a_claim_the_person_denies_is_asked_about(tmp_path: Path) -> None:
@@ -178,7 +156,7 @@ def test_a_claim_the_person_denies_is_asked_about(tmp_path: Path) -> None:
     finally:
         store.close()
     assert len(learned_predicate(mended, MoveRules(CONNECT4)).patterns[1]) == 69
-    _replays(db, "liar", tmp_path)
+    export_and_replay(str(db), "liar", tmp_path)
 
 
 def test_a_win_the_robot_saw_is_confirmed_on_its_cells(tmp_path: Path) -> None:
@@ -188,7 +166,7 @@ def test_a_win_the_robot_saw_is_confirmed_on_its_cells(tmp_path: Path) -> None:
     typing any; the game ends with the person's win, the robot's claim confirmed, and no
     lesson."""
     db = tmp_path / "learners.db"
-    _paper_learner(db)
+    paper_learner_after_a_game(db)
     child = _play(db, "ada", depth=1)
     for placed in range(1, 5):
         child.expect(MOVE)
@@ -205,4 +183,4 @@ def test_a_win_the_robot_saw_is_confirmed_on_its_cells(tmp_path: Path) -> None:
     ended = _events(db, "ada", GameEnded)[-1]
     assert ended.result == "opponent" and ended.lesson is None
     assert not [e for e in _events(db, "ada", SessionStarted) if e.policy == "play"]
-    _replays(db, "ada", tmp_path)
+    export_and_replay(str(db), "ada", tmp_path)

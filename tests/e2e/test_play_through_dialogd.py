@@ -16,10 +16,7 @@ import pytest
 from pydantic import BaseModel
 
 from showme.bus import Bus, BusError, wait_alive
-from showme.clients.simulated.games import RecordedPlay
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.events import DemonstrationObserved, GameEnded, MovePlayed, SessionStarted
-from showme.schema.game import CONNECT4
 from showme.schema.wire import (
     ErrorReply,
     GameView,
@@ -29,26 +26,11 @@ from showme.schema.wire import (
     StartGame,
     StreamEvents,
 )
-from showme.service.play.players import RandomPlayer
-from showme.service.play.position import MoveRules
-from showme.service.store import open_store
-from tests.e2e.conftest import Processes, export_and_replay, until
+from tests.e2e.conftest import Processes, export_and_replay, paper_learner_after_a_game, until
 
 MOVE = r"your move \(a column 0-6, add ' won' if it wins, or quit\)> "
 VERDICT = r"Robot: (.*)\r?\n.*yes/no \(or quit\)> "
 LINE = (0, 7, 14, 21)
-
-
-def _prepare(db: Path) -> None:
-    """The paper's robot, which has played one game (so the person moves first now)."""
-    store = open_store(f"sqlite:///{db}")
-    try:
-        run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, learner="ada",
-                    store=store)  # fmt: skip
-        rules = MoveRules(CONNECT4)
-        RecordedPlay(store, "ada", CONNECT4, "random", RandomPlayer("r", rules), 2, 1).play(1)
-    finally:
-        store.close()
 
 
 def _stream(client: Bus) -> tuple:  # type: ignore[type-arg]
@@ -61,7 +43,7 @@ def test_a_game_through_dialogd_survives_its_death(
     procs: Processes, client: Bus, tmp_path: Path
 ) -> None:
     db_file = tmp_path / "events.db"
-    _prepare(db_file)
+    paper_learner_after_a_game(db_file)
     db = f"sqlite:///{db_file}"
     dialogd = procs.dialogd("--no-robot", "--db", db)
     assert wait_alive(client, client.keys.alive("dialogd"), 20)
@@ -117,7 +99,7 @@ def test_the_wire_refuses_bad_game_commands_in_one_line(procs: Processes, client
                                                         tmp_path: Path) -> None:  # fmt: skip
     """Each refusal has its code and changes nothing in the stream."""
     db_file = tmp_path / "events.db"
-    _prepare(db_file)
+    paper_learner_after_a_game(db_file)
     procs.dialogd("--no-robot", "--db", f"sqlite:///{db_file}")
     assert wait_alive(client, client.keys.alive("dialogd"), 20)
     before = _stream(client)

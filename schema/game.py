@@ -181,6 +181,11 @@ def spec_key(spec: GameSpec) -> str | GameSpec:
         return spec
 
 
+def spec_of(key: str | GameSpec) -> GameSpec:
+    """The spec a `spec_key` stands for: what a cache keyed by it works on."""
+    return game_spec(key) if isinstance(key, str) else key
+
+
 def __getattr__(attribute: str) -> GameSpec:
     """`CONNECT4`, `TICTACTOE`, `QUARTO`, `GOBBLET`: the shipped specs by their old names,
     read from their files when first asked for (nothing is loaded at import)."""

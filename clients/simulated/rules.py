@@ -17,7 +17,7 @@ from functools import cache, lru_cache
 from showme.clients.simulated.true_rules import STEPS, WinShape, true_rules
 from showme.schema.acts import Claim
 from showme.schema.board import Board
-from showme.schema.game import WILDCARD, GameSpec, game_spec, spec_key
+from showme.schema.game import WILDCARD, GameSpec, spec_key, spec_of
 
 Pattern = tuple[tuple[int, str], ...]
 NOT = "~"
@@ -72,13 +72,13 @@ def game_places(spec: GameSpec) -> tuple[tuple[WinShape, Place], ...]:
 
 @cache
 def _game_places(game: str | GameSpec) -> tuple[tuple[WinShape, Place], ...]:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     return tuple((w, p) for w in true_rules(spec).wins for p in places(spec.rows, spec.cols, w))
 
 
 @cache
 def _covering_any(game: str | GameSpec) -> bool:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     return true_rules(spec).covering == "any"
 
 
@@ -117,7 +117,7 @@ class _Mask:
 
 @cache
 def _owner_masks(game: str | GameSpec) -> tuple[_Mask, ...]:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     found = []
     for win, place in game_places(spec):
         ends = [e for e in place.ends if e is not None]
@@ -175,7 +175,7 @@ def winning_lines(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int,
 
 @lru_cache(maxsize=1 << 18)
 def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tuple[int, ...], ...]:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     found: set[tuple[int, ...]] = set()
     if spec.owner_feature is None:
         return tuple(sorted(_feature_lines(spec, board, game_places(spec))))
@@ -205,7 +205,7 @@ def _wins_through(
     """Whether `player` wins at a place through `cell` (`_winning_lines` on those places
     alone), `held` the cells each owner holds (`_held`); not kept: the boards of a game
     in play are asked once."""
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     if spec.owner_feature is None:
         return bool(_feature_lines(spec, board, _places_through(game)[cell]))
     mine = held.get(spec.player(player).owns or "", 0)
@@ -216,7 +216,7 @@ def _wins_through(
 @cache
 def _places_through(game: str | GameSpec) -> tuple[tuple[tuple[WinShape, Place], ...], ...]:
     """Per cell, the places of every way to win that hold it."""
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     places = game_places(spec)
     return tuple(tuple(wp for wp in places if cell in wp[1].cells) for cell in range(spec.cells))
 
@@ -224,7 +224,7 @@ def _places_through(game: str | GameSpec) -> tuple[tuple[tuple[WinShape, Place],
 @cache
 def _masks_through(game: str | GameSpec) -> tuple[tuple[_Mask, ...], ...]:
     """Per cell, the places of one player's pieces that hold it."""
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     masks = _owner_masks(game)
     return tuple(tuple(m for m in masks if m.mask >> cell & 1) for cell in range(spec.cells))
 
@@ -242,7 +242,7 @@ def sequence_holds(spec: GameSpec, moves: Iterable[tuple[int, str]], player: int
 
 @lru_cache(maxsize=1 << 14)
 def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], player: int) -> bool:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     board = Board.empty(spec)
     smallest = _smallest_win(game)
     index = spec.feature_index(spec.owner_feature) if spec.owner_feature else None
@@ -277,7 +277,7 @@ def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], pl
 def _smallest_win(game: str | GameSpec) -> int:
     """The fewest cells any way to win has: no player wins with fewer pieces of theirs
     on the board (with shared pieces, fewer pieces at all)."""
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     return min(len(place.cells) for _, place in game_places(spec))
 
 

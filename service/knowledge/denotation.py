@@ -23,7 +23,7 @@ from showme.schema.functions import (
     Translate,
     WinProperty,
 )
-from showme.schema.game import GameSpec, game_spec, spec_key
+from showme.schema.game import GameSpec, game_spec, spec_key, spec_of
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import (
     Pattern,
@@ -130,7 +130,7 @@ def _cell_sets(members: frozenset[Pattern]) -> frozenset[tuple[int, ...]]:
 
 @lru_cache(maxsize=1 << 12)
 def _rearranged(game: str | GameSpec, base: Pattern) -> tuple[tuple[Placement, ...], ...]:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     congruent = _cell_sets(
         closure(base, Moves(translate_all=True, rotate_all=True), spec.rows, spec.cols)
     )
@@ -212,7 +212,7 @@ def lengthened(spec: GameSpec, base: Pattern) -> tuple[tuple[tuple[Placement, ..
 def _lengthened(
     game: str | GameSpec, base: Pattern
 ) -> tuple[tuple[tuple[Placement, ...], ...], ...]:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     moved = closure(base, Moves(translate_all=True), spec.rows, spec.cols)
 
     def height(member: Pattern) -> int:

@@ -16,7 +16,7 @@ from collections.abc import Iterable
 from functools import lru_cache
 
 from showme.schema.board import Board, is_possible
-from showme.schema.game import GameSpec, game_spec, spec_key
+from showme.schema.game import GameSpec, spec_key, spec_of
 from showme.service.knowledge.geometry import Placement
 
 _DIRECTIONS = ((0, 1), (1, 0), (1, 1), (1, -1))
@@ -202,7 +202,7 @@ def _balanced(
 
 @lru_cache(maxsize=1 << 16)
 def _realize(game: str | GameSpec, pieces: tuple[Placement, ...], spare: int) -> Board | None:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     placed: dict[int, str] = dict(pieces)
     if spec.gravity and placed:
         supported = _support(spec, placed)

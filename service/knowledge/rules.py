@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 from showme.schema.events import BeliefValue
-from showme.schema.game import WILDCARD, GameSpec, game_spec, spec_key
+from showme.schema.game import WILDCARD, GameSpec, game_spec, spec_key, spec_of
 from showme.service.knowledge.beliefs import believed, denied
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import Pattern, continuation
@@ -220,7 +220,7 @@ def shared_in(spec: GameSpec, base: Pattern) -> frozenset[str]:
 
 @lru_cache(maxsize=1 << 12)
 def _shared_in(game: str | GameSpec, base: Pattern) -> frozenset[str]:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     return frozenset(
         f.name
         for f in spec.piece_features()
@@ -230,7 +230,7 @@ def _shared_in(game: str | GameSpec, base: Pattern) -> frozenset[str]:
 
 @lru_cache(maxsize=256)
 def _feature_names(game: str | GameSpec) -> frozenset[str]:
-    spec = game_spec(game) if isinstance(game, str) else game
+    spec = spec_of(game)
     return frozenset(f.name for f in spec.piece_features())
 
 

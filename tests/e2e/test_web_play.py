@@ -8,8 +8,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from conftest import Processes
-from test_play_through_dialogd import LINE, _prepare
+from conftest import Processes, paper_learner_after_a_game
+from test_play_through_dialogd import LINE
 from test_web_teacher import chromium, open_page, reading, start_web
 
 from showme.bus import Bus
@@ -29,7 +29,7 @@ def test_a_person_wins_a_game_in_the_page_that_the_robot_did_not_see(
     procs: Processes, client: Bus, chromium: Any, tmp_path: Path
 ) -> None:
     db = tmp_path / "events.db"
-    _prepare(db)
+    paper_learner_after_a_game(db)
     procs.dialogd("--no-robot", "--db", f"sqlite:///{db}")
     page = open_page(chromium, start_web(procs))
     page.fill("#play-learner", "ada")

@@ -14,7 +14,7 @@ from __future__ import annotations
 import random
 from collections.abc import Sequence
 
-from showme.clients.simulated.rules import winning_lines
+from showme.clients.simulated.rules import held_cells, winning_lines, wins_through
 from showme.schema.board import Board, board_problems
 from showme.schema.game import GameSpec
 
@@ -28,6 +28,20 @@ def _only_win(spec: GameSpec, board: Board, player: int, cells: tuple[int, ...])
         return set(mine) <= {cells}
     theirs = winning_lines(spec, board, spec.opponent(player).id)
     return set(mine) <= {cells} and not theirs
+
+
+def _still_only_win(spec: GameSpec, board: Board, cell: int, held: dict[str, int]) -> bool:
+    """`_only_win` of a board that passed it before one more piece went on the empty
+    `cell` (`held`: `held_cells` after it): that piece cannot be in the shown win, and it
+    wins nothing anywhere but at a place through its cell (`rules.wins_through`), so the
+    board is still the shown win alone when nobody wins there. The filler search asks
+    this of every board it tries."""
+    return not any(wins_through(spec, board, p.id, cell, held) for p in spec.players)
+
+
+def _held_after(held: dict[str, int] | None, owner: str, cell: int) -> dict[str, int] | None:
+    """`held_cells` once `owner`'s piece is on the empty `cell` (None: not read)."""
+    return None if held is None else {**held, owner: held.get(owner, 0) | 1 << cell}
 
 
 def _piece_of(spec: GameSpec, owner: str, like: str) -> str:
@@ -50,19 +64,26 @@ def _supported(
     own = spec.player(player).owns or ""
     other = spec.opponent(player).owns or ""
     like = board.top(cells[0]) or ""
+    # Once the board is the shown win alone, each filler is judged where it stands.
+    start = held_cells(spec, board) if holes and _only_win(spec, board, player, cells) else None
 
-    def fill(board: Board, index: int) -> Board | None:
+    def fill(board: Board, index: int, held: dict[str, int] | None) -> Board | None:
         if index == len(holes):
             return board
         for owner in (other, own) if rng.random() < 0.8 else (own, other):
             trial = board.place(holes[index], _piece_of(spec, owner, like))
-            if _only_win(spec, trial, player, cells):
-                done = fill(trial, index + 1)
+            after = _held_after(held, owner, holes[index])
+            if (
+                _still_only_win(spec, trial, holes[index], after)
+                if after is not None
+                else _only_win(spec, trial, player, cells)
+            ):
+                done = fill(trial, index + 1, after)
                 if done is not None:
                     return done
         return None
 
-    return fill(board, 0)
+    return fill(board, 0, start)
 
 
 def _free_cells(spec: GameSpec, board: Board, cells: tuple[int, ...]) -> list[int]:
@@ -87,6 +108,10 @@ def _balanced(
     own = spec.player(player).owns or ""
     other = spec.opponent(player).owns or ""
     first = spec.players[0].id == player
+    # As in `_supported`: once the board is the shown win alone, a piece is judged where it
+    # stands (every free cell is empty); whether it is, is read before the first piece.
+    held: dict[str, int] | None = None
+    read = False
     for _ in range(spec.cells):
         counts = {own: 0, other: 0}
         for piece, n in board.piece_count().items():
@@ -99,10 +124,18 @@ def _balanced(
         codes = [c for c, n in spec.supply if spec.owner_of(c) == owner and used[c] < n]
         options = [(cell, code) for cell in _free_cells(spec, board, cells) for code in codes]
         rng.shuffle(options)
+        if not read:
+            held = held_cells(spec, board) if _only_win(spec, board, player, cells) else None
+            read = True
         for cell, code in options:
             trial = board.place(cell, code)
-            if _only_win(spec, trial, player, cells):
-                board = trial
+            after = _held_after(held, owner, cell)
+            if (
+                _still_only_win(spec, trial, cell, after)
+                if after is not None
+                else _only_win(spec, trial, player, cells)
+            ):
+                board, held = trial, after
                 break
         else:
             return None

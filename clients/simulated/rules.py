@@ -199,6 +199,22 @@ def _wins(place: _Mask, mine: int, theirs: int) -> bool:
     return not (place.blocked and place.both_ends and theirs & place.ends == place.ends)
 
 
+def held_cells(spec: GameSpec, board: Board) -> dict[str, int]:
+    """What each player's pieces hold on `board` (`_held`), by what the player owns: the
+    `held` that `wins_through` reads."""
+    return {p.owns or "": _held(spec, board, p.owns or "") for p in spec.players}
+
+
+def wins_through(
+    spec: GameSpec, board: Board, player: int, cell: int, held: dict[str, int]
+) -> bool:
+    """Whether `player` wins on `board` at a place that holds `cell`, `held` being
+    `held_cells(spec, board)`: after one piece goes on an empty cell, the only places
+    whose verdict can turn to a win (the others are as they were, or lengthened or closed
+    by that piece, which wins nothing)."""
+    return _wins_through(spec_key(spec), board, player, cell, held)
+
+
 def _wins_through(
     game: str | GameSpec, board: Board, player: int, cell: int, held: dict[str, int]
 ) -> bool:
@@ -208,9 +224,11 @@ def _wins_through(
     spec = spec_of(game)
     if spec.owner_feature is None:
         return bool(_feature_lines(spec, board, _places_through(game)[cell]))
-    mine = held.get(spec.player(player).owns or "", 0)
-    theirs = held.get(spec.opponent(player).owns or "", 0)
-    return any(_wins(place, mine, theirs) for place in _masks_through(game)[cell])
+    for side, own, other in _sides(game)[1]:
+        if side == player:
+            mine, theirs = held.get(own, 0), held.get(other, 0)
+            return any(_wins(place, mine, theirs) for place in _masks_through(game)[cell])
+    raise KeyError(player)
 
 
 @cache
@@ -236,13 +254,20 @@ def is_win(spec: GameSpec, board: Board, player: int) -> bool:
 def sequence_holds(spec: GameSpec, moves: Iterable[tuple[int, str]], player: int) -> bool:
     """A game played move by move reaches a win for `player` at its last move, and no
     win for anybody before it. Kept per game (`spec_key`), moves and player: the same
-    games of a pattern are judged session after session."""
-    return _sequence_holds(spec_key(spec), tuple((cell, code) for cell, code in moves), player)
+    games of a pattern are judged session after session. A question's games come as
+    tuples of tuples already (validated): those are the key as they are."""
+    if not isinstance(moves, tuple) or not all(type(m) is tuple for m in moves):
+        moves = tuple((cell, code) for cell, code in moves)
+    return _sequence_holds(spec_key(spec), moves, player)
 
 
 @lru_cache(maxsize=1 << 14)
 def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], player: int) -> bool:
     spec = spec_of(game)
+    if spec.owner_feature is not None and not spec.stacking:
+        quick = _sequence_by_masks(game, moves, player)
+        if quick is not None:
+            return quick
     board = Board.empty(spec)
     smallest = _smallest_win(game)
     index = spec.feature_index(spec.owner_feature) if spec.owner_feature else None
@@ -271,6 +296,56 @@ def _sequence_holds(game: str | GameSpec, moves: tuple[tuple[int, str], ...], pl
             ):
                 return False
     return bool(moves) and is_win(spec, board, player)
+
+
+@cache
+def _sides(game: str | GameSpec) -> tuple[int, tuple[tuple[int, str, str], ...]]:
+    """Where a piece's code says whose it is, and per player (id, what they own, what the
+    other player owns)."""
+    spec = spec_of(game)
+    index = spec.feature_index(spec.owner_feature or "")
+    sides = tuple((p.id, p.owns or "", spec.opponent(p.id).owns or "") for p in spec.players)
+    return index, sides
+
+
+def _sequence_by_masks(
+    game: str | GameSpec, moves: tuple[tuple[int, str], ...], player: int
+) -> bool | None:
+    """`_sequence_holds` of a game of one player's pieces without stacks, read as what
+    each owner holds (bitmasks) and never built as boards; None when a move lands on a
+    taken cell (then the boards are built). Nobody has won before a move, so a win after
+    it holds the cell just played (see `_sequence_holds`): the last move too is judged
+    at the places through its cell alone."""
+    if not moves:
+        return False
+    index, sides = _sides(game)
+    smallest = _smallest_win(game)
+    through = _masks_through(game)
+    held: dict[str, int] = {}
+    taken = 0
+    last = len(moves) - 1
+    for step, (cell, code) in enumerate(moves):
+        bit = 1 << cell
+        if taken & bit:
+            return None
+        taken |= bit
+        owner = code[index]
+        held[owner] = held.get(owner, 0) | bit
+        if step == last:
+            break
+        for _, own, other in sides:
+            mine = held.get(own, 0)
+            if mine.bit_count() < smallest:
+                continue  # a win needs a place's every cell holding a piece of one owner
+            theirs = held.get(other, 0)
+            if any(_wins(place, mine, theirs) for place in through[cell]):
+                return False
+    cell = moves[last][0]
+    for side, own, other in sides:
+        if side == player:
+            mine, theirs = held.get(own, 0), held.get(other, 0)
+            return any(_wins(place, mine, theirs) for place in through[cell])
+    return None  # no such player: the boards' reading says so
 
 
 @cache

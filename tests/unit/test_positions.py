@@ -1,11 +1,14 @@
 """Every demonstration is a position of play: supported, the move counts alternating as
 in a game, and the shown win the only one on the board, for either player."""
 
+import random
+
 import pytest
 
-from showme.clients.simulated.rules import winning_lines
+from showme.clients.simulated.positions import _only_win, _still_only_win
+from showme.clients.simulated.rules import held_cells, true_patterns, winning_lines
 from showme.clients.simulated.sessions import run_session
-from showme.schema.board import board_problems
+from showme.schema.board import Board, board_problems
 from showme.schema.events import DemonstrationObserved
 from showme.schema.game import builtin_games, game_spec
 
@@ -67,3 +70,45 @@ def test_every_board_the_robot_shows_has_alternating_move_counts(name: str) -> N
                     assert lead in (0, 1), (exchange.agent.formal, text)
                     shown += 1
     assert shown > 50
+
+
+@pytest.mark.parametrize(
+    "name", [g for g in builtin_games() if game_spec(g).owner_feature is not None]
+)
+def test_a_filler_is_judged_where_it_stands_as_on_the_whole_board(name: str) -> None:
+    """The filler search judges a piece added to a board that was the shown win alone
+    only at the places through its cell (`_still_only_win`); on random such boards of
+    every game of players' pieces, that says what `_only_win` of the whole board says.
+    Every other board holds a true line of the player's but one cell, often the one the
+    piece goes on."""
+    spec = game_spec(name)
+    rng = random.Random(f"fillers:{name}")
+    codes = [c for c, _ in spec.supply]
+    verdicts = {True: 0, False: 0}
+    for index in range(600):
+        player = rng.choice(spec.players).id
+        own = [c for c in codes if spec.owner_of(c) == spec.player(player).owns]
+        pieces = [
+            (rng.randrange(spec.cells), rng.choice(codes))
+            for _ in range(rng.randint(0, spec.cells // 2))
+        ]
+        missing = None
+        if index % 2:
+            line = [c for c, code in rng.choice(true_patterns(spec, player)) if "~" not in code]
+            missing = line.pop(rng.randrange(len(line)))
+            pieces = [p for p in pieces if p[0] != missing] + [(c, rng.choice(own)) for c in line]
+        board = Board.from_pieces(spec, pieces)
+        lines = winning_lines(spec, board, player)
+        cells = lines[0] if lines else tuple(sorted({c for c, _ in pieces}))[:3]
+        empty = [c for c in range(spec.cells) if not board.cells[c]]
+        if not empty or not _only_win(spec, board, player, cells):
+            continue
+        if missing is not None and rng.random() < 0.7:
+            cell, piece = missing, rng.choice(own)
+        else:
+            cell, piece = rng.choice(empty), rng.choice(codes)
+        trial = board.place(cell, piece)
+        expected = _only_win(spec, trial, player, cells)
+        assert _still_only_win(spec, trial, cell, held_cells(spec, trial)) == expected
+        verdicts[expected] += 1
+    assert min(verdicts.values()) >= 20, verdicts  # both verdicts are met

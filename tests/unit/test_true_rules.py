@@ -7,11 +7,13 @@ import pytest
 
 from showme.clients.simulated.rules import (
     game_places,
+    held_cells,
     implies,
     is_win,
     sequence_holds,
     true_patterns,
     winning_lines,
+    wins_through,
 )
 from showme.clients.simulated.true_rules import true_rules
 from showme.schema.board import Board, board_problems
@@ -221,3 +223,37 @@ def test_a_game_move_by_move_is_judged_as_its_every_board(name: str) -> None:
             assert sequence_holds(spec, moves, player.id) == expected
             held += expected
     assert held > 0
+
+
+@pytest.mark.parametrize(
+    "name", [g for g in builtin_games() if game_spec(g).owner_feature is not None]
+)
+def test_one_more_piece_wins_only_where_it_stands(name: str) -> None:
+    """What the filler search of positions relies on (`positions._still_only_win`): after
+    one piece goes on an empty cell, `wins_through` that cell says whether a win through
+    it appeared, and every other win was there before; both held to the rules read with
+    sets, on random boards (stacked ones too) of every game of players' pieces."""
+    spec = game_spec(name)
+    rng = random.Random(f"through:{name}")
+    codes = [c for c, _ in spec.supply]
+    through = 0
+    for _ in range(400):
+        pieces = [
+            (rng.randrange(spec.cells), rng.choice(codes))
+            for _ in range(rng.randint(0, 2 * spec.cells))
+        ]
+        before = Board.from_pieces(spec, pieces)
+        empty = [c for c in range(spec.cells) if not before.cells[c]]
+        if not empty:
+            continue
+        cell = rng.choice(empty)
+        after = before.place(cell, rng.choice(codes))
+        held = held_cells(spec, after)
+        for player in spec.players:
+            lines = _lines_by_sets(spec, after, player.id)
+            here = any(cell in line for line in lines)
+            assert wins_through(spec, after, player.id, cell, held) == here
+            elsewhere = {line for line in lines if cell not in line}
+            assert elsewhere <= set(_lines_by_sets(spec, before, player.id))
+            through += here
+    assert through > 10  # some pieces do complete a win

@@ -153,6 +153,14 @@ def _lines_by_sets(spec: GameSpec, board: Board, player: int) -> tuple[tuple[int
     return tuple(sorted(found))
 
 
+def random_board(spec: GameSpec, rng: random.Random, most: int) -> Board:
+    """Up to `most` random pieces on random cells, stacked where a cell comes twice
+    (illegal boards too: the judge judges what it is shown)."""
+    codes = [c for c, _ in spec.supply]
+    pieces = [(rng.randrange(spec.cells), rng.choice(codes)) for _ in range(rng.randint(0, most))]
+    return Board.from_pieces(spec, pieces)
+
+
 def _planted_moves(spec: GameSpec, rng: random.Random) -> list[tuple[int, str]]:
     """A few random pieces, then a true pattern of the first player's, its last cell last."""
     codes = [c for c, _ in spec.supply]
@@ -182,14 +190,9 @@ def test_the_judge_agrees_with_the_rules_read_with_sets(name: str) -> None:
     judges what it is shown), give the same wins both ways, for both players."""
     spec = game_spec(name)
     rng = random.Random(f"judge:{name}")
-    codes = [c for c, _ in spec.supply]
     wins = 0
     for _ in range(400):
-        pieces = [
-            (rng.randrange(spec.cells), rng.choice(codes))
-            for _ in range(rng.randint(0, 2 * spec.cells))
-        ]
-        board = Board.from_pieces(spec, pieces)
+        board = random_board(spec, rng, 2 * spec.cells)
         for player in spec.players:
             expected = _lines_by_sets(spec, board, player.id)
             assert winning_lines(spec, board, player.id) == expected
@@ -238,11 +241,7 @@ def test_one_more_piece_wins_only_where_it_stands(name: str) -> None:
     codes = [c for c, _ in spec.supply]
     through = 0
     for _ in range(400):
-        pieces = [
-            (rng.randrange(spec.cells), rng.choice(codes))
-            for _ in range(rng.randint(0, 2 * spec.cells))
-        ]
-        before = Board.from_pieces(spec, pieces)
+        before = random_board(spec, rng, 2 * spec.cells)
         empty = [c for c in range(spec.cells) if not before.cells[c]]
         if not empty:
             continue

@@ -36,8 +36,21 @@ from showme.schema.acts import (
     TeacherStart,
 )
 from showme.schema.board import Board, board_problems
-from showme.schema.game import WILDCARD, GameSpec
+from showme.schema.game import WILDCARD, GameSpec, spec_key
 from showme.schema.wire import AskQuestion
+from showme.service.dialog.memo import PerQuestion
+
+
+def true_answer(spec: GameSpec, question: Question, player: int) -> bool:
+    """The claim of a yes/no question by the true rules: its boards, and its games."""
+    return claim_holds(spec, question.boards, question.claim, player) and all(
+        sequence_holds(spec, moves, player) for moves in question.sequences
+    )
+
+
+TRUTHS: PerQuestion[bool] = PerQuestion()
+"""`true_answer` by question object: an evaluation's teachers judge the same questions
+session after session."""
 
 
 class DemonstrationError(ValueError):
@@ -88,8 +101,10 @@ class SimulatedTeacher:
 
     def judge(self, question: Question) -> bool:
         """The claim of a yes/no question, judged by the true rules (wrongly, with noise)."""
-        truth = claim_holds(self.spec, question.boards, question.claim, self.player) and all(
-            sequence_holds(self.spec, moves, self.player) for moves in question.sequences
+        truth = TRUTHS.get(
+            question,
+            (spec_key(self.spec), self.player),
+            lambda: true_answer(self.spec, question, self.player),
         )
         if self.noise and self.rng.random() < self.noise:
             truth = not truth
@@ -103,7 +118,11 @@ class SimulatedTeacher:
         unknown = list(uncovered(self.spec, self.player, tuple(act.known)))
         if not unknown or (self.noise and self.rng.random() < self.noise):
             return Negate()  # with noise, a teacher may also wrongly say that was all
-        preferred = [t for t in unknown if tuple(sorted(c for c, _ in t)) in self.prefer]
+        preferred = (
+            [t for t in unknown if tuple(sorted(c for c, _ in t)) in self.prefer]
+            if self.prefer
+            else []
+        )
         target = preferred[0] if preferred else self.rng.choice(unknown)
         return Inform(demonstration=self.demonstration(self._instance(target)))
 

@@ -37,7 +37,7 @@ from showme.schema.functions import Permute
 from showme.schema.game import game_spec
 from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
-from showme.service.dialog.memo import DECIDED
+from showme.service.dialog.memo import DECIDED, PerQuestion
 from showme.service.dialog.nl import robot_says, teacher_says
 from showme.service.dialog.policies import policy_named
 from showme.service.dialog.verification import checks_several, outvoted
@@ -131,6 +131,19 @@ def _spoken_robot(state: LearnerState, act: RobotAct) -> SpokenAct:
     return SpokenAct(act=act, formal=act.formal(), nl=robot_says(state.spec, act, not state.rules))
 
 
+SPOKEN: PerQuestion[SpokenAct] = PerQuestion()
+"""The robot's side of an exchange, by question object (`PerQuestion`)."""
+
+
+def spoken_question(state: LearnerState, question: Question) -> SpokenAct:
+    """The robot's side of the exchange: the act, its formal form and its words, which
+    depend on nothing but the act, the game and whether a rule is known yet (the wire
+    question and the recorded exchange both say them)."""
+    return SPOKEN.get(
+        question, (state.game, not state.rules), lambda: _spoken_robot(state, question.act)
+    )
+
+
 def _demonstration_events(
     state: LearnerState, turn: int, demo: Demonstration, source: Literal["teacher", "camera"]
 ) -> list[Event]:
@@ -208,6 +221,10 @@ def _notation(game: str, board: Board) -> str:
     return format_board(game_spec(game), board)
 
 
+NOTATIONS: PerQuestion[tuple[str, ...]] = PerQuestion()
+"""A question's boards as an exchange records them, by question object (`PerQuestion`)."""
+
+
 def decide_answer(
     state: LearnerState,
     question: Question,
@@ -238,11 +255,13 @@ def decide_answer(
     exchange = TurnExchanged(
         session_id=state.session_id or "",
         turn=turn,
-        agent=_spoken_robot(state, act),
+        agent=spoken_question(state, question),
         teacher=SpokenAct(
             act=answer, formal=answer.formal(), nl=teacher_says(state.spec, act, answer)
         ),
-        boards=tuple(_notation(state.game, b) for b in question.boards),
+        boards=NOTATIONS.get(
+            question, state.game, lambda: tuple(_notation(state.game, b) for b in question.boards)
+        ),
         claim=question.claim,
         images=images,
         timings=dict(timings or {}),

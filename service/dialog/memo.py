@@ -16,6 +16,7 @@ from __future__ import annotations
 import threading
 from collections import OrderedDict
 from collections.abc import Callable, Hashable
+from typing import Generic, TypeVar
 
 from showme.schema.acts import Question
 from showme.service.knowledge.learner import LearnerState
@@ -67,3 +68,35 @@ class DecidedQuestions:
 
 
 DECIDED = DecidedQuestions()
+
+T = TypeVar("T")
+
+
+class PerQuestion(Generic[T]):
+    """What is worked out from a question (its boards as an exchange records them, the
+    simulated teacher's verdict), kept by the question object itself: `DECIDED` hands the
+    very same question to every learner that reaches its knowledge, so an evaluation's
+    sessions ask it again and again, and hashing a question (or its boards) costs more
+    than the answer. An entry holds its question, so no other object takes its id while
+    it is kept; at most `size` entries, least recently used out first; thread-safe as
+    `DecidedQuestions` is."""
+
+    def __init__(self, size: int = 1 << 10) -> None:
+        self.size = size
+        self._kept: OrderedDict[tuple[int, Hashable], tuple[Question, T]] = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, question: Question, about: Hashable, work: Callable[[], T]) -> T:
+        """`work()` for this question object and `about` (what else it depends on)."""
+        key = (id(question), about)
+        with self._lock:
+            kept = self._kept.get(key)
+            if kept is not None and kept[0] is question:
+                self._kept.move_to_end(key)
+                return kept[1]
+        value = work()
+        with self._lock:
+            self._kept[key] = (question, value)
+            if len(self._kept) > self.size:
+                self._kept.popitem(last=False)
+        return value

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from showme.schema.acts import Question, RequestNewWinCondition
 from showme.schema.ports import Robot, RobotUnavailable
 from showme.schema.wire import AskQuestion
-from showme.service.dialog.nl import robot_says
+from showme.service.dialog.manager import spoken_question
 from showme.service.knowledge.learner import LearnerState
 
 #: Games whose board stands in front of robotd's Baxter: their demonstrations are read by
@@ -64,6 +64,7 @@ def ask_for(state: LearnerState, question: Question, view: RobotView) -> AskQues
             if view.on_board(game):
                 raise
     session_id = state.session_id or ""
+    spoken = spoken_question(state, question)
     return AskQuestion(
         correlation_id=correlation_id(session_id, state.turn),
         session_id=session_id,
@@ -71,8 +72,8 @@ def ask_for(state: LearnerState, question: Question, view: RobotView) -> AskQues
         game=game,
         turn=state.turn,
         question=question,
-        formal=question.act.formal(),
-        nl=robot_says(state.spec, question.act, not state.rules),
+        formal=spoken.formal,
+        nl=spoken.nl,
         image_png_b64=image,
         image_source=source,
         robot_observes=isinstance(question.act, RequestNewWinCondition) and view.on_board(game),

@@ -83,3 +83,49 @@ def test_the_order_beliefs_were_heard_in_is_knowledge() -> None:
     other = replace(state, rules=(reordered, *state.rules[1:]))
     assert dict(reordered.beliefs) == dict(rule.beliefs)
     assert knowledge_key(other) != knowledge_key(state)
+
+
+def test_what_is_kept_per_question_is_kept_per_question_object_and_bounded() -> None:
+    """`PerQuestion` answers from memory only for the very same question object and the
+    same `about`; an equal question built anew is worked out again; two entries at most."""
+    from showme.schema.acts import Finish, Start
+    from showme.service.dialog.memo import PerQuestion
+
+    kept: PerQuestion[int] = PerQuestion(size=2)
+    calls: list[int] = []
+
+    def work(value: int) -> int:
+        calls.append(value)
+        return value
+
+    one, equal, other = Question(act=Start()), Question(act=Start()), Question(act=Finish())
+    assert kept.get(one, "g", lambda: work(1)) == 1
+    assert kept.get(one, "g", lambda: work(9)) == 1  # the same object: kept
+    assert kept.get(equal, "g", lambda: work(2)) == 2  # equal, but another object
+    assert kept.get(one, "h", lambda: work(3)) == 3  # about something else
+    assert len(kept._kept) == 2
+    assert kept.get(one, "g", lambda: work(4)) == 4  # pushed out by the two since
+    assert kept.get(other, "g", lambda: work(5)) == 5
+    assert calls == [1, 2, 3, 4, 5]
+
+
+@pytest.mark.parametrize("game", ["connect4", "quarto", "gobblet"])
+def test_kept_verdicts_and_words_are_the_ones_worked_out_now(game: str) -> None:
+    """The simulated teacher's verdict and the robot's words, kept per question, are the
+    true rules' verdict and the words said afresh, for every question `best` asks in
+    sessions of several learners (kept questions among them)."""
+    from showme.clients.simulated.teacher import SimulatedTeacher, true_answer
+    from showme.service.dialog.manager import _spoken_robot, decide_next_question, spoken_question
+
+    judged = 0
+    for seed in range(3):
+        for state in _states_before_each_question(game, seed, 0.0):
+            question = decide_next_question(state)
+            assert spoken_question(state, question) == _spoken_robot(state, question.act)
+            if question.act.type not in ("RequestInfo", "RequestOtherPlayer"):
+                continue
+            teacher = SimulatedTeacher(state.spec)
+            for _ in range(2):  # worked out, then kept
+                assert teacher.judge(question) == true_answer(state.spec, question, 1)
+            judged += 1
+    assert judged > 5

@@ -13,10 +13,10 @@ from collections.abc import Iterable, Iterator
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from showme.schema.built import built
 from showme.schema.game import GameSpec
 
 Cells = tuple[tuple[str, ...], ...]
-_set_slot = object.__setattr__
 
 
 class InvalidBoardError(ValueError):
@@ -85,15 +85,11 @@ class Board(BaseModel):
         return self._with_cells(tuple(cells))
 
     def _with_cells(self, cells: Cells) -> Board:
-        """This board with other cells, as many of them: valid by construction, so built
-        the way `model_construct` builds a model, without its per-field loop. The learner
-        places pieces by the ten thousand; `model_copy` took twice as long."""
-        board = Board.__new__(Board)
-        _set_slot(board, "__dict__", {"rows": self.rows, "cols": self.cols, "cells": cells})
-        _set_slot(board, "__pydantic_fields_set__", {"rows", "cols", "cells"})
-        _set_slot(board, "__pydantic_extra__", None)
-        _set_slot(board, "__pydantic_private__", None)
-        return board
+        """This board with other cells, as many of them: valid by construction, so
+        `built` without validation. The learner places pieces by the ten thousand;
+        `model_copy` took twice as long."""
+        fields = {"rows": self.rows, "cols": self.cols, "cells": cells}
+        return built(Board, fields, {"rows", "cols", "cells"})
 
     def row_col(self, cell: int) -> tuple[int, int]:
         return divmod(cell, self.cols)

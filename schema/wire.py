@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
 from showme.schema.acts import Question, TeacherAct
 from showme.schema.board import Board
+from showme.schema.built import built
 from showme.schema.events import Event, Lesson, MovePlayed
 
 WIRE_VERSION = 1
@@ -186,6 +187,21 @@ class CommittedEvent(_Wire):
     session_id: str
     stream_version: int
     event: Event
+
+    @classmethod
+    def of(cls, learner: str, session_id: str, stream_version: int, event: Event) -> CommittedEvent:
+        """An event the store has committed, as published: its values are valid already
+        (the event was validated when it was made), so it is `built`, not validated once
+        more; the engine publishes every event of every session."""
+        fields = {
+            "schema_version": WIRE_VERSION,
+            "type": "CommittedEvent",
+            "learner": learner,
+            "session_id": session_id,
+            "stream_version": stream_version,
+            "event": event,
+        }
+        return built(cls, fields, {"learner", "session_id", "stream_version", "event"})
 
 
 # --- games against the robot, hosted by dialogd -----------------------------------------

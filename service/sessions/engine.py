@@ -188,11 +188,7 @@ class SessionEngine:
         outbox, self._outbox = self._outbox, []
         for owner, learner, before, events in outbox:
             for version, e in enumerate(events, before + 1):
-                # Built from values that are valid already (the events were committed):
-                # constructed, not validated once more.
-                committed = CommittedEvent.model_construct(
-                    learner=learner, session_id=e.session_id, stream_version=version, event=e
-                )
+                committed = CommittedEvent.of(learner, e.session_id, version, e)
                 self.publisher.committed(owner, committed)
 
     def owner_of(self, learner: str) -> str:

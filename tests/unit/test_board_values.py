@@ -1,4 +1,5 @@
-"""A placed board is the same value a validated one is: equal, hashed alike, frozen."""
+"""A placed board, and a committed event as the engine publishes it, are the same values
+validated ones are: equal, hashed alike, frozen, dumped alike."""
 
 from __future__ import annotations
 
@@ -26,3 +27,19 @@ def test_placing_on_a_stacking_game_keeps_the_stack_in_order() -> None:
     board = Board.empty(spec).place(0, piece_small).place(0, piece_big)
     assert board.cells[0] == (piece_small, piece_big)
     assert Board.model_validate_json(board.model_dump_json()) == board
+
+
+def test_a_published_event_is_the_event_validation_would_build() -> None:
+    from showme.schema.events import SessionFinished
+    from showme.schema.wire import CommittedEvent
+
+    event = SessionFinished(session_id="s-1", reason="no question left")
+    published = CommittedEvent.of("robot", "s-1", 7, event)
+    validated = CommittedEvent(learner="robot", session_id="s-1", stream_version=7, event=event)
+    assert published == validated and hash(published) == hash(validated)
+    assert published.model_dump_json() == validated.model_dump_json()
+    assert repr(published) == repr(validated)
+    assert published.model_fields_set == validated.model_fields_set
+    assert list(published.__dict__) == list(CommittedEvent.model_fields)
+    with pytest.raises(ValidationError):
+        published.learner = "other"  # type: ignore[misc]

@@ -189,6 +189,14 @@ def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tup
     return tuple(sorted(found))
 
 
+def _wins_at(places: _Through, mine: int, theirs: int) -> bool:
+    """Whether any of `places` wins (`_wins`): the plain ones as bare masks first."""
+    for mask in places.plain:
+        if mine & mask == mask:
+            return True
+    return any(_wins(place, mine, theirs) for place in places.other)
+
+
 def _wins(place: _Mask, mine: int, theirs: int) -> bool:
     """The place is all mine, not lengthened by another of mine (exact), not closed at
     both ends by theirs (blocked)."""
@@ -227,7 +235,7 @@ def _wins_through(
     for side, own, other in _sides(game)[1]:
         if side == player:
             mine, theirs = held.get(own, 0), held.get(other, 0)
-            return any(_wins(place, mine, theirs) for place in _masks_through(game)[cell])
+            return _wins_at(_masks_through(game)[cell], mine, theirs)
     raise KeyError(player)
 
 
@@ -239,12 +247,26 @@ def _places_through(game: str | GameSpec) -> tuple[tuple[tuple[WinShape, Place],
     return tuple(tuple(wp for wp in places if cell in wp[1].cells) for cell in range(spec.cells))
 
 
+@dataclass(frozen=True, slots=True)
+class _Through:
+    """The places through one cell: `plain` ones (neither exact nor blocked), a win when
+    all theirs, as bare masks; the `other` ones to be read in full (`_wins`)."""
+
+    plain: tuple[int, ...]
+    other: tuple[_Mask, ...]
+
+
 @cache
-def _masks_through(game: str | GameSpec) -> tuple[tuple[_Mask, ...], ...]:
+def _masks_through(game: str | GameSpec) -> tuple[_Through, ...]:
     """Per cell, the places of one player's pieces that hold it."""
     spec = spec_of(game)
     masks = _owner_masks(game)
-    return tuple(tuple(m for m in masks if m.mask >> cell & 1) for cell in range(spec.cells))
+    found = []
+    for cell in range(spec.cells):
+        here = [m for m in masks if m.mask >> cell & 1]
+        plain = tuple(m.mask for m in here if not m.exact and not m.blocked)
+        found.append(_Through(plain, tuple(m for m in here if m.exact or m.blocked)))
+    return tuple(found)
 
 
 def is_win(spec: GameSpec, board: Board, player: int) -> bool:
@@ -337,14 +359,12 @@ def _sequence_by_masks(
             mine = held.get(own, 0)
             if mine.bit_count() < smallest:
                 continue  # a win needs a place's every cell holding a piece of one owner
-            theirs = held.get(other, 0)
-            if any(_wins(place, mine, theirs) for place in through[cell]):
+            if _wins_at(through[cell], mine, held.get(other, 0)):
                 return False
     cell = moves[last][0]
     for side, own, other in sides:
         if side == player:
-            mine, theirs = held.get(own, 0), held.get(other, 0)
-            return any(_wins(place, mine, theirs) for place in through[cell])
+            return _wins_at(through[cell], held.get(own, 0), held.get(other, 0))
     return None  # no such player: the boards' reading says so
 
 
@@ -357,7 +377,8 @@ def _smallest_win(game: str | GameSpec) -> int:
 
 
 def claim_holds(spec: GameSpec, boards: Iterable[Board], claim: Claim, player: int) -> bool:
-    wins = [is_win(spec, b, player) for b in boards]
+    """The claim judged board by board, up to the first board that settles it."""
+    wins = (is_win(spec, b, player) for b in boards)
     if claim == "all":
         return all(wins)
     if claim == "none":

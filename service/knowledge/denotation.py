@@ -7,7 +7,7 @@ for its game (see `realize`); a variation that cannot stand on the table is neve
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from functools import lru_cache
 from itertools import combinations, product
 
@@ -74,13 +74,25 @@ def shifted_patterns(
     already holds (`held`): exactly what a yes would make it recognise, so a turn asked
     about a square near the edge also shows the squares it would turn elsewhere. One
     moved pattern for a concrete function."""
+    return list(each_shifted(spec, base, shifts, held))
+
+
+def each_shifted(
+    spec: GameSpec, base: Pattern, shifts: Sequence[Function], held: Moves = NO_MOVES
+) -> Iterator[Pattern]:
+    """`shifted_patterns` one at a time, in order: a search for the first board of a
+    question (`showing`) reads two or three of a closure of dozens."""
     for f in shifts:
         if isinstance(f, Translate) and f.offset is not None:
             moved = translate(base, f.offset, spec.rows, spec.cols)
-            return [moved] if moved else []
+            if moved:
+                yield moved
+            return
         if isinstance(f, Rotate) and f.angle is not None:
             turned = rotate(base, f.angle, spec.rows, spec.cols)
-            return [turned] if turned else []
+            if turned:
+                yield turned
+            return
     moves = Moves(
         translate_all=any(isinstance(f, Translate) for f in shifts),
         rotate_all=any(isinstance(f, Rotate) for f in shifts),
@@ -88,7 +100,10 @@ def shifted_patterns(
     if moves.any():
         moves = moves.union(held)
     members = closure(base, moves, spec.rows, spec.cols)
-    return [base, *(m for m in _by_key(members) if m != base)]
+    yield base
+    for member in _by_key(members):
+        if member != base:
+            yield member
 
 
 @lru_cache(maxsize=1 << 12)

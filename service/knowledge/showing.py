@@ -28,6 +28,7 @@ from showme.schema.functions import (
 from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.denotation import (
     denote,
+    each_shifted,
     free_features_of,
     held_moves,
     lengthened,
@@ -35,7 +36,6 @@ from showme.service.knowledge.denotation import (
     reduced,
     replaced,
     reshared,
-    shifted_patterns,
     varied,
 )
 from showme.service.knowledge.extension import Moves
@@ -103,11 +103,11 @@ def _shows(
         if f.kind == "ReplacePieces":
             return _any_other(_realized(spec, replaced(spec, base, f.feature)), shown)
     shifts = [f for f in act.functions if isinstance(f, Translate | Rotate | Permute)]
-    patterns = shifted_patterns(spec, base, shifts, held)
+    patterns = each_shifted(spec, base, shifts, held)
     removals = [f for f in act.functions if isinstance(f, RemovePiece)]
     if removals:
         position = removals[-1].position
-        candidates = [r for p in patterns for r in reduced(p, position)]
+        candidates = (r for p in patterns for r in reduced(p, position))
         return _any_other(_realized(spec, candidates), shown)
     return _any_other(_realized(spec, (sorted(p.pieces) for p in patterns)), shown)
 

@@ -152,15 +152,27 @@ def _request(player: int, rule: int, functions: tuple[Function, ...]) -> Request
     return RequestInfo(player=player, rule=rule, functions=functions)
 
 
-def _question(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Candidate | None:
+def _question(
+    state: LearnerState,
+    rule: Rule,
+    functions: tuple[Function, ...],
+    opened: dict[tuple[str, str], bool],
+) -> Candidate | None:
+    """The candidate asking `functions` about `rule`, if it can add knowledge; `opened`
+    keeps `is_open` per component for one reading of the candidates (the compounds ask
+    again what the single questions asked)."""
     act = _request(rule.player, rule.id, functions)
     if len(functions) > 1 and (rule.id, act.formal()) in state.asked:
         return None  # a compound is asked once; a single one until its belief is settled
     # Whether the components are open is asked first: it costs nothing, while whether the
     # question shows anything builds its boards (a settled question's are never needed).
-    keys = [_component(f) for f in functions]
-    if not all(is_open(state, rule, k) for k in keys):
-        return None
+    for f in functions:
+        key = _component(f)
+        is_it = opened.get(key)
+        if is_it is None:
+            is_it = opened[key] = is_open(state, rule, key)
+        if not is_it:
+            return None
     if not _shows_something_new(state, rule, functions):
         return None
     effects = effects_of(state, act)
@@ -277,8 +289,9 @@ def verbal_candidates(state: LearnerState) -> list[Candidate]:
         groups.append((_win_property("as_before"),))
     groups += list(combinations(shifts, 2))
     groups += [(ADD_PIECE, f) for f in shifts]
+    opened: dict[tuple[str, str], bool] = {}
     for functions in groups:
-        candidate = _question(state, rule, functions)
+        candidate = _question(state, rule, functions, opened)
         if candidate is not None:
             found.append(candidate)
     return found

@@ -122,10 +122,11 @@ def _king_distances(rows: int, cols: int) -> tuple[tuple[int, ...], ...]:
 def _by_distance(rows: int, cols: int, pattern: frozenset[int]) -> tuple[tuple[int, int], ...]:
     """Every cell off the pattern with its king distance to it, farthest first."""
     table = _king_distances(rows, cols)
+    # Each cell's distance to the nearest pattern cell, column by column of the pattern
+    # cells' rows of the (symmetric) table: one pass in C instead of a `min` per cell.
+    nearest = list(map(min, zip(*(table[cell] for cell in pattern), strict=True)))
     ranked = sorted(  # (-distance, cell) sorts as it should, without a key per item
-        (-min(map(table[cell].__getitem__, pattern)), cell)
-        for cell in range(rows * cols)
-        if cell not in pattern
+        (-nearest[cell], cell) for cell in range(rows * cols) if cell not in pattern
     )
     return tuple((cell, -negative) for negative, cell in ranked)
 

@@ -88,7 +88,11 @@ class Rule:
         every question on rules one belief away from the current one)."""
         beliefs = dict(self.beliefs)
         beliefs[(component, position)] = value
-        changed = Rule(self.id, self.player, self.base, beliefs)
+        # A rule of this rule's fields, built as `Rule(...)` would build it (a frozen
+        # dataclass's __init__ sets each field through object.__setattr__): the policy
+        # makes thousands of these, one belief away, to weigh its questions.
+        changed = object.__new__(Rule)
+        changed.__dict__.update(id=self.id, player=self.player, base=self.base, beliefs=beliefs)
         for name, read in _DERIVED_FROM.items():
             if component not in read and name in self.__dict__:
                 changed.__dict__[name] = self.__dict__[name]
@@ -365,6 +369,9 @@ def generalise(pieces: Recognised, free_indices: list[int]) -> Recognised:
 
 def recognised_patterns(spec: GameSpec, rules: tuple[Rule, ...]) -> frozenset[Recognised]:
     terms = win_terms(rules)
+    if len(rules) == 1:  # the one rule's set as it keeps it (the policy counts it often)
+        (rule,) = rules
+        return rule.recognised(spec, terms, rule_features(spec, rules, rule, terms.shared))
     found: set[Recognised] = set()
     for rule in rules:
         found |= rule.recognised(spec, terms, rule_features(spec, rules, rule, terms.shared))

@@ -110,35 +110,42 @@ def _searcher(
     }
     last = len(pieces) - 1
 
+    count = len(pieces)
+
     def run(order: tuple[int, ...]) -> PlaySequence | None:
         ordered = [entries[index[(cell, tops[cell])]] for cell in order]
+        own = len(order)
         seen: set[int] = set()  # a mask says which pattern pieces are down, hence `done`
+        found: list[Move] = []  # the moves of the game found, last first
 
-        def search(mask: int, step: int, done: int) -> list[Move] | None:
+        def search(mask: int, step: int, done: int) -> bool:
             """The pattern's next piece first (never its last before the last move),
             then every other piece not yet placed, where it can stand, by whose it is."""
-            if step == len(pieces):
-                return []
+            if step == count:
+                return True
             if mask in seen:
-                return None
+                return False
             seen.add(mask)
             mover = players[step % 2]
-            if done < len(order) and (done < len(order) - 1 or step == last):
+            if done < own and (done < own - 1 or step == last):
                 bit, move, owner, need = ordered[done]
-                if owner in (None, mover) and need >= 0 and mask & need == need:
-                    rest = search(mask | bit, step + 1, done + 1)
-                    if rest is not None:
-                        return [move, *rest]
+                if (
+                    (owner is None or owner == mover)
+                    and need >= 0
+                    and mask & need == need
+                    and search(mask | bit, step + 1, done + 1)
+                ):
+                    found.append(move)
+                    return True
             for bit, move, need in playable[mover]:
                 if mask & bit or need < 0 or mask & need != need:
                     continue
-                rest = search(mask | bit, step + 1, done)
-                if rest is not None:
-                    return [move, *rest]
-            return None
+                if search(mask | bit, step + 1, done):
+                    found.append(move)
+                    return True
+            return False
 
-        moves = search(0, 0, 0)
-        return tuple(moves) if moves is not None else None
+        return tuple(reversed(found)) if search(0, 0, 0) else None
 
     return run
 

@@ -32,7 +32,7 @@ from showme.service.knowledge.denotation import FREE_FEATURES, denote, free_feat
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import Pattern, offsets, rotate
 from showme.service.knowledge.learner import LearnerState
-from showme.service.knowledge.rules import GAME_LEVEL, Rule
+from showme.service.knowledge.rules import GAME_LEVEL, Recognised, Rule
 from showme.service.knowledge.showing import shows_a_board
 
 #: How far one concrete confirmation moves the general belief (visual induction): two
@@ -265,12 +265,19 @@ def _may_carry_features(state: LearnerState, rule: Rule) -> bool:
     )
 
 
+@lru_cache(maxsize=256)
+def _in_order(recognised: frozenset[Recognised]) -> tuple[Recognised, ...]:
+    """What the robot recognises, sorted, as "show me a new way to win" says it: the
+    same set (a rule keeps it) comes back turn after turn, and sorting it is not free."""
+    return tuple(sorted(recognised))
+
+
 def verbal_candidates(state: LearnerState) -> list[Candidate]:
     found: list[Candidate] = []
     if not state.no_more_rules:
         # Built without validating `known` again: sorted tuples of (cell, code) pairs made
         # here from the rules; validating thousands of them was a tenth of a Quarto turn.
-        known = tuple(sorted(state.recognised()))
+        known = _in_order(state.recognised())
         found.append(Candidate(RequestNewWinCondition.model_construct(known=known), "new_rule"))
     rule = state.current_rule
     if rule is None:

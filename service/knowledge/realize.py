@@ -44,22 +44,41 @@ def _rays(rows: int, cols: int) -> tuple[tuple[tuple[tuple[int, ...], ...], ...]
     return tuple(found)
 
 
-def _run_through(
-    spec: GameSpec, tops: dict[int, str], cell: int, piece: str, among: set[int] | None
-) -> int:
-    """The longest line of `piece` through `cell` (counting only cells in `among`, if given;
-    `cell` itself always counts, it is never looked up)."""
-    longest = 1
+def _runs_through(
+    spec: GameSpec, tops: dict[int, str], cell: int, piece: str, among: set[int]
+) -> tuple[int, int]:
+    """The longest line of `piece` through `cell`, and the longest counting only cells
+    in `among` (`cell` itself always counts, it is never looked up): both in one walk
+    along the rays, since the filler search asks both of every cell it tries."""
+    longest = longest_among = 1
+    get = tops.get
     for sides in _rays(spec.rows, spec.cols)[cell]:
-        run = 1
+        run = run_among = 1
         for ray in sides:
+            counting = True  # still on cells of `among` from `cell` outward
             for other in ray:
-                if tops.get(other) != piece or (among is not None and other not in among):
+                if get(other) != piece:
                     break
                 run += 1
+                if counting:
+                    if other in among:
+                        run_among += 1
+                    else:
+                        counting = False
         if run > longest:
             longest = run
-    return longest
+        if run_among > longest_among:
+            longest_among = run_among
+    return longest, longest_among
+
+
+def _fits(
+    spec: GameSpec, tops: dict[int, str], cell: int, piece: str, fillers: set[int], limit: int
+) -> tuple[bool, int]:
+    """Whether a filler `piece` may stand at `cell`: it lines up fewer than `limit` in all
+    and fewer than FILLER_RUN_LIMIT fillers; and the longest line it makes."""
+    run, among = _runs_through(spec, tops, cell, piece, fillers)
+    return run < limit and among < FILLER_RUN_LIMIT, run
 
 
 def _filler_codes(spec: GameSpec, player_piece: str) -> tuple[str, str]:
@@ -95,9 +114,9 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
         cell = holes[index]
         options = []
         for rank, code in enumerate(fillers):
-            run = _run_through(spec, tops, cell, code, None)
             # `filled`, not `filled | {cell}`: a run counts the cell itself, never looks it up
-            if run < limit and _run_through(spec, tops, cell, code, filled) < FILLER_RUN_LIMIT:
+            fits, run = _fits(spec, tops, cell, code, filled, limit)
+            if fits:
                 options.append((run, rank, code))
         for _, _, code in sorted(options):
             tops[cell] = code
@@ -176,6 +195,7 @@ def _balanced(
     placed = dict(tops)
     fillers = set(placed) - pattern
     order = _by_distance(spec.rows, spec.cols, frozenset(pattern))
+    limit = max(FILLER_RUN_LIMIT, len(pattern))
     for _ in range(spec.cells):
         lead = sum(1 if p[index] == own else -1 for p in placed.values())
         if lead == target:
@@ -188,9 +208,7 @@ def _balanced(
                 (cell, code)
                 for cell in _open_cells(spec, placed, frozenset(pattern), order, owner == own)
                 for code in codes[:1]
-                if _run_through(spec, placed, cell, code, fillers) < FILLER_RUN_LIMIT
-                and _run_through(spec, placed, cell, code, None)
-                < max(FILLER_RUN_LIMIT, len(pattern))
+                if _fits(spec, placed, cell, code, fillers, limit)[0]
             ),
             None,
         )

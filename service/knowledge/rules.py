@@ -61,6 +61,9 @@ the order first heard (`assumed_moves` reads it)."""
 
 _DERIVED_FROM: dict[str, frozenset[str]] = {
     "_moves": frozenset({"translate", "rotate"}),
+    # per length of the beliefs heard first: a belief heard anew goes last, one heard
+    # again keeps its place, so only a move belief changes what such a prefix holds
+    "_assumed": frozenset({"translate", "rotate"}),
     "_recognised": frozenset({"translate", "rotate"}),  # per (terms, features): base, moves
     "_free": frozenset({"property"}),
     "_either": frozenset({"property"}),
@@ -136,7 +139,12 @@ class Rule:
         heard = [order.index(key) for key in asked if key in self.beliefs]
         if not heard:
             return self.moves()
-        return self._believed_moves(order[: min(heard)])
+        first = min(heard)
+        kept: dict[int, Moves] = self.__dict__.setdefault("_assumed", {})
+        found = kept.get(first)
+        if found is None:
+            found = kept[first] = self._believed_moves(order[:first])
+        return found
 
     def _believed_moves(self, keys: Collection[BeliefKey]) -> Moves:
         """The moves believed among the components `keys`."""

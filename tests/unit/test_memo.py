@@ -129,3 +129,40 @@ def test_kept_verdicts_and_words_are_the_ones_worked_out_now(game: str) -> None:
                 assert teacher.judge(question) == true_answer(state.spec, question, 1)
             judged += 1
     assert judged > 5
+
+
+@pytest.mark.parametrize(("game", "noise"), [("connect4", 0.0), ("connect4", 0.3), ("quarto", 0.0)])
+def test_what_a_rule_keeps_is_what_a_rule_built_anew_derives(game: str, noise: float) -> None:
+    """A rule keeps what it derives from its beliefs and hands it on to the rule one belief
+    away (`Rule.with_belief`); on the rules of real sessions, and on the rules one belief
+    away from them (each belief they hold turned over, a new one heard), that is what the
+    same rule built from its fields derives."""
+    from showme.schema.events import BeliefValue
+    from showme.service.knowledge.rules import Rule
+
+    def fresh(rule: Rule) -> Rule:
+        return Rule(rule.id, rule.player, rule.base, dict(rule.beliefs))
+
+    yes, no = BeliefValue(p=1.0, confidence=1.0, yes=1), BeliefValue(p=0.0, confidence=1.0, no=1)
+    asks = [[("translate", "All")], [("rotate", "All")], [("translate", "All"), ("rotate", "All")]]
+    checked = 0
+    for seed in range(3):
+        for state in _states_before_each_question(game, seed, noise):
+            spec = state.spec
+            for rule in state.rules:
+                for asked in asks:
+                    rule.assumed_moves(asked)  # kept on the rule, to be handed on
+                rule.moves()
+                rule.recognised(spec)
+                keys = [*rule.beliefs, ("property", "quantity"), ("rotate", "45")]
+                for component, position in keys:
+                    old = rule.belief(component, position)
+                    value = no if old is not None and old.p > 0.5 else yes
+                    changed = rule.with_belief(component, position, value)
+                    anew = fresh(changed)
+                    for asked in asks:
+                        assert changed.assumed_moves(asked) == anew.assumed_moves(asked)
+                    assert changed.moves() == anew.moves()
+                    assert changed.recognised(spec) == anew.recognised(spec)
+                    checked += 1
+    assert checked > 50

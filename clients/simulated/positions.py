@@ -12,9 +12,9 @@ a board with a second win would teach the robot something nobody meant to show.
 from __future__ import annotations
 
 import random
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
-from showme.clients.simulated.rules import held_cells, winning_lines, wins_through
+from showme.clients.simulated.rules import held_cells, somebody_wins_through, winning_lines
 from showme.schema.board import Board, board_problems
 from showme.schema.game import GameSpec
 
@@ -30,13 +30,13 @@ def _only_win(spec: GameSpec, board: Board, player: int, cells: tuple[int, ...])
     return set(mine) <= {cells} and not theirs
 
 
-def _still_only_win(spec: GameSpec, board: Board, cell: int, held: dict[str, int]) -> bool:
+def _still_only_win(spec: GameSpec, cell: int, held: dict[str, int]) -> bool:
     """`_only_win` of a board that passed it before one more piece went on the empty
     `cell` (`held`: `held_cells` after it): that piece cannot be in the shown win, and it
-    wins nothing anywhere but at a place through its cell (`rules.wins_through`), so the
-    board is still the shown win alone when nobody wins there. The filler search asks
-    this of every board it tries."""
-    return not any(wins_through(spec, board, p.id, cell, held) for p in spec.players)
+    wins nothing anywhere but at a place through its cell (`rules.somebody_wins_through`),
+    so the board is still the shown win alone when nobody wins there. The filler search
+    asks this of every board it tries."""
+    return not somebody_wins_through(spec, cell, held)
 
 
 def _held_after(held: dict[str, int] | None, owner: str, cell: int) -> dict[str, int] | None:
@@ -67,23 +67,27 @@ def _supported(
     # Once the board is the shown win alone, each filler is judged where it stands.
     start = held_cells(spec, board) if holes and _only_win(spec, board, player, cells) else None
 
-    def fill(board: Board, index: int, held: dict[str, int] | None) -> Board | None:
+    # Handed itself (`again`): a closure that reads its own name is a cycle, left to the
+    # cycle collector after every demonstration.
+    def fill(
+        again: Callable[..., Board | None], board: Board, index: int, held: dict[str, int] | None
+    ) -> Board | None:
         if index == len(holes):
             return board
         for owner in (other, own) if rng.random() < 0.8 else (own, other):
             trial = board.place(holes[index], _piece_of(spec, owner, like))
             after = _held_after(held, owner, holes[index])
             if (
-                _still_only_win(spec, trial, holes[index], after)
+                _still_only_win(spec, holes[index], after)
                 if after is not None
                 else _only_win(spec, trial, player, cells)
             ):
-                done = fill(trial, index + 1, after)
+                done = again(again, trial, index + 1, after)
                 if done is not None:
                     return done
         return None
 
-    return fill(board, 0, start)
+    return fill(fill, board, 0, start)
 
 
 def _free_cells(spec: GameSpec, board: Board, cells: tuple[int, ...]) -> list[int]:
@@ -131,7 +135,7 @@ def _balanced(
             trial = board.place(cell, code)
             after = _held_after(held, owner, cell)
             if (
-                _still_only_win(spec, trial, cell, after)
+                _still_only_win(spec, cell, after)
                 if after is not None
                 else _only_win(spec, trial, player, cells)
             ):

@@ -209,18 +209,20 @@ def _wins(place: _Mask, mine: int, theirs: int) -> bool:
 
 def held_cells(spec: GameSpec, board: Board) -> dict[str, int]:
     """What each player's pieces hold on `board` (`_held`), by what the player owns: the
-    `held` that `wins_through` reads."""
+    `held` that `somebody_wins_through` reads."""
     return {p.owns or "": _held(spec, board, p.owns or "") for p in spec.players}
 
 
-def wins_through(
-    spec: GameSpec, board: Board, player: int, cell: int, held: dict[str, int]
-) -> bool:
-    """Whether `player` wins on `board` at a place that holds `cell`, `held` being
-    `held_cells(spec, board)`: after one piece goes on an empty cell, the only places
-    whose verdict can turn to a win (the others are as they were, or lengthened or closed
-    by that piece, which wins nothing)."""
-    return _wins_through(spec_key(spec), board, player, cell, held)
+def somebody_wins_through(spec: GameSpec, cell: int, held: dict[str, int]) -> bool:
+    """Whether either player wins at a place that holds `cell` (a game of players'
+    pieces), `held` being `held_cells` of the board: after one piece goes on an empty
+    cell, the only places whose verdict can turn to a win (the others are as they were,
+    or lengthened or closed by that piece, which wins nothing)."""
+    game = spec_key(spec)
+    places = _masks_through(game)[cell]
+    return any(
+        _wins_at(places, held.get(own, 0), held.get(other, 0)) for _, own, other in _sides(game)[1]
+    )
 
 
 def _wins_through(

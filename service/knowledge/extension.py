@@ -73,7 +73,18 @@ def closure(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Patt
     line in another place costs a lookup."""
     if moves.translate_all:
         return _shape_closure(_shape(base, cols), moves, rows, cols)
+    if moves.rotate_all and not moves.offsets:
+        return _turns(base, rows, cols)
     return _fixpoint(base, moves, rows, cols)
+
+
+def _turns(base: Pattern, rows: int, cols: int) -> frozenset[Pattern]:
+    """The closure under Rotate(All) alone: the base and its turns about its pivot, one
+    step. Every member keeps the base's pivot and turns compose (a turn of a turn is the
+    turn by both angles, on the board when both are), so the fixpoint turns nothing new
+    (`tests/unit/test_geometry.py` holds it to `_fixpoint`); a new rule's turned-only
+    closure is asked of every question about turning."""
+    return frozenset({base, *_rotations(base, Moves(rotate_all=True), rows, cols)})
 
 
 @lru_cache(maxsize=1 << 12)

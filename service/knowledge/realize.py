@@ -12,7 +12,7 @@ The teacher judges the board exactly as shown.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from functools import lru_cache
 
 from showme.schema.board import Board, is_possible
@@ -108,7 +108,9 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
     tops = dict(pieces)
     filled: set[int] = set()
 
-    def fill(index: int) -> bool:
+    # The recursion is handed itself (`again`) rather than reading its own name: a closure
+    # that refers to itself is a cycle, left to the cycle collector after every search.
+    def fill(again: Callable[..., bool], index: int) -> bool:
         if index == len(holes):
             return True
         cell = holes[index]
@@ -121,13 +123,13 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
         for _, _, code in sorted(options):
             tops[cell] = code
             filled.add(cell)
-            if fill(index + 1):
+            if again(again, index + 1):
                 return True
             del tops[cell]
             filled.discard(cell)
         return False
 
-    return tops if fill(0) else None
+    return tops if fill(fill, 0) else None
 
 
 @lru_cache(maxsize=64)

@@ -103,13 +103,17 @@ def _searcher(
             need = 1 << index[(below, 0)] if board.cells[below] else -1
         entries.append((1 << index[(cell, level)], (cell, code), movers[code], need))
     others = [entries[i] for i, (cell, level, _) in enumerate(pieces) if tops.get(cell) != level]
-    # Per mover, the other pieces they may play, each as (bit, move, bit it stands on).
-    playable = {
-        mover: [(bit, move, need) for bit, move, owner, need in others if owner in (None, mover)]
+    # Per mover (as `players` lists them), the other pieces they may play, each as (bit,
+    # move, bit it stands on); a piece nothing can hold (-1) is never played: not listed.
+    plays = [
+        [
+            (bit, move, need)
+            for bit, move, owner, need in others
+            if owner in (None, mover) and need >= 0
+        ]
         for mover in players
-    }
+    ]
     last = len(pieces) - 1
-
     count = len(pieces)
 
     def run(order: tuple[int, ...]) -> PlaySequence | None:
@@ -118,34 +122,36 @@ def _searcher(
         seen: set[int] = set()  # a mask says which pattern pieces are down, hence `done`
         found: list[Move] = []  # the moves of the game found, last first
 
-        def search(mask: int, step: int, done: int) -> bool:
+        def search(again: Callable[..., bool], mask: int, step: int, done: int) -> bool:
             """The pattern's next piece first (never its last before the last move),
-            then every other piece not yet placed, where it can stand, by whose it is."""
+            then every other piece not yet placed, where it can stand, by whose it is.
+            Handed itself (`again`): a closure that reads its own name is a cycle, left
+            to the cycle collector after every order."""
             if step == count:
                 return True
             if mask in seen:
                 return False
             seen.add(mask)
-            mover = players[step % 2]
+            turn = step % 2
             if done < own and (done < own - 1 or step == last):
                 bit, move, owner, need = ordered[done]
                 if (
-                    (owner is None or owner == mover)
+                    (owner is None or owner == players[turn])
                     and need >= 0
                     and mask & need == need
-                    and search(mask | bit, step + 1, done + 1)
+                    and again(again, mask | bit, step + 1, done + 1)
                 ):
                     found.append(move)
                     return True
-            for bit, move, need in playable[mover]:
-                if mask & bit or need < 0 or mask & need != need:
+            for bit, move, need in plays[turn]:
+                if mask & bit or mask & need != need:
                     continue
-                if search(mask | bit, step + 1, done):
+                if again(again, mask | bit, step + 1, done):
                     found.append(move)
                     return True
             return False
 
-        return tuple(reversed(found)) if search(0, 0, 0) else None
+        return tuple(reversed(found)) if search(search, 0, 0, 0) else None
 
     return run
 

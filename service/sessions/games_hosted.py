@@ -22,6 +22,7 @@ denied claim, or a confirmed win the robot did not see, is the game's lesson
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
@@ -78,8 +79,18 @@ def _cells(cells: Sequence[int]) -> str:
 
 class HostedGames:
     def __init__(self, engine: SessionEngine) -> None:
-        self.engine = engine
+        # The engine holds its hosted games; they hold it back weakly, so that an engine
+        # nobody holds any more (one per in-process session: eval, replay, benches) is
+        # freed at once with its store and events, not left to the cycle collector.
+        self._engine = weakref.ref(engine)
         self.held: dict[str, _Held] = {}
+
+    @property
+    def engine(self) -> SessionEngine:
+        engine = self._engine()
+        if engine is None:
+            raise RuntimeError("the session engine of these hosted games is gone")
+        return engine
 
     def handlers(self) -> dict[type[Any], Callable[[Any, str], BaseModel]]:
         return {

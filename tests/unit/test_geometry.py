@@ -73,3 +73,25 @@ def test_a_closure_under_translate_all_is_its_shapes_whatever_the_place() -> Non
                 base = pattern_from([(c, rng.choice("XO")) for c in cells])
                 for moves in every:
                     assert closure(base, moves, rows, cols) == _fixpoint(base, moves, rows, cols)
+
+
+def test_the_turned_only_closure_is_the_fixpoint_of_its_turns() -> None:
+    """`closure` under Rotate(All) alone (angles besides) stops after one round of turns;
+    on random patterns of every game's board, pivots on and off their lowest cell, that is
+    the fixpoint `_fixpoint` works out in full."""
+    from showme.schema.game import builtin_games, game_spec
+    from showme.service.knowledge.geometry import Pattern
+
+    turned = 0
+    for name in builtin_games():
+        spec = game_spec(name)
+        rng = random.Random(f"turns:{name}")
+        for _ in range(200):
+            cells = rng.sample(range(spec.cells), rng.randint(1, 5))
+            pivot = min(cells) if rng.random() < 0.7 else rng.choice(cells)
+            base = Pattern(pivot=pivot, pieces=frozenset((c, "X") for c in cells))
+            for moves in (Moves(rotate_all=True), Moves(rotate_all=True, angles=frozenset({90}))):
+                found = closure(base, moves, spec.rows, spec.cols)
+                assert found == _fixpoint(base, moves, spec.rows, spec.cols)
+                turned += len(found) > 2
+    assert turned > 100  # many patterns turn more than once on the board

@@ -109,6 +109,6 @@ def test_a_filler_is_judged_where_it_stands_as_on_the_whole_board(name: str) -> 
             cell, piece = rng.choice(empty), rng.choice(codes)
         trial = board.place(cell, piece)
         expected = _only_win(spec, trial, player, cells)
-        assert _still_only_win(spec, trial, cell, held_cells(spec, trial)) == expected
+        assert _still_only_win(spec, cell, held_cells(spec, trial)) == expected
         verdicts[expected] += 1
     assert min(verdicts.values()) >= 20, verdicts  # both verdicts are met

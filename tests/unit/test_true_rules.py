@@ -11,9 +11,9 @@ from showme.clients.simulated.rules import (
     implies,
     is_win,
     sequence_holds,
+    somebody_wins_through,
     true_patterns,
     winning_lines,
-    wins_through,
 )
 from showme.clients.simulated.true_rules import true_rules
 from showme.schema.board import Board, board_problems
@@ -233,9 +233,10 @@ def test_a_game_move_by_move_is_judged_as_its_every_board(name: str) -> None:
 )
 def test_one_more_piece_wins_only_where_it_stands(name: str) -> None:
     """What the filler search of positions relies on (`positions._still_only_win`): after
-    one piece goes on an empty cell, `wins_through` that cell says whether a win through
-    it appeared, and every other win was there before; both held to the rules read with
-    sets, on random boards (stacked ones too) of every game of players' pieces."""
+    one piece goes on an empty cell, `somebody_wins_through` that cell says whether a win
+    through it appeared, for either player, and every other win was there before; both
+    held to the rules read with sets, on random boards (stacked ones too) of every game
+    of players' pieces."""
     spec = game_spec(name)
     rng = random.Random(f"through:{name}")
     codes = [c for c, _ in spec.supply]
@@ -247,12 +248,12 @@ def test_one_more_piece_wins_only_where_it_stands(name: str) -> None:
             continue
         cell = rng.choice(empty)
         after = before.place(cell, rng.choice(codes))
-        held = held_cells(spec, after)
+        somebody = False
         for player in spec.players:
             lines = _lines_by_sets(spec, after, player.id)
-            here = any(cell in line for line in lines)
-            assert wins_through(spec, after, player.id, cell, held) == here
+            somebody = somebody or any(cell in line for line in lines)
             elsewhere = {line for line in lines if cell not in line}
             assert elsewhere <= set(_lines_by_sets(spec, before, player.id))
-            through += here
+        assert somebody_wins_through(spec, cell, held_cells(spec, after)) == somebody
+        through += somebody
     assert through > 10  # some pieces do complete a win

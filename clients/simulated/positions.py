@@ -55,11 +55,13 @@ def _supported(
 ) -> Board | None:
     """Fill every hole under the pattern, each with the other player's disc or one's own,
     backtracking so that no filler completes a line of its own."""
+    highest: dict[int, int] = {}  # column -> its highest cell of the pattern
+    for cell in cells:
+        column = cell % spec.cols
+        highest[column] = max(cell, highest.get(column, -1))
+    # Every empty cell with a cell of the pattern above it in its column, in cell order.
     holes = [
-        c
-        for c in range(spec.cells)
-        if not board.cells[c]
-        and any(p in cells for p in range(c + spec.cols, spec.cells, spec.cols))
+        c for c in range(spec.cells) if not board.cells[c] and c < highest.get(c % spec.cols, -1)
     ]
     own = spec.player(player).owns or ""
     other = spec.opponent(player).owns or ""

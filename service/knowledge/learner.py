@@ -106,8 +106,8 @@ def _next(state: LearnerState, **changes: Any) -> LearnerState:
     holds its fields and nothing else (no `__post_init__`, nothing cached on it), so the
     copy of its fields with `changes` over them is the new state, without `replace`'s
     checks and twenty frozen `__setattr__` calls."""
-    unknown = changes.keys() - _STATE_FIELDS
-    if unknown:
+    if not _STATE_FIELDS.issuperset(changes):  # no set built on the way, as `-` would
+        unknown = changes.keys() - _STATE_FIELDS
         raise TypeError(f"LearnerState has no field {', '.join(sorted(unknown))}")
     new = object.__new__(LearnerState)
     new.__dict__.update(state.__dict__)

@@ -120,13 +120,13 @@ def _balanced(
     read = False
     for _ in range(spec.cells):
         counts = {own: 0, other: 0}
-        for piece, n in board.piece_count().items():
+        used = board.piece_count()
+        for piece, n in used.items():
             counts[spec.owner_of(piece) or ""] += n
         lead = counts[own] - counts[other]
         if lead == (1 if first else 0):
             return board
         owner = other if lead > (1 if first else 0) else own
-        used = board.piece_count()
         codes = [c for c, n in spec.supply if spec.owner_of(c) == owner and used[c] < n]
         options = [(cell, code) for cell in _free_cells(spec, board, cells) for code in codes]
         rng.shuffle(options)

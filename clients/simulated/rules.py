@@ -87,19 +87,20 @@ def game_lines(spec: GameSpec) -> tuple[tuple[int, ...], ...]:
     return tuple(sorted({p.cells for _, p in game_places(spec)}))
 
 
-def _held(spec: GameSpec, board: Board, owner: str) -> int:
-    """The cells where a piece of `owner` counts, as a bitmask (bit `cell`): the top
-    one, or any piece of the stack with covering = "any"."""
+def _holdings(spec: GameSpec, board: Board) -> dict[str, int]:
+    """The cells where a piece of each owner counts, as bitmasks (bit `cell`), in one pass
+    over the board: the top piece, or any piece of the stack with covering = "any"."""
     index = spec.feature_index(spec.owner_feature or "")
-    held = 0
+    held: dict[str, int] = {}
     if _covering_any(spec_key(spec)):
         for cell, stack in enumerate(board.cells):
-            if any(p[index] == owner for p in stack):
-                held |= 1 << cell
+            for piece in stack:
+                held[piece[index]] = held.get(piece[index], 0) | 1 << cell
         return held
     for cell, stack in enumerate(board.cells):
-        if stack and stack[-1][index] == owner:
-            held |= 1 << cell
+        if stack:
+            owner = stack[-1][index]
+            held[owner] = held.get(owner, 0) | 1 << cell
     return held
 
 
@@ -179,8 +180,9 @@ def _winning_lines(game: str | GameSpec, board: Board, player: int) -> tuple[tup
     found: set[tuple[int, ...]] = set()
     if spec.owner_feature is None:
         return tuple(sorted(_feature_lines(spec, board, game_places(spec))))
-    mine = _held(spec, board, spec.player(player).owns or "")
-    theirs = _held(spec, board, spec.opponent(player).owns or "")
+    held = _holdings(spec, board)
+    own, other = _owners(game, player)
+    mine, theirs = held.get(own, 0), held.get(other, 0)
     for place in _owner_masks(game):  # `_wins`, written out: boards by the ten thousand
         if mine & place.mask != place.mask or (place.exact and mine & place.ends):
             continue
@@ -208,9 +210,10 @@ def _wins(place: _Mask, mine: int, theirs: int) -> bool:
 
 
 def held_cells(spec: GameSpec, board: Board) -> dict[str, int]:
-    """What each player's pieces hold on `board` (`_held`), by what the player owns: the
-    `held` that `somebody_wins_through` reads."""
-    return {p.owns or "": _held(spec, board, p.owns or "") for p in spec.players}
+    """What each player's pieces hold on `board` (`_holdings`), by what the player owns:
+    the `held` that `somebody_wins_through` reads."""
+    held = _holdings(spec, board)
+    return {p.owns or "": held.get(p.owns or "", 0) for p in spec.players}
 
 
 def somebody_wins_through(spec: GameSpec, cell: int, held: dict[str, int]) -> bool:
@@ -229,7 +232,7 @@ def _wins_through(
     game: str | GameSpec, board: Board, player: int, cell: int, held: dict[str, int]
 ) -> bool:
     """Whether `player` wins at a place through `cell` (`_winning_lines` on those places
-    alone), `held` the cells each owner holds (`_held`); not kept: the boards of a game
+    alone), `held` the cells each owner holds (`held_cells`); not kept: the boards of a game
     in play are asked once."""
     spec = spec_of(game)
     if spec.owner_feature is None:
@@ -330,6 +333,14 @@ def _sides(game: str | GameSpec) -> tuple[int, tuple[tuple[int, str, str], ...]]
     index = spec.feature_index(spec.owner_feature or "")
     sides = tuple((p.id, p.owns or "", spec.opponent(p.id).owns or "") for p in spec.players)
     return index, sides
+
+
+def _owners(game: str | GameSpec, player: int) -> tuple[str, str]:
+    """What `player` owns and what the other player owns (KeyError: no such player)."""
+    for side, own, other in _sides(game)[1]:
+        if side == player:
+            return own, other
+    raise KeyError(player)
 
 
 def _sequence_by_masks(

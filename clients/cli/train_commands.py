@@ -66,13 +66,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "train-policy",
         help="learn the `learned` dialog policy against the simulated teacher",
-        description="The cross-entropy method over the six numbers of the learned policy (how "
+        description="The cross-entropy method over the seven numbers of the learned policy (how "
         "it estimates the teacher's error rate within a dialog, the threshold of a check, the "
-        "turn cost), on episodes of the dialog as a Gymnasium environment: every episode draws "
+        "turn cost, the stake from which best's own checks are kept), on episodes of the "
+        "dialog as a Gymnasium environment: every episode draws "
         "a game (one variant held out), a seed and a teacher (noise 0-0.2, reticent, or the "
         "yes-sayer); the return is knowledge by the true rules minus a cost per turn. Every "
-        "candidate of a round plays the same episodes. The result ships only if it beats best "
-        "on the validation episodes (else best's numbers are written). The same arguments "
+        "candidate of a round plays the same episodes, and is scored by its difference from best "
+        "episode by episode, a loss weighing 10 times a gain. The result ships only if that "
+        "score is above 0 on the validation episodes and no game and teacher band loses to "
+        "best beyond its standard error (else best's numbers are written). The same arguments "
         "write the same file. The package ships one (service/dialog/learned_policy.json), "
         "which --policy learned reads.",
     )

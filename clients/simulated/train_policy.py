@@ -1,23 +1,29 @@
-"""`showme train-policy`: the `learned` policy's six numbers by direct policy search.
+"""`showme train-policy`: the `learned` policy's seven numbers by direct policy search.
 
 The policy (`service/dialog/learned_policy.py`) is `best` with its doubt of the teacher
 estimated within the dialog; what is learned is how that estimate is made (a prior error
 rate and its weight in answers, what a contradiction and a surprise count for), the
-threshold a picture must reach, and the turn cost. An earlier round fitted linear
+threshold a picture must reach, the turn cost, and the stake from which `best`'s own
+pictures are kept whatever the estimate (a floor). An earlier round fitted linear
 advantages over 21 action slots by rollouts and never beat `best` on validation: the
 states where checking pays are rare and a linear fit of them over slots had false
-positives. Six numbers that set *how much to verify* are few enough to search directly.
+positives. Seven numbers that set *how much to verify* are few enough to search directly.
 
 The search is the cross-entropy method over `DialogEnv` episodes (training games only:
 `HELD_OUT` is never drawn), with common random numbers: every round draws a batch of
 episode seeds, and every candidate of the round (the current mean, `best` itself, and
 `population` draws around the mean) plays the same episodes, so their returns differ by
-what they asked, not by the teacher's luck. The `elite` best candidates set the next mean
-and spread. The return is knowledge by the true rules minus `TURN_PENALTY` a question.
+what they asked, not by the teacher's luck. The return is knowledge by the true rules
+minus `TURN_PENALTY` a question; a candidate is scored by its paired difference from
+`best` on each episode, a loss weighing `LOSS_WEIGHT` times a gain (`paired_score`),
+because the issue's target is no row worse than `best`: the mean return let many small
+savings of turns outweigh a few lost rules. The `elite` best candidates set the next
+mean and spread.
 
 At the end the final mean and `best` play the same validation episodes (their own seeds,
-drawn before training); the file keeps the mean only when it scores higher, else
-`best`'s numbers, so the shipped policy is never worse than `best` there. Everything is
+drawn before training); the file keeps the mean only when its paired score is above 0
+and no condition (game x teacher band) loses to `best` beyond its standard error
+(`losing_conditions`), else `best`'s numbers. Everything is
 drawn from the seed: the same arguments write the same file.
 """
 
@@ -26,7 +32,7 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Callable, Sequence
-from statistics import mean
+from statistics import mean, stdev
 from typing import Any
 
 import numpy as np
@@ -42,12 +48,17 @@ from showme.service.dialog.learned_policy import (
 
 #: Where the search starts and how widely, in its own coordinates (`to_params`): near
 #: `best` (error 0.1, threshold 0.01, turn cost 0.3), with the evidence weighing in.
-START = np.array([math.log(0.1), math.log(10.0), 1.0, 0.0, math.log(0.01), 0.3])
-SPREAD = np.array([1.0, 1.0, 1.0, 0.3, 1.0, 0.1])
+#: The floor (`keep_stake`) starts at half of what is recognised, and above 1 means none.
+START = np.array([math.log(0.1), math.log(10.0), 1.0, 0.0, math.log(0.01), 0.3, 0.5])
+SPREAD = np.array([1.0, 1.0, 1.0, 0.3, 1.0, 0.1, 0.4])
 #: No coordinate's spread falls below this share of its start: the search keeps looking.
 FLOOR = 0.05
 POPULATION = 14
 ELITE = 4
+#: What an episode's loss against `best` weighs against a gain of the same size. The
+#: issue asks for no row worse than `best`, not for the higher mean: a mean let many
+#: small savings of turns outweigh a few lost rules (the previous round's 12 worse rows).
+LOSS_WEIGHT = 10.0
 
 
 def to_params(z: np.ndarray) -> Params:
@@ -60,6 +71,7 @@ def to_params(z: np.ndarray) -> Params:
         per_surprise=max(0.0, float(z[3])),
         threshold=math.exp(float(z[4])),
         turn_cost=max(0.0, float(z[5])),
+        keep_stake=max(0.0, float(z[6])),
     )
 
 
@@ -70,6 +82,42 @@ def episode_return(env: DialogEnv, params: Params, seed: int) -> float:
 
 def batch_return(env: DialogEnv, params: Params, seeds: Sequence[int]) -> list[float]:
     return [episode_return(env, params, s) for s in seeds]
+
+
+def paired_score(returns: Sequence[float], baseline: Sequence[float]) -> float:
+    """A candidate against `best` on the same episodes: the mean of the per-episode
+    differences, a loss weighing `LOSS_WEIGHT` times a gain (0 for `best` itself)."""
+    gaps = [a - b for a, b in zip(returns, baseline, strict=True)]
+    return mean(g if g >= 0 else LOSS_WEIGHT * g for g in gaps)
+
+
+def condition(env: DialogEnv, seed: int) -> str:
+    """An episode's game and teacher band, as the README's table has them: the oracle
+    (reticent or not) without noise, with noise 0.05-0.1 or 0.15-0.2, or the yes-sayer."""
+    env.reset(seed=seed)
+    noise = env.draw.noise
+    if env.draw.kind == "yes":
+        band = "yes"
+    else:
+        band = "noise 0" if noise == 0 else "noise 0.1" if noise <= 0.1 else "noise 0.2"
+    return f"{env.game} {band}"
+
+
+def losing_conditions(
+    conditions: Sequence[str], returns: Sequence[float], baseline: Sequence[float]
+) -> dict[str, float]:
+    """The conditions where the candidate's mean difference from `best` is below minus
+    its standard error (one episode: below zero), with that mean: knowledge lost beyond
+    what sampling explains, which the shipping rule does not accept."""
+    gaps: dict[str, list[float]] = {}
+    for key, a, b in zip(conditions, returns, baseline, strict=True):
+        gaps.setdefault(key, []).append(a - b)
+    losing = {}
+    for key, values in sorted(gaps.items()):
+        error = stdev(values) / math.sqrt(len(values)) if len(values) > 1 else 0.0
+        if mean(values) < -error - 1e-9:
+            losing[key] = round(mean(values), 4)
+    return losing
 
 
 def train(
@@ -95,40 +143,48 @@ def train(
     for index in range(rounds):
         seeds = [rng.randrange(1 << 30) for _ in range(episodes)]
         zs = [mu.copy()] + [mu + sigma * draws.standard_normal(len(mu)) for _ in range(population)]
+        baseline = batch_return(env, BEST, seeds)
+        if progress:
+            progress(episodes)
         returns = []
         for z in zs:
             returns.append(batch_return(env, to_params(z), seeds))
             if progress:
                 progress(episodes)
-        baseline = batch_return(env, BEST, seeds)
-        if progress:
-            progress(episodes)
         # The mean's episodes are the curve: the policy the search stands at, round by round.
         curve += returns[0]
-        scored = [(mean(r), z) for r, z in zip(returns, zs, strict=True)]
+        scored = [(paired_score(r, baseline), i) for i, r in enumerate(returns)]
         ranked = sorted(scored, key=lambda t: -t[0])[:elite]
-        top = np.vstack([z for _, z in ranked])
+        top = np.vstack([zs[i] for _, i in ranked])
         history.append(
             {
                 "round": index + 1,
-                "mean_return": round(scored[0][0], 4),
+                "mean_return": round(mean(returns[0]), 4),
                 "best_return": round(mean(baseline), 4),
-                "elite_return": round(ranked[0][0], 4),
+                "mean_score": round(scored[0][0], 4),
+                "elite_score": round(ranked[0][0], 4),
+                "elite_return": round(mean(returns[ranked[0][1]]), 4),
                 "mean": params_to_json(to_params(mu)),
             }
         )
         mu = top.mean(axis=0)
         sigma = np.maximum(top.std(axis=0), FLOOR * np.maximum(np.abs(START), SPREAD))
     found = to_params(mu)
-    found_score = mean(batch_return(env, found, validation_seeds))
-    best_score = mean(batch_return(env, BEST, validation_seeds))
+    found_returns = batch_return(env, found, validation_seeds)
+    best_returns = batch_return(env, BEST, validation_seeds)
     if progress:
         progress(2 * validation)
-    shipped = found if found_score > best_score + 1e-9 else BEST
+    found_score, best_score = mean(found_returns), mean(best_returns)
+    score = paired_score(found_returns, best_returns)
+    conditions = [condition(env, s) for s in validation_seeds]
+    losing = losing_conditions(conditions, found_returns, best_returns)
+    # Ship only a policy ahead of `best` with losses weighed and losing in no condition.
+    shipped = found if score > 1e-9 and not losing else BEST
     return {
         "params": params_to_json(shipped),
         "param_names": list(PARAM_NAMES),
-        "method": "cross-entropy method over the doubt of the teacher, common random numbers",
+        "method": "cross-entropy method over the doubt of the teacher, common random numbers, "
+        "paired against best with a loss weighing LOSS_WEIGHT times a gain",
         "seed": seed,
         "episodes": episodes,
         "rounds": rounds,
@@ -140,6 +196,9 @@ def train(
             "imitation": round(best_score, 4),
             "rounds": [round(best_score, 4), round(found_score, 4)],
             "searched": params_to_json(found),
+            "paired_score": round(score, 4),
+            "loss_weight": LOSS_WEIGHT,
+            "losing_conditions": losing,
             "shipped": "searched" if shipped is found else "best",
         },
         "history": history,

@@ -11,11 +11,14 @@ pseudo-count of answers:
     error = (prior_answers * prior_error + per_contradiction * contradictions
              + per_surprise * against_prior) / (prior_answers + answers)
 
-and runs `policies.greedy` with that error, its own threshold and its own turn cost. The
-six numbers (`Params`) are learned by direct policy search in simulation (`showme
+and runs `policies.greedy` with that error, its own threshold and its own turn cost, and
+a floor: a belief whose stake (the share of what is recognised it decides) reaches
+`keep_stake` is checked whenever `best`'s own doubt would check it, so a lower estimate
+never drops the pictures whose loss costs most (the game's quantity, heard twice). The
+seven numbers (`Params`) are learned by direct policy search in simulation (`showme
 train-policy`, `clients/simulated/train_policy.py`) and ship in `learned_policy.json`.
 `best` is the member of this family with prior_error 0.1, an infinite pseudo-count,
-threshold 0.01 and turn cost 0.3 (`BEST`).
+threshold 0.01, turn cost 0.3 and no floor (`BEST`).
 
 The decision is a pure function of the folded state, so replay draws the same questions.
 """
@@ -55,6 +58,9 @@ class Params:
     per_surprise: float
     threshold: float
     turn_cost: float
+    #: Beliefs whose stake reaches this are checked whenever `best` would check them
+    #: (`Doubt.keep_stake`); `FIXED`: no floor (files written before it had none).
+    keep_stake: float = FIXED
 
     def error(self, state: LearnerState) -> float:
         """This teacher's error rate, estimated from the dialog so far."""
@@ -70,7 +76,7 @@ class Params:
         return min(high, max(low, errors / (self.prior_answers + seen.answers)))
 
     def doubt(self, state: LearnerState) -> Doubt:
-        return Doubt(error=self.error(state), threshold=self.threshold)
+        return Doubt(error=self.error(state), threshold=self.threshold, keep_stake=self.keep_stake)
 
 
 #: `best` itself, as a member of the family (its error never moves from 0.1).
@@ -83,6 +89,8 @@ BEST = Params(
     turn_cost=TURN_COST,
 )
 PARAM_NAMES = tuple(f.name for f in fields(Params))
+#: Numbers a file may lack (it was written before they were learned): their defaults.
+OPTIONAL = frozenset({"keep_stake"})
 
 
 def decide(state: LearnerState, params: Params) -> Candidate | None:
@@ -108,7 +116,7 @@ def read_params(path: Path | None = None) -> Params:
         text = path.read_text()
     try:
         raw = json.loads(text)["params"]
-        values = {k: float(raw[k]) for k in PARAM_NAMES}
+        values = {k: float(raw[k]) for k in PARAM_NAMES if k in raw or k not in OPTIONAL}
     except (ValueError, KeyError, TypeError) as error:
         raise PolicyFileError(f"{name}: not a policy file of this policy ({error})") from None
     if not all(math.isfinite(v) and v >= 0 for v in values.values()):

@@ -100,6 +100,11 @@ class Doubt:
 
     error: float = ASSUMED_ERROR
     threshold: float = VERIFY_VALUE
+    #: A belief deciding at least this share of what is recognised is also checked
+    #: whenever `best`'s own doubt would check it: a floor under a lower estimated
+    #: error, for the beliefs whose loss costs most (a stake is at most 1, so the
+    #: default never applies and `best` is unchanged).
+    keep_stake: float = 1e9
 
 
 #: How many places a picture may try before it gives up (each is a filler search).
@@ -156,11 +161,17 @@ def _worth_checking(
     value = holder.belief(*key)
     if value is None or not resolved(value) or not widens(state, key, value):
         return None
-    wrong = chance_wrong(prior_of(state, *key), value, doubt.error)
-    if wrong < doubt.threshold:
+    prior = prior_of(state, *key)
+    wrong = chance_wrong(prior, value, doubt.error)
+    floor = doubt.keep_stake <= 1.0  # `best`'s doubt for a high stake (`Doubt.keep_stake`)
+    wrong_best = chance_wrong(prior, value, ASSUMED_ERROR) if floor else 0.0
+    if wrong < doubt.threshold and wrong_best < VERIFY_VALUE:
         return None  # the stake is at most 1: no need to count patterns
-    worth = wrong * stake(state, holder, key, value)
-    return value if worth >= doubt.threshold else None
+    share = stake(state, holder, key, value)
+    if wrong * share >= doubt.threshold:
+        return value
+    kept = floor and share >= doubt.keep_stake and wrong_best * share >= VERIFY_VALUE
+    return value if kept else None
 
 
 def _cells(patterns: frozenset[Recognised]) -> set[tuple[int, ...]]:

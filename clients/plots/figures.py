@@ -152,7 +152,8 @@ def training_figure(
 ) -> Figure:
     """A training run of the learned policy: the return of each episode the search's mean
     played (dots) and its moving mean, and by round the mean's return against `best`'s on
-    the same episodes (common random numbers), with the final validation returns."""
+    the same episodes (common random numbers) and the score the search ranked it by (a
+    loss against `best` weighing ten times a gain), with the final validation returns."""
     figure = Figure(figsize=(7.5, 5.5), layout="constrained")
     top, bottom = figure.subplots(2, 1)
     figure.suptitle(title, fontsize=12)
@@ -170,6 +171,9 @@ def training_figure(
     rounds = [h["round"] for h in history]
     gain = [h["mean_return"] - h["best_return"] for h in history]
     bottom.plot(rounds, gain, marker="o", color="#2563eb", label="learned (mean) - best, batch")
+    scores = [h["mean_score"] for h in history if "mean_score" in h]
+    if len(scores) == len(history):  # files from before the paired score have none
+        bottom.plot(rounds, scores, marker="x", color="#9333ea", label="its score (losses x10)")
     bottom.axhline(0.0, color="#ea580c", linestyle="--", label="best")
     final = validation["rounds"][-1] - validation["imitation"]
     bottom.axhline(final, color="#16a34a", linestyle=":", label="learned - best, validation")

@@ -1,6 +1,7 @@
 """The learned dialog policy: its environment, its shipped file, its training and how it
 adapts to the teacher within a dialog. Knowledge is judged by the true rules."""
 
+import dataclasses
 import json
 from collections.abc import Sequence
 from pathlib import Path
@@ -12,7 +13,7 @@ from showme.clients.cli.main import main
 from showme.clients.simulated.dialog_env import HELD_OUT, TRAINING_GAMES, DialogEnv, TeacherDraw
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
-from showme.clients.simulated.train_policy import train
+from showme.clients.simulated.train_policy import losing_conditions, paired_score, train
 from showme.schema.acts import RequestInfo, RequestOtherPlayer
 from showme.schema.events import TurnExchanged
 from showme.schema.game import builtin_games
@@ -226,3 +227,49 @@ def test_the_shipped_policy_shows_a_reliable_teacher_fewer_pictures_than_best() 
     mine = [_pictures(HELD_OUT, "learned", seed) for seed in range(4)]
     theirs = [_pictures(HELD_OUT, "best", seed) for seed in range(4)]
     assert all(a <= b for a, b in zip(mine, theirs, strict=True)) and sum(mine) < sum(theirs)
+
+
+def _played(game: str, noise: float, seed: int, params: Params) -> tuple[float, int, object]:
+    env = DialogEnv(games=((game, 1.0),), teacher=TeacherDraw("sim", noise))
+    env.reset(options={"seed": seed})
+    paid = env.run(lambda state: decide(state, params))
+    return paid, env.state.turn, sorted(env.state.asked)
+
+
+@pytest.mark.parametrize(("game", "noise"), [("connect4-straight", 0.0), ("connect4", 0.1)])
+def test_the_floor_keeps_bests_checks_under_a_trusting_estimate(game: str, noise: float) -> None:
+    """A policy that takes its teacher for almost infallible shows none of `best`'s
+    pictures; with the floor at stake 0 it shows every one of them, and so asks what `best`
+    asks (the floor judges a belief with `best`'s own doubt, whatever the estimate)."""
+    trusting = dataclasses.replace(BEST, prior_error=1e-4)
+    floored = dataclasses.replace(trusting, keep_stake=0.0)
+    fewer = 0
+    for seed in range(4):
+        theirs = _played(game, noise, seed, BEST)
+        assert _played(game, noise, seed, floored) == theirs
+        fewer += _played(game, noise, seed, trusting)[1] < theirs[1]
+    assert fewer >= 1
+
+
+def test_a_loss_weighs_more_than_a_gain_and_a_steady_loss_blocks_shipping() -> None:
+    """The training's score against `best` (`paired_score`) and its shipping rule
+    (`losing_conditions`), on numbers worked out by hand."""
+    baseline = [3.0, 3.0, 3.0, 3.0]
+    assert paired_score(baseline, baseline) == 0.0
+    # +0.1 on three episodes, -0.1 on one: a mean of +0.05, a score of (0.3 - 1.0) / 4.
+    assert paired_score([3.1, 3.1, 3.1, 2.9], baseline) == pytest.approx(-0.175)
+    conditions = ["quarto noise 0.2", "quarto noise 0.2", "tictactoe noise 0", "gomoku yes"]
+    # quarto at 0.2 loses on both episodes (mean -0.5, beyond its standard error of 0);
+    # tictactoe gains; gomoku loses on its only episode.
+    losing = losing_conditions(conditions, [2.5, 2.5, 3.2, 2.99], baseline)
+    assert losing == {"quarto noise 0.2": -0.5, "gomoku yes": -0.01}
+    # One loss among gains of the same condition is within its standard error.
+    assert losing_conditions(["c"] * 3, [3.1, 3.1, 2.8], [3.0] * 3) == {}
+
+
+def test_a_file_written_before_the_floor_has_none(tmp_path: Path) -> None:
+    raw = json.loads((Path(__file__).parents[2] / "service/dialog/learned_policy.json").read_text())
+    raw["params"].pop("keep_stake", None)
+    old = tmp_path / "before-the-floor.json"
+    old.write_text(json.dumps(raw))
+    assert read_params(old).keep_stake == BEST.keep_stake > 1.0

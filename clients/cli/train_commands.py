@@ -12,6 +12,7 @@ DEFAULT_EPISODES = 200
 DEFAULT_ROUNDS = 10
 DEFAULT_POPULATION = 14
 DEFAULT_VALIDATION = 300
+DEFAULT_LOSS_WEIGHT = 10.0
 
 
 def cmd_train_policy(args: argparse.Namespace) -> int:
@@ -23,6 +24,8 @@ def cmd_train_policy(args: argparse.Namespace) -> int:
         raise SystemExit(
             "showme train-policy: --episodes, --rounds, --population and --validation must be >= 1"
         )
+    if not args.loss_weight >= 1:  # also refuses nan
+        raise SystemExit("showme train-policy: --loss-weight must be >= 1 (a loss counts fully)")
     started = time.perf_counter()
     with Progress(disable=args.json, transient=True) as progress:
         total = steps_of(args.episodes, args.rounds, args.validation, args.population)
@@ -33,6 +36,7 @@ def cmd_train_policy(args: argparse.Namespace) -> int:
             rounds=args.rounds,
             validation=args.validation,
             population=args.population,
+            loss_weight=args.loss_weight,
             progress=lambda n: progress.advance(task, n),
         )
     seconds = time.perf_counter() - started
@@ -73,8 +77,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "a game (one variant held out), a seed and a teacher (noise 0-0.2, reticent, or the "
         "yes-sayer); the return is knowledge by the true rules minus a cost per turn. Every "
         "candidate of a round plays the same episodes, and is scored by its difference from best "
-        "episode by episode, a loss weighing 10 times a gain. The result ships only if that "
-        "score is above 0 on the validation episodes and no game and teacher band loses to "
+        "episode by episode, a loss weighing --loss-weight times a gain. The result ships only "
+        "if that score is above 0 on the validation episodes and no game and teacher band loses to "
         "best beyond its standard error (else best's numbers are written). The same arguments "
         "write the same file. The package ships one (service/dialog/learned_policy.json), "
         "which --policy learned reads.",
@@ -113,6 +117,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         type=Path,
         default=Path("learned_policy.json"),
         help="the policy file to write (copy it over service/dialog/learned_policy.json to ship)",
+    )
+    p.add_argument(
+        "--loss-weight",
+        type=float,
+        default=DEFAULT_LOSS_WEIGHT,
+        help=f"how many times a loss against best on an episode weighs a gain of the same "
+        f"size in the search's score (default {DEFAULT_LOSS_WEIGHT:g}; 1: the plain mean "
+        "difference)",
     )
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(run=cmd_train_policy)

@@ -84,11 +84,13 @@ def batch_return(env: DialogEnv, params: Params, seeds: Sequence[int]) -> list[f
     return [episode_return(env, params, s) for s in seeds]
 
 
-def paired_score(returns: Sequence[float], baseline: Sequence[float]) -> float:
+def paired_score(
+    returns: Sequence[float], baseline: Sequence[float], loss_weight: float = LOSS_WEIGHT
+) -> float:
     """A candidate against `best` on the same episodes: the mean of the per-episode
-    differences, a loss weighing `LOSS_WEIGHT` times a gain (0 for `best` itself)."""
+    differences, a loss weighing `loss_weight` times a gain (0 for `best` itself)."""
     gaps = [a - b for a, b in zip(returns, baseline, strict=True)]
-    return mean(g if g >= 0 else LOSS_WEIGHT * g for g in gaps)
+    return mean(g if g >= 0 else loss_weight * g for g in gaps)
 
 
 def condition(env: DialogEnv, seed: int) -> str:
@@ -127,6 +129,7 @@ def train(
     validation: int = 300,
     population: int = POPULATION,
     turn_penalty: float = TURN_PENALTY,
+    loss_weight: float = LOSS_WEIGHT,
     progress: Callable[[int], None] | None = None,
 ) -> dict[str, Any]:
     """Search; the policy file's content (parameters, provenance, the training curve),
@@ -153,7 +156,7 @@ def train(
                 progress(episodes)
         # The mean's episodes are the curve: the policy the search stands at, round by round.
         curve += returns[0]
-        scored = [(paired_score(r, baseline), i) for i, r in enumerate(returns)]
+        scored = [(paired_score(r, baseline, loss_weight), i) for i, r in enumerate(returns)]
         ranked = sorted(scored, key=lambda t: -t[0])[:elite]
         top = np.vstack([zs[i] for _, i in ranked])
         history.append(
@@ -175,7 +178,7 @@ def train(
     if progress:
         progress(2 * validation)
     found_score, best_score = mean(found_returns), mean(best_returns)
-    score = paired_score(found_returns, best_returns)
+    score = paired_score(found_returns, best_returns, loss_weight)
     conditions = [condition(env, s) for s in validation_seeds]
     losing = losing_conditions(conditions, found_returns, best_returns)
     # Ship only a policy ahead of `best` with losses weighed and losing in no condition.
@@ -184,7 +187,7 @@ def train(
         "params": params_to_json(shipped),
         "param_names": list(PARAM_NAMES),
         "method": "cross-entropy method over the doubt of the teacher, common random numbers, "
-        "paired against best with a loss weighing LOSS_WEIGHT times a gain",
+        "paired against best with a loss weighing loss_weight times a gain",
         "seed": seed,
         "episodes": episodes,
         "rounds": rounds,
@@ -192,12 +195,13 @@ def train(
         "held_out": HELD_OUT,
         "games": [g for g, _ in TRAINING_GAMES],
         "turn_penalty": turn_penalty,
+        "loss_weight": loss_weight,
         "validation_return": {
             "imitation": round(best_score, 4),
             "rounds": [round(best_score, 4), round(found_score, 4)],
             "searched": params_to_json(found),
             "paired_score": round(score, 4),
-            "loss_weight": LOSS_WEIGHT,
+            "loss_weight": loss_weight,
             "losing_conditions": losing,
             "shipped": "searched" if shipped is found else "best",
         },

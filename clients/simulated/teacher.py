@@ -3,7 +3,13 @@ judging the boards it denotes.
 
 It is cooperative: asked for a new win condition it shows a true pattern the robot does
 not yet recognise (the robot says what it knows), and when there is none it says so.
-With `noise` it answers a yes/no question wrongly with that probability. A scripted
+With `noise` it answers a yes/no question wrongly with that probability, each answer on
+its own. Which answers are wrong is drawn apart from the demonstrations, per question and
+per time it is asked (`_errs`): two policies that ask the same question the same time
+meet the same mistake, so comparing them on one seed shows what they asked, not whose
+teacher happened to err (common random numbers). When the mistakes shared one stream
+with the demonstrations, a policy that asked one question fewer met every later mistake
+and demonstration shifted, and two 20-episode rows differed by luck. A scripted
 teacher is the same oracle with its demonstrations given in advance (section 4.3). The
 yes-sayer (`--teacher yes`) demonstrates like it but says yes to every yes/no question:
 the teacher that shows whether the robot's answers matter at all.
@@ -74,7 +80,9 @@ class SimulatedTeacher:
         #: them: the line a game was just lost to, shown by the teacher who watched it.
         self.prefer = {tuple(sorted(cells)) for cells in prefer}
         self.rng = random.Random(f"teacher:{seed}")
+        self.seed = seed
         self.noise = noise
+        self.times_asked: dict[str, int] = {}
         self.script = [tuple(cells) for cells in script]
         self.player = player
 
@@ -106,9 +114,18 @@ class SimulatedTeacher:
             (spec_key(self.spec), self.player),
             lambda: true_answer(self.spec, question, self.player),
         )
-        if self.noise and self.rng.random() < self.noise:
+        if self._errs(question.act.formal()):
             truth = not truth
         return truth
+
+    def _errs(self, about: str) -> bool:
+        """Whether this answer about `about` is a mistake (with `noise`): drawn from the
+        seed, the question and how many times it was asked, never from the stream the
+        demonstrations draw from."""
+        if not self.noise:
+            return False
+        times = self.times_asked[about] = self.times_asked.get(about, 0) + 1
+        return random.Random(f"teacher-errs:{self.seed}:{about}:{times}").random() < self.noise
 
     def _demonstrate(self, act: RequestNewWinCondition) -> TeacherAct:
         if self.script:
@@ -116,7 +133,7 @@ class SimulatedTeacher:
             pieces = [(cell, self.spec.player(self.player).owns or "") for cell in cells]
             return Inform(demonstration=self.demonstration(pieces))
         unknown = list(uncovered(self.spec, self.player, tuple(act.known)))
-        if not unknown or (self.noise and self.rng.random() < self.noise):
+        if not unknown or self._errs(act.formal()):
             return Negate()  # with noise, a teacher may also wrongly say that was all
         preferred = (
             [t for t in unknown if tuple(sorted(c for c, _ in t)) in self.prefer]

@@ -40,7 +40,7 @@ from showme.service.dialog.actions import effects_of
 from showme.service.dialog.memo import DECIDED, PerQuestion
 from showme.service.dialog.nl import robot_says, teacher_says
 from showme.service.dialog.policies import policy_named
-from showme.service.dialog.verification import checks_several, outvoted
+from showme.service.dialog.verification import checks_several, is_grouped, outvoted
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.draws import SeededDraws
@@ -192,6 +192,8 @@ def _belief_events(state: LearnerState, turn: int, act: RobotAct, yes: bool) -> 
     effects = effects_of(state, act)
     if len(effects) > 1 and not yes and not getattr(act, "visual", False):
         return []  # a "no" to a compound question says only that not everything holds
+    if not yes and is_grouped(act.formal()):
+        return []  # nor to a grouped picture: its pictures one by one say which is wrong
     events: list[Event] = []
     several = checks_several(act, effects)
     for e in effects:

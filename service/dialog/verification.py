@@ -29,6 +29,11 @@ Two pictures at most per rule, each checking several beliefs at once:
   ("a longer line wins too", "their pieces change nothing"); "any shared feature" and "the
   other value wins too" have their own picture (the verbal question's first board).
 
+A policy that trusts its teacher more (`Doubt.group_below`, the `learned` policy) shows
+the two as one board, the rule's pattern turned and moved and made longer with the other
+player's piece beside it (`_grouped_picture`): group testing. A "yes" settles every
+belief it checks in one turn; a "no" changes none of them and the two pictures follow.
+
 A win shown again (one the robot recognises but for the cells that must stay free of a
 piece) says that "a longer line is no win" or "their pieces spoil it" is wrong: the
 robot then shows a picture of what those conditions deny.
@@ -105,6 +110,10 @@ class Doubt:
     #: error, for the beliefs whose loss costs most (a stake is at most 1, so the
     #: default never applies and `best` is unchanged).
     keep_stake: float = 1e9
+    #: Show the rule's picture and the game's as one while the chance that any belief
+    #: the one picture checks is wrong stays below this (`_grouped_picture`); 0: never,
+    #: as `best`.
+    group_below: float = 0.0
 
 
 #: How many places a picture may try before it gives up (each is a filler search).
@@ -113,6 +122,8 @@ PLACES = 24
 BeliefKey = tuple[str, str]
 TRANSLATE: BeliefKey = ("translate", "All")
 ROTATE: BeliefKey = ("rotate", "All")
+LONGER: BeliefKey = ("property", "longer")
+OTHER_PLAYER: BeliefKey = ("other_player", "no_effect")
 
 
 def chance_wrong(prior: float, value: BeliefValue, error: float = ASSUMED_ERROR) -> float:
@@ -234,7 +245,11 @@ def _ask(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Ca
     return Candidate(act, "verify", effects_of(state, act)) if len(boards) == 1 else None
 
 
-def _rule_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
+def _rule_checks(
+    state: LearnerState, rule: Rule, doubt: Doubt
+) -> tuple[bool, bool, tuple[Function, ...]] | None:
+    """What the rule's picture checks: turned, moved, and the feature function (free
+    features changed, or pieces sharing another feature); None when nothing."""
     spec = state.spec
     turn = _worth_checking(state, rule, ROTATE, doubt) is not None
     move = _worth_checking(state, rule, TRANSLATE, doubt) is not None
@@ -252,13 +267,25 @@ def _rule_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | 
         free = []  # carried from the first rule, or checked with "any shared feature"
     if not (turn or move or free or shares):
         return None
-    if turn and move and any(conflicting(v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k))):
-        alone = _one_move_picture(state, rule, doubt)
-        if alone is not None:
-            return alone
     feature: tuple[Function, ...] = ()
     if shares or free:  # pieces that share another feature differ in every free one
         feature = (WinProperty(feature="shared" if shares else FREE_FEATURES),)
+    return turn, move, feature
+
+
+def _contradicted_move(rule: Rule) -> bool:
+    return any(conflicting(v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k)))
+
+
+def _rule_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
+    checks = _rule_checks(state, rule, doubt)
+    if checks is None:
+        return None
+    turn, move, feature = checks
+    if turn and move and _contradicted_move(rule):
+        alone = _one_move_picture(state, rule, doubt)
+        if alone is not None:
+            return alone
     return _picture(state, rule, turn, move, feature)
 
 
@@ -276,10 +303,16 @@ def _one_move_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidat
 
 
 def _picture(
-    state: LearnerState, rule: Rule, turn: bool, move: bool, feature: tuple[Function, ...]
+    state: LearnerState,
+    rule: Rule,
+    turn: bool,
+    move: bool,
+    feature: tuple[Function, ...],
+    game: tuple[bool, bool] = (False, False),
 ) -> Candidate | None:
     """The first place the rule's picture may stand (turned, moved, `feature`), at a place
-    no other belief makes the robot recognise."""
+    no other belief makes the robot recognise; with `game` (longer, the other player's
+    piece), the game's picture at that place too."""
     spec = state.spec
     flips = [(rule, k, v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k)) is not None]
     without = _cells(recognised_patterns(spec, _flipped(state.rules, flips)))
@@ -290,25 +323,78 @@ def _picture(
     for functions, placed in _places(state, rule, turn, move):
         if (functions and placed.cells in without) or not functions + feature:
             continue
-        check = _ask(state, rule, functions + feature)
+        if any(game):
+            check = _longer_and_other(state, rule, *game, head=functions + feature)
+        else:
+            check = _ask(state, rule, functions + feature)
         tried += 1
         if check is not None or tried >= PLACES:
             return check
     return None
 
 
+def _game_checks(state: LearnerState, doubt: Doubt) -> tuple[bool, bool]:
+    """What the game's picture checks: "a longer line wins too", "their pieces change
+    nothing"."""
+    longer = state.game_belief_rule(*LONGER)
+    other = state.game_belief_rule(*OTHER_PLAYER)
+    asks_longer = longer is not None and _worth_checking(state, longer, LONGER, doubt)
+    asks_other = other is not None and _worth_checking(state, other, OTHER_PLAYER, doubt)
+    return bool(asks_longer), bool(asks_other)
+
+
 def _game_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
-    longer = state.game_belief_rule("property", "longer")
-    other = state.game_belief_rule("other_player", "no_effect")
-    asks_longer = longer is not None and _worth_checking(
-        state, longer, ("property", "longer"), doubt
-    )
-    asks_other = other is not None and _worth_checking(
-        state, other, ("other_player", "no_effect"), doubt
-    )
+    asks_longer, asks_other = _game_checks(state, doubt)
     if not (asks_longer or asks_other):
         return None
-    return _longer_and_other(state, rule, bool(asks_longer), bool(asks_other))
+    return _longer_and_other(state, rule, asks_longer, asks_other)
+
+
+#: The functions of a rule's picture and of the game's: a picture with both is grouped.
+RULE_FUNCTIONS = ("Translate(offset", "Rotate(angle")
+GAME_FUNCTIONS = ("WinProperty(longer)", "AddPiece(")
+
+
+def is_grouped(formal: str) -> bool:
+    """Whether a picture (as `act.formal()` writes it) is a grouped one: the rule's
+    placed pattern and the game's longer line or other player's piece in one board."""
+    return (
+        formal.endswith("WinValue=True)")
+        and any(f in formal for f in RULE_FUNCTIONS)
+        and any(f in formal for f in GAME_FUNCTIONS)
+    )
+
+
+def _grouped_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
+    """The rule's picture and the game's as one board, while every belief they check is
+    likely right (`Doubt.group_below`): group testing. A "yes" settles them all in one
+    turn; a "no" says only that one of them is wrong, so it changes no belief
+    (`manager`) and the two pictures follow one by one, as `best` shows them. Once per
+    rule. Not with a feature function, whose board the longer line would replace
+    (`denotation._pictured`)."""
+    if doubt.group_below <= 0.0:
+        return None
+    if any(r == rule.id and is_grouped(formal) for r, formal in state.asked):
+        return None
+    checks = _rule_checks(state, rule, doubt)
+    game = _game_checks(state, doubt)
+    if checks is None or not any(game):
+        return None
+    turn, move, feature = checks
+    if feature or (turn and move and _contradicted_move(rule)):
+        return None
+    checked = [(rule, k) for k, asked in ((ROTATE, turn), (TRANSLATE, move)) if asked]
+    for asked, key in zip(game, (LONGER, OTHER_PLAYER), strict=True):
+        holder = state.game_belief_rule(*key)
+        if asked and holder is not None:
+            checked.append((holder, key))
+    right = 1.0  # the chance that every belief the picture checks is right
+    for holder, key in checked:
+        if (value := holder.belief(*key)) is not None:
+            right *= 1 - chance_wrong(prior_of(state, *key), value, doubt.error)
+    if 1 - right >= doubt.group_below:
+        return None
+    return _picture(state, rule, turn, move, feature, game)
 
 
 def _known_again(state: LearnerState, rule: Rule) -> bool:
@@ -337,9 +423,14 @@ def _doubt_conditions(state: LearnerState, rule: Rule) -> Candidate | None:
 
 
 def _longer_and_other(
-    state: LearnerState, rule: Rule, asks_longer: bool, asks_other: bool
+    state: LearnerState,
+    rule: Rule,
+    asks_longer: bool,
+    asks_other: bool,
+    head: tuple[Function, ...] = (),
 ) -> Candidate | None:
-    head: tuple[Function, ...] = (WinProperty(feature="longer"),) if asks_longer else ()
+    """The game's picture, after `head` (the rule's own functions when grouped)."""
+    head = (*head, *((WinProperty(feature="longer"),) if asks_longer else ()))
     for cell in range(state.spec.cells) if asks_other else [None]:
         functions = head if cell is None else (*head, AddPiece(position=cell))
         check = _ask(state, rule, functions)
@@ -372,6 +463,7 @@ def verification(state: LearnerState, doubt: Doubt = Doubt()) -> Candidate | Non
         return None
     return (
         _doubt_conditions(state, rule)
+        or _grouped_picture(state, rule, doubt)
         or _rule_picture(state, rule, doubt)
         or _game_picture(state, rule, doubt)
         or next((c for c in _own_pictures(state, rule, doubt) if c is not None), None)

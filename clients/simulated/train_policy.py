@@ -1,4 +1,4 @@
-"""`showme train-policy`: the `learned` policy's seven numbers by direct policy search.
+"""`showme train-policy`: the `learned` policy's eight numbers by direct policy search.
 
 The policy (`service/dialog/learned_policy.py`) is `best` with its doubt of the teacher
 estimated within the dialog; what is learned is how that estimate is made (a prior error
@@ -7,7 +7,7 @@ threshold a picture must reach, the turn cost, and the stake from which `best`'s
 pictures are kept whatever the estimate (a floor). An earlier round fitted linear
 advantages over 21 action slots by rollouts and never beat `best` on validation: the
 states where checking pays are rare and a linear fit of them over slots had false
-positives. Seven numbers that set *how much to verify* are few enough to search directly.
+positives. Eight numbers that set *how much and how to verify* are few enough to search directly.
 
 The search is the cross-entropy method over `DialogEnv` episodes (training games only:
 `HELD_OUT` is never drawn), with common random numbers: every round draws a batch of
@@ -49,8 +49,10 @@ from showme.service.dialog.learned_policy import (
 #: Where the search starts and how widely, in its own coordinates (`to_params`): near
 #: `best` (error 0.1, threshold 0.01, turn cost 0.3), with the evidence weighing in.
 #: The floor (`keep_stake`) starts at half of what is recognised, and above 1 means none.
-START = np.array([math.log(0.1), math.log(10.0), 1.0, 0.0, math.log(0.01), 0.3, 0.5])
-SPREAD = np.array([1.0, 1.0, 1.0, 0.3, 1.0, 0.1, 0.4])
+#: Grouping the rule's and the game's pictures (`group_below`) starts at a 15 % chance that
+#: one of their beliefs is wrong, and 0 means never.
+START = np.array([math.log(0.1), math.log(10.0), 1.0, 0.0, math.log(0.01), 0.3, 0.5, 0.15])
+SPREAD = np.array([1.0, 1.0, 1.0, 0.3, 1.0, 0.1, 0.4, 0.1])
 #: No coordinate's spread falls below this share of its start: the search keeps looking.
 FLOOR = 0.05
 POPULATION = 14
@@ -72,6 +74,7 @@ def to_params(z: np.ndarray) -> Params:
         threshold=math.exp(float(z[4])),
         turn_cost=max(0.0, float(z[5])),
         keep_stake=max(0.0, float(z[6])),
+        group_below=max(0.0, float(z[7])),
     )
 
 

@@ -12,13 +12,22 @@ pseudo-count of answers:
              + per_surprise * against_prior) / (prior_answers + answers)
 
 and runs `policies.greedy` with that error, its own threshold and its own turn cost, and
-a floor: a belief whose stake (the share of what is recognised it decides) reaches
-`keep_stake` is checked whenever `best`'s own doubt would check it, so a lower estimate
-never drops the pictures whose loss costs most (the game's quantity, heard twice). The
-seven numbers (`Params`) are learned by direct policy search in simulation (`showme
+two rules of how to check:
+
+* a floor: a belief whose stake (the share of what is recognised it decides) reaches
+  `keep_stake` is checked whenever `best`'s own doubt would check it, so a lower estimate
+  never drops the pictures whose loss costs most (the game's quantity, heard twice);
+* grouping: the rule's picture (turned, moved) and the game's (longer, the other
+  player's piece) are shown as one board while the chance that any belief they check is
+  wrong, under the estimated error, is below `group_below` (group testing: a "yes"
+  settles all in one turn; a "no" turns the beliefs heard once and asks them again in
+  words). A teacher who contradicts themselves raises the estimate and gets the pictures
+  one by one again; a reliable one gets one picture where `best` shows two.
+
+The eight numbers (`Params`) are learned by direct policy search in simulation (`showme
 train-policy`, `clients/simulated/train_policy.py`) and ship in `learned_policy.json`.
 `best` is the member of this family with prior_error 0.1, an infinite pseudo-count,
-threshold 0.01, turn cost 0.3 and no floor (`BEST`).
+threshold 0.01, turn cost 0.3, no floor and no grouping (`BEST`).
 
 The decision is a pure function of the folded state, so replay draws the same questions.
 """
@@ -61,6 +70,9 @@ class Params:
     #: Beliefs whose stake reaches this are checked whenever `best` would check them
     #: (`Doubt.keep_stake`); `FIXED`: no floor (files written before it had none).
     keep_stake: float = FIXED
+    #: Group the rule's and the game's pictures into one while the chance that any belief
+    #: they check is wrong is below this (`Doubt.group_below`); 0: never, as `best`.
+    group_below: float = 0.0
 
     def error(self, state: LearnerState) -> float:
         """This teacher's error rate, estimated from the dialog so far."""
@@ -76,7 +88,12 @@ class Params:
         return min(high, max(low, errors / (self.prior_answers + seen.answers)))
 
     def doubt(self, state: LearnerState) -> Doubt:
-        return Doubt(error=self.error(state), threshold=self.threshold, keep_stake=self.keep_stake)
+        return Doubt(
+            error=self.error(state),
+            threshold=self.threshold,
+            keep_stake=self.keep_stake,
+            group_below=self.group_below,
+        )
 
 
 #: `best` itself, as a member of the family (its error never moves from 0.1).
@@ -90,7 +107,7 @@ BEST = Params(
 )
 PARAM_NAMES = tuple(f.name for f in fields(Params))
 #: Numbers a file may lack (it was written before they were learned): their defaults.
-OPTIONAL = frozenset({"keep_stake"})
+OPTIONAL = frozenset({"keep_stake", "group_below"})
 
 
 def decide(state: LearnerState, params: Params) -> Candidate | None:

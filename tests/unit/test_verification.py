@@ -17,6 +17,8 @@ from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.acts import Question, RequestInfo
 from showme.schema.board import board_problems
 from showme.schema.game import game_spec
+from showme.service.dialog.policies import POLICIES, TURN_COST, greedy
+from showme.service.dialog.verification import Doubt, verification
 
 
 class LiesOnce(SimulatedTeacher):
@@ -83,3 +85,97 @@ def test_pictures_are_positions_of_play_that_the_truth_calls_wins(game: str) -> 
         assert len(question.boards) == 1 and question.claim == "all"
         assert board_problems(spec, question.boards[0]) == []
         assert claim_holds(spec, question.boards, "all", 1)  # what full knowledge implies
+
+
+def _grouping(state, rng):  # type: ignore[no-untyped-def]
+    """`best`, but the rule's and the game's pictures shown as one whenever both are due."""
+    return greedy(state, TURN_COST, Doubt(group_below=1.0))
+
+
+@pytest.fixture
+def grouping(monkeypatch: pytest.MonkeyPatch) -> str:
+    monkeypatch.setitem(POLICIES, "grouping", _grouping)
+    return "grouping"
+
+
+def _grouped(question: Question) -> bool:
+    act = question.act
+    kinds = {f.kind for f in act.functions} if isinstance(act, RequestInfo) else set()
+    return bool(kinds & {"Translate", "Rotate"}) and bool(kinds & {"WinProperty", "AddPiece"})
+
+
+@pytest.mark.parametrize("game", ["connect4", "connect5", "tictactoe-4x4"])
+def test_one_grouped_picture_checks_the_rule_and_the_game_in_one_turn(
+    game: str, grouping: str
+) -> None:
+    """With a reliable teacher the grouped picture replaces `best`'s two, the board is a
+    win by the true rules, and the robot ends knowing exactly what `best` knows."""
+    spec = game_spec(game)
+    for seed in range(1, 3):
+        teacher = LiesOnce(game, lambda act: False, seed)
+        grouped = run_session(game, grouping, seed, teacher=teacher)
+        alone = run_session(game, "best", seed)
+        shown = [q for q in teacher.pictures if _grouped(q)]
+        assert shown, "no grouped picture was shown"
+        for question in shown:
+            assert board_problems(spec, question.boards[0]) == []
+            assert claim_holds(spec, question.boards, "all", 1)
+        assert grouped.question_turns < alone.question_turns
+        assert grouped.state.recognised() == alone.state.recognised()
+        assert knowledge_report(grouped.state)["full_knowledge"]
+
+
+def test_a_grouped_picture_catches_a_wrong_yes_and_the_rest_is_asked_again(grouping: str) -> None:
+    """connect4-straight, the teacher lying once that a turned row wins: the grouped
+    picture is denied (by the truth), every belief it checked that was heard once is
+    asked again, and the robot ends with full knowledge."""
+    game = "connect4-straight"
+    for seed in range(1, 4):
+        teacher = LiesOnce(game, CASES[game], seed)
+        result = run_session(game, grouping, seed, teacher=teacher)
+        assert teacher.lied and any(_grouped(q) for q in teacher.pictures)
+        report = knowledge_report(result.state)
+        assert report["precision"] == 1.0 and report["coverage"] == 1.0
+
+
+def test_a_teacher_in_doubt_gets_the_pictures_one_by_one() -> None:
+    """Just before the pictures of a Connect Four dialog (five beliefs heard once, each
+    3-5 % likely wrong at `best`'s 10 % error, 10-16 % at 30 %): under the lower error the
+    next picture is the grouped one; under the higher (a teacher who contradicted
+    themselves) it is the rule's own, as `best` shows it."""
+    state = run_session("connect4", "best", 1, max_turns=5).state
+    trusted = verification(state, Doubt(error=0.1, group_below=0.3))
+    doubted = verification(state, Doubt(error=0.3, group_below=0.3))
+    plain = verification(state, Doubt())
+    assert trusted is not None and doubted is not None and plain is not None
+    kinds = lambda c: {f.kind for f in c.act.functions}  # noqa: E731
+    assert {"Translate", "Rotate", "WinProperty", "AddPiece"} <= kinds(trusted)
+    assert kinds(doubted) == kinds(plain) == {"Translate", "Rotate"}
+
+
+def test_the_teachers_mistakes_are_the_same_for_the_same_question_asked_the_same_time() -> None:
+    """Common random numbers: a policy that skips a question meets the same mistakes on
+    the questions it does ask as one that asked it (the mistakes do not share a stream
+    with each other or with the demonstrations)."""
+    game = "connect4"
+
+    class Records(SimulatedTeacher):
+        def judge(self, question: Question) -> bool:
+            questions.append(question)
+            return super().judge(question)
+
+    questions: list[Question] = []
+    run_session(game, "best", 5, teacher=Records(game_spec(game), seed=5))
+    assert len(questions) >= 4
+
+    def answers(asked: list[Question]) -> dict[str, list[bool]]:
+        teacher = SimulatedTeacher(game_spec(game), seed=7, noise=0.5)
+        heard: dict[str, list[bool]] = {}
+        for question in asked:
+            heard.setdefault(question.act.formal(), []).append(teacher.judge(question))
+        return heard
+
+    every = answers(questions + questions)  # each asked twice
+    fewer = answers(questions[1:] + questions[1:])
+    assert all(fewer[k] == every[k] for k in fewer)
+    assert any(len(set(v)) > 1 for v in every.values())  # mistakes do happen at 0.5

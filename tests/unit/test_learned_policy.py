@@ -273,3 +273,21 @@ def test_a_file_written_before_the_floor_has_none(tmp_path: Path) -> None:
     old = tmp_path / "before-the-floor.json"
     old.write_text(json.dumps(raw))
     assert read_params(old).keep_stake == BEST.keep_stake > 1.0
+
+
+@pytest.mark.parametrize("noise", [0.1, 0.2])
+def test_the_shipped_policy_keeps_bests_knowledge_on_the_held_out_variant_in_fewer_turns(
+    noise: float,
+) -> None:
+    """The held-out variant with a teacher who errs: the teacher's mistakes are common to
+    both policies (drawn per question), so the comparison is seed by seed. Judged by the
+    true rules: no seed ends knowing less than `best` does, and all together ask fewer."""
+    mine_turns = theirs_turns = 0
+    for seed in range(6):
+        mine = run_session(HELD_OUT, "learned", seed, noise=noise)
+        theirs = run_session(HELD_OUT, "best", seed, noise=noise)
+        a, b = knowledge_report(mine.state), knowledge_report(theirs.state)
+        assert a["coverage"] >= b["coverage"] and a["precision"] >= b["precision"], seed
+        mine_turns += mine.question_turns
+        theirs_turns += theirs.question_turns
+    assert mine_turns < theirs_turns

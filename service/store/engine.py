@@ -20,7 +20,11 @@ import platformdirs
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.engine import Connection, make_url
 
+from showme.service.store.errors import StoreError
+
 Synchronous = Literal["FULL", "NORMAL"]
+#: dialogd's `--db` for a scratch SQLite file deleted on exit (`service/daemon/dialogd.py`).
+SCRATCH = "memory:"
 WRITER = "showme_writer"
 """Execution option that makes a SQLite transaction start with BEGIN IMMEDIATE."""
 
@@ -29,9 +33,16 @@ def resolve_db_url(cli_value: str | None, env: Mapping[str, str] | None = None) 
     """The database URL: `--db`, then `SHOWME_DB`, then `showme.db` in the user data dir.
 
     A value without `://` is a file path and becomes a SQLite URL of its absolute path.
+    `memory:` is dialogd's scratch database (it owns the file and deletes it); anywhere
+    else it would become a file named `memory:` in the working folder, so it is refused.
     """
     environ = os.environ if env is None else env
     value = cli_value or environ.get("SHOWME_DB") or None
+    if value == SCRATCH:
+        raise StoreError(
+            "--db memory: is dialogd's scratch database; here give a file or a URL "
+            "(sqlite:///path.db, postgresql://...), or leave --db out"
+        )
     if value is None:
         value = str(platformdirs.user_data_path("showme") / "showme.db")
     if "://" in value:

@@ -9,10 +9,12 @@ from pathlib import Path
 import pytest
 from synthetic import exchange, session_started
 
+from showme.clients.cli.main import main
 from showme.schema.events import SessionFinished, TurnExchanged
 from showme.service.store import (
     MissingUpcasterError,
     NewerSchemaVersionError,
+    StoreError,
     UnknownEventTypeError,
     mapper,
     resolve_db_url,
@@ -32,6 +34,20 @@ def test_the_db_url_comes_from_the_flag_then_the_environment_then_the_data_dir(
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "data"))
     default = resolve_db_url(None, {})
     assert default.startswith("sqlite:///") and default.endswith("showme/showme.db")
+
+
+def test_dialogds_scratch_database_is_refused_anywhere_else_in_one_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`--db memory:` outside dialogd became a SQLite file named `memory:` in the working
+    folder; now it is refused with a hint, and nothing is written."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(StoreError, match="dialogd's scratch database"):
+        resolve_db_url("memory:", {})
+    argv = ["teach", "--game", "tictactoe", "--teacher", "sim", "--in-process", "--db", "memory:"]
+    assert main(argv) == 2
+    assert "showme: --db memory: is dialogd's scratch database" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_every_event_round_trips_through_the_mapper() -> None:

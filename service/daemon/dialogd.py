@@ -38,6 +38,7 @@ from showme.service.sessions.ports import RandomSessionIds
 from showme.service.sessions.questions import BOARD_GAMES
 from showme.service.sessions.writers import DaemonLease
 from showme.service.store import EventStore, LeaseHeldError, open_store, resolve_db_url
+from showme.service.store.engine import SCRATCH
 
 log = logging.getLogger("dialogd")
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
@@ -269,7 +270,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO, format="dialogd: %(message)s", stream=sys.stderr)
     logging.getLogger("alembic").setLevel(logging.WARNING)  # migrations speak only when wrong
     bus = bus_from_args(args, DEFAULT_LISTEN, who="dialogd")  # a bad --config: one line
-    scratch = tempfile.TemporaryDirectory(prefix="dialogd-") if args.db == "memory:" else None
+    scratch = tempfile.TemporaryDirectory(prefix="dialogd-") if args.db == SCRATCH else None
     url = f"sqlite:///{scratch.name}/events.db" if scratch else resolve_db_url(args.db)
     store = open_store(url, synchronous="NORMAL" if args.synchronous == "normal" else "FULL")
     stop = threading.Event()

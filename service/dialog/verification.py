@@ -245,9 +245,11 @@ def _ask(state: LearnerState, rule: Rule, functions: tuple[Function, ...]) -> Ca
     return Candidate(act, "verify", effects_of(state, act)) if len(boards) == 1 else None
 
 
-def _rule_checks(
-    state: LearnerState, rule: Rule, doubt: Doubt
-) -> tuple[bool, bool, tuple[Function, ...]] | None:
+#: What the rule's picture checks: turned, moved, and its feature function.
+RuleChecks = tuple[bool, bool, tuple[Function, ...]]
+
+
+def _rule_checks(state: LearnerState, rule: Rule, doubt: Doubt) -> RuleChecks | None:
     """What the rule's picture checks: turned, moved, and the feature function (free
     features changed, or pieces sharing another feature); None when nothing."""
     spec = state.spec
@@ -277,8 +279,9 @@ def _contradicted_move(rule: Rule) -> bool:
     return any(conflicting(v) for k in (ROTATE, TRANSLATE) if (v := rule.belief(*k)))
 
 
-def _rule_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
-    checks = _rule_checks(state, rule, doubt)
+def _rule_picture(
+    state: LearnerState, rule: Rule, doubt: Doubt, checks: RuleChecks | None
+) -> Candidate | None:
     if checks is None:
         return None
     turn, move, feature = checks
@@ -365,23 +368,24 @@ def is_grouped(formal: str) -> bool:
     )
 
 
-def _grouped_picture(state: LearnerState, rule: Rule, doubt: Doubt) -> Candidate | None:
+def _grouped_picture(
+    state: LearnerState, rule: Rule, doubt: Doubt, checks: RuleChecks | None
+) -> Candidate | None:
     """The rule's picture and the game's as one board, while every belief they check is
     likely right (`Doubt.group_below`): group testing. A "yes" settles them all in one
     turn; a "no" says only that one of them is wrong, so it changes no belief
     (`manager`) and the two pictures follow one by one, as `best` shows them. Once per
     rule. Not with a feature function, whose board the longer line would replace
     (`denotation._pictured`)."""
-    if doubt.group_below <= 0.0:
-        return None
-    if any(r == rule.id and is_grouped(formal) for r, formal in state.asked):
-        return None
-    checks = _rule_checks(state, rule, doubt)
-    game = _game_checks(state, doubt)
-    if checks is None or not any(game):
+    if doubt.group_below <= 0.0 or checks is None:
         return None
     turn, move, feature = checks
     if feature or (turn and move and _contradicted_move(rule)):
+        return None
+    if any(r == rule.id and is_grouped(formal) for r, formal in state.asked):
+        return None
+    game = _game_checks(state, doubt)
+    if not any(game):
         return None
     checked = [(rule, k) for k, asked in ((ROTATE, turn), (TRANSLATE, move)) if asked]
     for asked, key in zip(game, (LONGER, OTHER_PLAYER), strict=True):
@@ -461,10 +465,13 @@ def verification(state: LearnerState, doubt: Doubt = Doubt()) -> Candidate | Non
     rule = state.current_rule
     if rule is None:
         return None
+    again = _doubt_conditions(state, rule)
+    if again is not None:
+        return again
+    checks = _rule_checks(state, rule, doubt)  # the grouped picture's and the rule's own
     return (
-        _doubt_conditions(state, rule)
-        or _grouped_picture(state, rule, doubt)
-        or _rule_picture(state, rule, doubt)
+        _grouped_picture(state, rule, doubt, checks)
+        or _rule_picture(state, rule, doubt, checks)
         or _game_picture(state, rule, doubt)
         or next((c for c in _own_pictures(state, rule, doubt) if c is not None), None)
     )

@@ -1,13 +1,20 @@
-"""`showme train-policy`: the `learned` policy's eight numbers by direct policy search.
+"""`showme train-policy`: the `learned` policy's five numbers by direct policy search.
 
 The policy (`service/dialog/learned_policy.py`) is `best` with its doubt of the teacher
-estimated within the dialog; what is learned is how that estimate is made (a prior error
-rate and its weight in answers, what a contradiction and a surprise count for), the
-threshold a picture must reach, the turn cost, and the stake from which `best`'s own
-pictures are kept whatever the estimate (a floor). An earlier round fitted linear
-advantages over 21 action slots by rollouts and never beat `best` on validation: the
-states where checking pays are rare and a linear fit of them over slots had false
-positives. Eight numbers that set *how much and how to verify* are few enough to search directly.
+estimated within the dialog; what is learned is the prior of that estimate (an error
+rate and its weight in answers), the threshold the estimate's own pictures must reach,
+the turn cost, and below what chance of a wrong belief two pictures are shown as one.
+The floor is not searched: it is at stake 0 (`FLOOR_STAKE`), so every picture `best`
+would show is shown, and the estimate only adds pictures (a teacher who errs) or groups
+them (one who does not). Why: the fourth round searched the floor too and found 0.244,
+and below it a lower estimate dropped pictures that `best` shows; that cost precision on
+quarto-squares at noise 0.2 (0.912 against 0.920) and on the held-out variant wherever
+the search trusted the teacher a little more (0.948 against 0.983 at noise 0.1).
+
+An earlier round fitted linear advantages over 21 action slots by rollouts and never beat
+`best` on validation: the states where checking pays are rare and a linear fit of them
+over slots had false positives. Five numbers that set *how much and how to verify* are
+few enough to search directly.
 
 The search is the cross-entropy method over `DialogEnv` episodes (training games only:
 `HELD_OUT` is never drawn), with common random numbers: every round draws a batch of
@@ -47,12 +54,13 @@ from showme.service.dialog.learned_policy import (
 )
 
 #: Where the search starts and how widely, in its own coordinates (`to_params`): near
-#: `best` (error 0.1, threshold 0.01, turn cost 0.3), with the evidence weighing in.
-#: The floor (`keep_stake`) starts at half of what is recognised, and above 1 means none.
+#: `best` (error 0.1, threshold 0.01, turn cost 0.3), the prior worth 20 answers.
 #: Grouping the rule's and the game's pictures (`group_below`) starts at a 15 % chance that
 #: one of their beliefs is wrong, and 0 means never.
-START = np.array([math.log(0.1), math.log(10.0), 1.0, 0.0, math.log(0.01), 0.3, 0.5, 0.15])
-SPREAD = np.array([1.0, 1.0, 1.0, 0.3, 1.0, 0.1, 0.4, 0.1])
+START = np.array([math.log(0.1), math.log(20.0), math.log(0.01), 0.3, 0.15])
+SPREAD = np.array([1.0, 1.0, 1.0, 0.1, 0.1])
+#: Every belief `best` would check is checked, whatever the estimate (`Doubt.keep_stake`).
+FLOOR_STAKE = 0.0
 #: No coordinate's spread falls below this share of its start: the search keeps looking.
 FLOOR = 0.05
 POPULATION = 14
@@ -69,12 +77,10 @@ def to_params(z: np.ndarray) -> Params:
     return Params(
         prior_error=math.exp(float(z[0])),
         prior_answers=math.exp(float(z[1])),
-        per_contradiction=max(0.0, float(z[2])),
-        per_surprise=max(0.0, float(z[3])),
-        threshold=math.exp(float(z[4])),
-        turn_cost=max(0.0, float(z[5])),
-        keep_stake=max(0.0, float(z[6])),
-        group_below=max(0.0, float(z[7])),
+        threshold=math.exp(float(z[2])),
+        turn_cost=max(0.0, float(z[3])),
+        keep_stake=FLOOR_STAKE,
+        group_below=max(0.0, float(z[4])),
     )
 
 
@@ -189,7 +195,8 @@ def train(
     return {
         "params": params_to_json(shipped),
         "param_names": list(PARAM_NAMES),
-        "method": "cross-entropy method over the doubt of the teacher, common random numbers, "
+        "method": "cross-entropy method over the doubt of the teacher (a posterior error rate), "
+        "common random numbers, "
         "paired against best with a loss weighing loss_weight times a gain",
         "seed": seed,
         "episodes": episodes,

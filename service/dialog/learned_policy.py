@@ -4,30 +4,33 @@
 a belief with a picture when (chance wrong) x (stake) reaches a fixed threshold, and asks
 a question while it is worth a fixed turn cost. For a reliable teacher its pictures are
 wasted turns; for a noisy one, more checking buys knowledge. So this policy estimates the
-error rate of *this* teacher from the evidence of the dialog so far (`evidence`:
-contradictions heard, answers against the prior), shrunk towards a prior rate by a
-pseudo-count of answers:
-
-    error = (prior_answers * prior_error + per_contradiction * contradictions
-             + per_surprise * against_prior) / (prior_answers + answers)
-
-and runs `policies.greedy` with that error, its own threshold and its own turn cost, and
-two rules of how to check:
+error rate of *this* teacher from every answer of the dialog so far: the posterior mean
+under a Beta prior of mean `prior_error` worth `prior_answers` answers, each belief's
+answers explained by either truth as the robot's prior weighs them
+(`evidence.error_posterior`). It runs `policies.greedy` with that error, its own
+threshold and its own turn cost, and two rules of how to check:
 
 * a floor: a belief whose stake (the share of what is recognised it decides) reaches
-  `keep_stake` is checked whenever `best`'s own doubt would check it, so a lower estimate
-  never drops the pictures whose loss costs most (the game's quantity, heard twice);
+  `keep_stake` is checked whenever `best`'s own doubt would check it. The shipped
+  policy's floor is 0 (`train_policy.FLOOR_STAKE`): every picture `best` shows is shown,
+  and the estimate adds pictures for a teacher who errs, never drops one;
 * grouping: the rule's picture (turned, moved) and the game's (longer, the other
   player's piece) are shown as one board while the chance that any belief they check is
   wrong, under the estimated error, is below `group_below` (group testing: a "yes"
-  settles all in one turn; a "no" turns the beliefs heard once and asks them again in
-  words). A teacher who contradicts themselves raises the estimate and gets the pictures
-  one by one again; a reliable one gets one picture where `best` shows two.
+  settles all in one turn; a "no" changes none of them and the two pictures follow).
+  A teacher who errs raises the estimate and gets the pictures one by one again; a
+  reliable one gets one picture where `best` shows two.
 
-The eight numbers (`Params`) are learned by direct policy search in simulation (`showme
-train-policy`, `clients/simulated/train_policy.py`) and ship in `learned_policy.json`.
+The numbers (`Params`; all but the floor) are learned by direct policy search in
+simulation (`showme train-policy`, `clients/simulated/train_policy.py`) and ship in
+`learned_policy.json`.
 `best` is the member of this family with prior_error 0.1, an infinite pseudo-count,
 threshold 0.01, turn cost 0.3, no floor and no grouping (`BEST`).
+
+The estimate of the fourth round counted contradictions and surprises, and a teacher
+erring one answer in five contradicts themselves only where a question is asked twice:
+it put such a teacher at 4 % and trusted most the teacher it should trust least. A file
+written for that estimate is refused in one line (`read_params`).
 
 The decision is a pure function of the folded state, so replay draws the same questions.
 """
@@ -42,7 +45,7 @@ from importlib import resources
 from pathlib import Path
 
 from showme.service.dialog.actions import Candidate
-from showme.service.dialog.evidence import evidence
+from showme.service.dialog.evidence import error_posterior
 from showme.service.dialog.policies import TURN_COST, greedy
 from showme.service.dialog.verification import ASSUMED_ERROR, VERIFY_VALUE, Doubt
 from showme.service.knowledge.draws import SeededDraws
@@ -63,12 +66,10 @@ class Params:
 
     prior_error: float
     prior_answers: float
-    per_contradiction: float
-    per_surprise: float
     threshold: float
     turn_cost: float
     #: Beliefs whose stake reaches this are checked whenever `best` would check them
-    #: (`Doubt.keep_stake`); `FIXED`: no floor (files written before it had none).
+    #: (`Doubt.keep_stake`); `FIXED`: no floor.
     keep_stake: float = FIXED
     #: Group the rule's and the game's pictures into one while the chance that any belief
     #: they check is wrong is below this (`Doubt.group_below`); 0: never, as `best`.
@@ -79,13 +80,8 @@ class Params:
         low, high = ERROR_RANGE
         if self.prior_answers >= FIXED:
             return min(high, max(low, self.prior_error))  # `best`'s: evidence weighs nothing
-        seen = evidence(state)
-        errors = (
-            self.prior_answers * self.prior_error
-            + self.per_contradiction * seen.contradictions
-            + self.per_surprise * seen.against_prior
-        )
-        return min(high, max(low, errors / (self.prior_answers + seen.answers)))
+        estimate = error_posterior(state, self.prior_error, self.prior_answers)
+        return min(high, max(low, estimate))
 
     def doubt(self, state: LearnerState) -> Doubt:
         return Doubt(
@@ -100,14 +96,10 @@ class Params:
 BEST = Params(
     prior_error=ASSUMED_ERROR,
     prior_answers=FIXED,
-    per_contradiction=0.0,
-    per_surprise=0.0,
     threshold=VERIFY_VALUE,
     turn_cost=TURN_COST,
 )
 PARAM_NAMES = tuple(f.name for f in fields(Params))
-#: Numbers a file may lack (it was written before they were learned): their defaults.
-OPTIONAL = frozenset({"keep_stake", "group_below"})
 
 
 def decide(state: LearnerState, params: Params) -> Candidate | None:
@@ -125,7 +117,8 @@ def params_to_json(params: Params) -> dict[str, float]:
 
 def read_params(path: Path | None = None) -> Params:
     """The parameters of a policy file (the shipped one by default); a file of another
-    layout (the earlier linear weights) is refused in one line, not misread."""
+    layout (the earlier linear weights, the fourth round's counts of contradictions) is
+    refused in one line, not misread."""
     name = str(path or PARAMS_FILE)
     if path is None:
         text = resources.files("showme.service.dialog").joinpath(PARAMS_FILE).read_text()
@@ -133,9 +126,15 @@ def read_params(path: Path | None = None) -> Params:
         text = path.read_text()
     try:
         raw = json.loads(text)["params"]
-        values = {k: float(raw[k]) for k in PARAM_NAMES if k in raw or k not in OPTIONAL}
+        values = {k: float(raw[k]) for k in PARAM_NAMES}
+        unknown = sorted(set(raw) - set(PARAM_NAMES))
     except (ValueError, KeyError, TypeError) as error:
         raise PolicyFileError(f"{name}: not a policy file of this policy ({error})") from None
+    if unknown:
+        raise PolicyFileError(
+            f"{name}: written for another estimate of the teacher (it has {', '.join(unknown)});"
+            " train it again with showme train-policy"
+        )
     if not all(math.isfinite(v) and v >= 0 for v in values.values()):
         raise PolicyFileError(f"{name}: parameters must be finite and not negative")
     return Params(**values)

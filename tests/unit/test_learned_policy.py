@@ -15,8 +15,10 @@ from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.train_policy import losing_conditions, paired_score, train
 from showme.schema.acts import RequestInfo, RequestOtherPlayer
-from showme.schema.events import TurnExchanged
+from showme.schema.events import BeliefValue, TurnExchanged
 from showme.schema.game import builtin_games
+from showme.service.dialog.actions import prior_of
+from showme.service.dialog.evidence import error_posterior
 from showme.service.dialog.learned_policy import (
     BEST,
     Params,
@@ -186,15 +188,8 @@ def test_best_is_a_member_of_the_learned_family_and_its_pick_is_in_the_observati
 def test_the_error_estimate_falls_with_clean_answers_and_rises_with_contradictions() -> None:
     """The adaptation itself, on real dialogs: against the oracle every answer heard is
     evidence of reliability; a contradiction is evidence of an error."""
-    params = Params(
-        prior_error=0.1,
-        prior_answers=10.0,
-        per_contradiction=1.0,
-        per_surprise=0.0,
-        threshold=0.01,
-        turn_cost=0.3,
-    )
-    assert params.error(LearnerState()) == pytest.approx(0.1)
+    params = Params(prior_error=0.1, prior_answers=10.0, threshold=0.01, turn_cost=0.3)
+    assert params.error(LearnerState()) == pytest.approx(0.1, abs=0.005)
     for seed in range(4):
         reliable = run_session("connect4", "best", seed).state
         assert params.error(reliable) < 0.1
@@ -207,6 +202,47 @@ def test_the_error_estimate_falls_with_clean_answers_and_rises_with_contradictio
         params.error(s) > params.error(run_session("connect4", "best", 0).state) for s in seen
     )
     assert BEST.error(seen[0]) == BEST.error(LearnerState()) == pytest.approx(0.1)
+
+
+def test_the_estimate_of_a_teacher_wrong_one_time_in_five_is_not_below_bests() -> None:
+    """The fourth round's estimate counted contradictions, and a teacher who errs where
+    nothing is asked twice contradicts nobody: it put quarto-squares at noise 0.2, seed 7,
+    at 4 % after 190 questions. The posterior reads every answer against the robot's prior;
+    over long noisy dialogs it stays above `best`'s assumed one answer in ten, and after
+    clean ones below it."""
+    params = Params(prior_error=0.1, prior_answers=20.0, threshold=0.01, turn_cost=0.3)
+    noisy = [run_session("quarto-squares", "best", seed, noise=0.2).state for seed in range(6, 9)]
+    assert all(params.error(s) > 0.1 for s in noisy)
+    clean = [run_session("quarto-squares", "best", seed).state for seed in range(6, 9)]
+    assert all(params.error(s) < 0.1 for s in clean)
+
+
+def test_the_estimate_is_the_posterior_mean_worked_out_apart() -> None:
+    """A second reading of `error_posterior`: one belief with a 0.8 prior heard yes once and
+    no once, under a flat prior (a Beta(1, 1), `prior_answers` 2), integrated by the midpoint
+    rule on its own grid over the same range."""
+    state = run_session("tictactoe", "best", 1).state
+    rule = state.rules[0]
+    key = next(k for k, v in rule.beliefs.items() if k[0] != "coordinate" and (v.yes or v.no))
+    one = dataclasses.replace(
+        state,
+        rules=(rule.with_belief(*key, BeliefValue(yes=1, no=1)), *state.rules[1:]),
+    )
+    others = [
+        (prior_of(one, *k), v.yes, v.no)
+        for r in one.rules
+        for k, v in r.beliefs.items()
+        if k[0] != "coordinate" and (v.yes or v.no)
+    ]
+    low, high, n = 0.0025, 0.45, 20_000
+    num = den = 0.0
+    for i in range(n):
+        e = low + (high - low) * (i + 0.5) / n
+        like = 1.0
+        for p, yes, no in others:
+            like *= p * (1 - e) ** yes * e**no + (1 - p) * e**yes * (1 - e) ** no
+        num, den = num + e * like, den + like
+    assert error_posterior(one, 0.5, 2.0) == pytest.approx(num / den, abs=2e-3)
 
 
 def _pictures(game: str, policy: str, seed: int, noise: float = 0.0) -> int:
@@ -267,12 +303,15 @@ def test_a_loss_weighs_more_than_a_gain_and_a_steady_loss_blocks_shipping() -> N
     assert losing_conditions(["c"] * 3, [3.1, 3.1, 2.8], [3.0] * 3) == {}
 
 
-def test_a_file_written_before_the_floor_has_none(tmp_path: Path) -> None:
+def test_a_file_written_for_the_counted_estimate_is_refused_in_one_line(tmp_path: Path) -> None:
+    """The fourth round's file weighed contradictions and surprises; read now, its numbers
+    would mean another estimate, so it is refused and says what to do."""
     raw = json.loads((Path(__file__).parents[2] / "service/dialog/learned_policy.json").read_text())
-    raw["params"].pop("keep_stake", None)
-    old = tmp_path / "before-the-floor.json"
+    raw["params"] |= {"per_contradiction": 0.45, "per_surprise": 0.0}
+    old = tmp_path / "fourth-round.json"
     old.write_text(json.dumps(raw))
-    assert read_params(old).keep_stake == BEST.keep_stake > 1.0
+    with pytest.raises(PolicyFileError, match=r"per_contradiction.*train it again"):
+        read_params(old)
 
 
 @pytest.mark.parametrize("noise", [0.1, 0.2])

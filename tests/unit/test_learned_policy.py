@@ -17,7 +17,7 @@ from showme.clients.simulated.train_policy import losing_conditions, paired_scor
 from showme.schema.acts import RequestInfo, RequestOtherPlayer
 from showme.schema.events import BeliefValue, TurnExchanged
 from showme.schema.game import builtin_games
-from showme.service.dialog.actions import prior_of
+from showme.service.dialog.actions import Candidate, prior_of
 from showme.service.dialog.evidence import error_posterior
 from showme.service.dialog.learned_policy import (
     BEST,
@@ -28,6 +28,7 @@ from showme.service.dialog.learned_policy import (
     shipped_params,
 )
 from showme.service.dialog.observation import GLOBAL_FEATURES, OBS_SIZE, SLOT_FEATURES, SLOTS
+from showme.service.dialog.verification import verification
 from showme.service.knowledge.learner import LearnerState
 
 
@@ -330,3 +331,29 @@ def test_the_shipped_policy_keeps_bests_knowledge_on_the_held_out_variant_in_few
         mine_turns += mine.question_turns
         theirs_turns += theirs.question_turns
     assert mine_turns < theirs_turns
+
+
+@pytest.mark.parametrize(
+    ("game", "noise"),
+    [("connect4-straight", 0.1), ("gomoku", 0.2), ("quarto-squares", 0.2), ("tictactoe", 0.2)],
+)
+def test_the_shipped_policy_shows_a_picture_wherever_best_would(game: str, noise: float) -> None:
+    """The floor at 0, read in the dialog: in every state of `best`'s own noisy dialogs
+    where `best` would show a picture before leaving the rule, the shipped policy shows
+    one too (its own, or the grouped board), whatever it estimates of the teacher. The
+    fourth round's floor at 0.244 failed this on quarto-squares, and lost precision there."""
+    params = shipped_params()
+    checked = 0
+    for seed in range(3):
+        env = DialogEnv(games=((game, 1.0),), teacher=TeacherDraw("sim", noise))
+        env.reset(options={"seed": seed})
+
+        def best_checking(state: LearnerState) -> Candidate | None:
+            nonlocal checked
+            if verification(state, BEST.doubt(state)) is not None:
+                checked += 1
+                assert verification(state, params.doubt(state)) is not None, state.turn
+            return decide(state, BEST)
+
+        env.run(best_checking)
+    assert checked >= 3

@@ -6,6 +6,7 @@ Daemon logs go to files in the test's tmp_path, printed when a test fails.
 
 from __future__ import annotations
 
+import signal
 import subprocess
 import time
 from collections.abc import Callable, Iterator
@@ -56,6 +57,17 @@ class Processes(Stack):
 
     def robotd(self) -> subprocess.Popen[bytes]:
         return self.start("robotd", robotd_cmd(self.port, "--symbolic"))
+
+
+def _interrupted(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def pytest_configure(config: Any) -> None:
+    """A SIGTERM to pytest (a CI timeout, a `kill`) stops it as Ctrl-C does, so every
+    fixture's teardown runs and stops the daemons it started; by default it ended the
+    interpreter at once and left dialogd, robotd and the TLS router running."""
+    signal.signal(signal.SIGTERM, _interrupted)
 
 
 @pytest.fixture

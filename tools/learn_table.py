@@ -5,7 +5,10 @@
 
 With `--compare A B`, one row per game and condition instead: A's and B's turns,
 coverage, precision and full knowledge side by side, and a verdict: `better` (no less
-knowledge in fewer turns, or more knowledge in no more), `same`, or `worse`.
+knowledge in fewer turns, or more knowledge in no more), `same`, or `worse`; then, seed
+by seed (the two met the same teacher on each), on how many seeds A ended knowing less
+than B and on how many more (coverage, precision or full knowledge, by the true rules):
+a row's means can hide a trade of a few seeds each way.
 
 Each file is the JSON list of one `showme eval ... --json` run; rows come out by game,
 then condition (sim, sim with noise 0.1 and 0.2, yes), then policy. A row from before
@@ -17,6 +20,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
+from typing import Any
 
 COLUMNS = (
     "game",
@@ -52,7 +56,7 @@ KNOWLEDGE = ("coverage_mean", "precision_mean", "full_knowledge_rate")
 EPSILON = 1e-9
 
 
-def verdict(a: dict[str, float], b: dict[str, float]) -> str:
+def verdict(a: dict[str, Any], b: dict[str, Any]) -> str:
     """How A's row stands against B's, knowledge first, then turns."""
     more = any(a[k] > b[k] + EPSILON for k in KNOWLEDGE)
     less = any(a[k] < b[k] - EPSILON for k in KNOWLEDGE)
@@ -67,10 +71,32 @@ def verdict(a: dict[str, float], b: dict[str, float]) -> str:
     return "worse"
 
 
+def _knowledge(episode: dict[str, float]) -> tuple[float, float, float]:
+    return episode["coverage"], episode["precision"], float(episode["full_knowledge"])
+
+
+def seed_by_seed(a: dict[str, Any], b: dict[str, Any]) -> str:
+    """ "less / more": A's seeds that end knowing less than B's on the same seed, and more
+    (more in one measure and less in none); empty for rows written before `per_episode`."""
+    if "per_episode" not in a or "per_episode" not in b:
+        return ""
+    theirs = {e["seed"]: _knowledge(e) for e in b["per_episode"]}
+    less = more = 0
+    for episode in a["per_episode"]:
+        if episode["seed"] not in theirs:
+            continue
+        pairs = list(zip(_knowledge(episode), theirs[episode["seed"]], strict=True))
+        lower = any(x < y - EPSILON for x, y in pairs)
+        less += lower
+        more += not lower and any(x > y + EPSILON for x, y in pairs)
+    return f"{less} / {more}"
+
+
 def compare(first: str, second: str, paths: list[str]) -> None:
     rows = [row for path in paths for row in json.loads(Path(path).read_text())]
     by_key = {(r["game"], r["teacher"], r["noise"], r["policy"]): r for r in rows}
     header = ["game", "teacher", "noise", "turns", "coverage", "precision", "full", "verdict"]
+    header.append("seeds knowing less / more")
     print("| " + " | ".join(header) + f" |\n|{'---|' * len(header)}")
     print(f"<!-- each cell: {first} / {second} -->")
     for game, teacher, noise, policy in by_key:
@@ -81,7 +107,7 @@ def compare(first: str, second: str, paths: list[str]) -> None:
             f"{cell(a[c])} / {cell(b[c])}"
             for c in ("turns_mean", "coverage_mean", "precision_mean", "full_knowledge_rate")
         ]
-        cells = [game, teacher, cell(noise), *pairs, verdict(a, b)]
+        cells = [game, teacher, cell(noise), *pairs, verdict(a, b), seed_by_seed(a, b)]
         print("| " + " | ".join(cells) + " |")
 
 

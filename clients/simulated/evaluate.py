@@ -31,13 +31,17 @@ def evaluate(
     took to decide a question (the policy and the question's boards, as recorded in every
     exchange); with `play`, also its `play_score` against the reference
     (`match.play_score`). `sessions_per_s` counts the sessions' wall clock only: neither
-    their scoring against the true rules nor the play is part of it."""
+    their scoring against the true rules nor the play is part of it. `per_episode` keeps
+    each session's seed, turns and knowledge: two policies meet the same teacher on a
+    seed, so their rows compare seed by seed (`tools/learn_table.py --compare`), which a
+    mean hides."""
     turns: list[int] = []
     learners: list[LearnerState] = []
     coverage: list[float] = []
     precision: list[float] = []
     full = 0
     decide_ms: list[float] = []
+    per_episode: list[dict[str, Any]] = []
     elapsed = 0.0  # the sessions' own wall clock: scoring them is not teaching them
     for episode in range(episodes):
         started = time.perf_counter()
@@ -57,6 +61,15 @@ def evaluate(
         coverage.append(report["coverage"])
         precision.append(report["precision"])
         full += bool(report["full_knowledge"])
+        per_episode.append(
+            {
+                "seed": seed + episode,
+                "turns": result.question_turns,
+                "coverage": report["coverage"],
+                "precision": report["precision"],
+                "full_knowledge": bool(report["full_knowledge"]),
+            }
+        )
         decide_ms += [
             e.timings["decide_ms"]
             for e in result.events
@@ -78,6 +91,7 @@ def evaluate(
         "full_knowledge_rate": full / episodes,
         "sessions_per_s": episodes / elapsed if elapsed > 0 else float("inf"),
         "decide_ms_median": median(decide_ms) if decide_ms else 0.0,
+        "per_episode": per_episode,
     }
     if play:
         from showme.clients.simulated.match import play_score  # only when asked: it is heavy

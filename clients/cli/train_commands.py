@@ -70,9 +70,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "train-policy",
         help="learn the `learned` dialog policy against the simulated teacher",
-        description="The cross-entropy method over the seven numbers of the learned policy (how "
-        "it estimates the teacher's error rate within a dialog, the threshold of a check, the "
-        "turn cost, the stake from which best's own checks are kept), on episodes of the "
+        description="The cross-entropy method over the five numbers of the learned policy (the "
+        "prior of its estimate of the teacher's error rate, a posterior over every answer heard "
+        "in the dialog; the threshold of the checks it adds; the turn cost; below what chance of "
+        "a wrong belief two pictures are shown as one; every check best makes is kept), on "
+        "episodes of the "
         "dialog as a Gymnasium environment: every episode draws "
         "a game (one variant held out), a seed and a teacher (noise 0-0.2, reticent, or the "
         "yes-sayer); the return is knowledge by the true rules minus a cost per turn. Every "

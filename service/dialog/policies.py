@@ -23,6 +23,7 @@ from showme.schema.events import BeliefValue
 from showme.service.dialog.actions import (
     Candidate,
     is_open,
+    prior_of,
     verbal_candidates,
     visual_candidates,
 )
@@ -97,12 +98,6 @@ def visual(state: LearnerState, rng: SeededDraws) -> Candidate | None:
     return options[0] if options else None
 
 
-def _prior(state: LearnerState, component: str, position: str) -> float:
-    named = ("quantity", "pattern", "longer")
-    family = {"property": position if position in named else "feature"}.get(component, component)
-    return state.spec.prior(family)
-
-
 def _rules_after_yes(state: LearnerState, candidate: Candidate) -> tuple[Rule, ...]:
     """The rules as a yes would leave them (only the rules: a whole state is not needed)."""
     rules = list(state.rules)
@@ -128,7 +123,7 @@ def expected_knowledge(
     settled = 0.0
     for e in candidate.effects:
         if is_open(state, rule, (e.component, e.position)):
-            p_yes *= _prior(state, e.component, e.position)
+            p_yes *= prior_of(state, e.component, e.position)
             settled += RESOLUTION_WEIGHT.get(e.position, 1.0)
     before = len(state.recognised()) if known_now is None else known_now
     after = len(recognised_patterns(state.spec, _rules_after_yes(state, candidate)))

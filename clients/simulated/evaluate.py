@@ -35,11 +35,7 @@ def evaluate(
     each session's seed, turns and knowledge: two policies meet the same teacher on a
     seed, so their rows compare seed by seed (`tools/learn_table.py --compare`), which a
     mean hides."""
-    turns: list[int] = []
     learners: list[LearnerState] = []
-    coverage: list[float] = []
-    precision: list[float] = []
-    full = 0
     decide_ms: list[float] = []
     per_episode: list[dict[str, Any]] = []
     elapsed = 0.0  # the sessions' own wall clock: scoring them is not teaching them
@@ -57,10 +53,6 @@ def evaluate(
         elapsed += time.perf_counter() - started
         learners.append(result.state)
         report = knowledge_report(result.state)
-        turns.append(result.question_turns)
-        coverage.append(report["coverage"])
-        precision.append(report["precision"])
-        full += bool(report["full_knowledge"])
         per_episode.append(
             {
                 "seed": seed + episode,
@@ -84,11 +76,11 @@ def evaluate(
         "episodes": episodes,
         "noise": noise,
         "p_u": p_u,
-        "turns_mean": mean(turns),
-        "turns_max": max(turns),
-        "coverage_mean": mean(coverage),
-        "precision_mean": mean(precision),
-        "full_knowledge_rate": full / episodes,
+        "turns_mean": mean(e["turns"] for e in per_episode),
+        "turns_max": max(e["turns"] for e in per_episode),
+        "coverage_mean": mean(e["coverage"] for e in per_episode),
+        "precision_mean": mean(e["precision"] for e in per_episode),
+        "full_knowledge_rate": sum(e["full_knowledge"] for e in per_episode) / episodes,
         "sessions_per_s": episodes / elapsed if elapsed > 0 else float("inf"),
         "decide_ms_median": median(decide_ms) if decide_ms else 0.0,
         "per_episode": per_episode,

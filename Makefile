@@ -31,7 +31,7 @@ lint: $(STAMP)
 
 # The learning figures of the README: every game and variant, every policy, with the
 # simulated teacher, with it at noise 0.1 and 0.2, and with the yes-sayer.
-SMALL_GAMES := connect4 tictactoe gobblet connect4-straight tictactoe-4x4 connect5
+SMALL_GAMES := connect4 tictactoe gobblet connect4-straight tictactoe-4x4 tictactoe-4x4-straight connect5
 LARGE_GAMES := quarto quarto-squares gomoku
 LEARN := build/learn
 bench-learn: $(STAMP)

@@ -17,6 +17,7 @@ SHIPPED = builtin_games()
 def test_the_paper_games_and_the_variants_ship_as_files() -> None:
     expected = {"connect4", "tictactoe", "quarto", "gobblet"}
     expected |= {"connect4-straight", "quarto-squares", "gomoku", "tictactoe-4x4"}
+    expected |= {"tictactoe-4x4-straight"}
     assert expected <= set(SHIPPED)
     assert SHIPPED[:4] == ["connect4", "tictactoe", "quarto", "gobblet"]
 

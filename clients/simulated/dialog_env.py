@@ -54,6 +54,7 @@ TRAINING_GAMES: tuple[tuple[str, float], ...] = (
     ("quarto", 0.5),
     ("quarto-squares", 0.5),
     ("tictactoe-4x4", 1.0),
+    ("tictactoe-4x4-straight", 1.0),
     ("connect5", 0.7),
     ("gomoku", 0.25),
 )

@@ -1,4 +1,5 @@
-"""`showme train-policy`: the `learned` policy's five numbers by direct policy search.
+"""`showme train-policy`: the `learned` policy's five numbers by direct policy search,
+and its grouping limit chosen again on a grid of many episodes.
 
 The policy (`service/dialog/learned_policy.py`) is `best` with its doubt of the teacher
 estimated within the dialog; what is learned is the prior of that estimate (an error
@@ -27,6 +28,16 @@ because the issue's target is no row worse than `best`: the mean return let many
 savings of turns outweigh a few lost rules. The `elite` best candidates set the next
 mean and spread.
 
+Then the grouping limit is chosen again (`refine_grouping`): the final mean with each
+limit of `GROUP_GRID` plays `REFINE` episodes of their own, and the limit that scores best
+against `best` is kept. A grouped picture loses knowledge only where one of its beliefs is
+wrong and the teacher errs on the picture too, a few sessions in a thousand that the
+rounds' batches do not see; the fifth round's search stood at 0.258, which on the
+held-out variant at noise 0.2 ended 56 sessions of 1,000 knowing less than `best` (31
+more). Such losses need a training game where a belief the picture groups is false:
+`tictactoe-4x4-straight` (no diagonals) is that game, the held-out variant's sibling on
+another board; without it the training world had no false "turned" to lose on.
+
 At the end the final mean and `best` play the same validation episodes (their own seeds,
 drawn before training); the file keeps the mean only when its paired score is above 0
 and no condition (game x teacher band) loses to `best` beyond its standard error
@@ -39,6 +50,7 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from statistics import mean, stdev
 from typing import Any
 
@@ -52,6 +64,7 @@ from showme.service.dialog.learned_policy import (
     decide,
     params_to_json,
 )
+from showme.service.dialog.verification import is_grouped
 
 #: Where the search starts and how widely, in its own coordinates (`to_params`): near
 #: `best` (error 0.1, threshold 0.01, turn cost 0.3), the prior worth 20 answers.
@@ -69,6 +82,15 @@ ELITE = 4
 #: issue asks for no row worse than `best`, not for the higher mean: a mean let many
 #: small savings of turns outweigh a few lost rules (the previous round's 12 worse rows).
 LOSS_WEIGHT = 10.0
+#: The grouping limits the search's result is tried with at the end (`refine_grouping`),
+#: on episodes of their own: 0 (never, as `best`) to past where the search has stood.
+GROUP_GRID = (0.0, 0.01, 0.02, 0.03, 0.05, 0.08, 0.12, 0.18, 0.26, 0.35)
+#: How many episodes that comparison plays. A grouped picture loses knowledge only when
+#: one of its beliefs is wrong and the teacher errs on it too: in a few episodes of a
+#: thousand, each weighing `LOSS_WEIGHT` times its loss, which the search's 200 episodes
+#: a round cannot see (the fifth round shipped 0.258, and on the held-out variant at noise
+#: 0.2 it ended 56 sessions of 1,000 knowing less than `best` and 31 knowing more).
+REFINE = 2000
 
 
 def to_params(z: np.ndarray) -> Params:
@@ -100,6 +122,48 @@ def paired_score(
     differences, a loss weighing `loss_weight` times a gain (0 for `best` itself)."""
     gaps = [a - b for a, b in zip(returns, baseline, strict=True)]
     return mean(g if g >= 0 else loss_weight * g for g in gaps)
+
+
+def grouped_any(env: DialogEnv) -> bool:
+    """Whether the episode just played showed a grouped picture."""
+    return any(is_grouped(formal) for _, formal in env.state.asked)
+
+
+def refine_grouping(
+    env: DialogEnv,
+    params: Params,
+    seeds: Sequence[int],
+    baseline: Sequence[float],
+    loss_weight: float = LOSS_WEIGHT,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[Params, dict[str, float]]:
+    """`params` with the grouping limit of `GROUP_GRID` (or its own) that scores best
+    against `best` on `seeds` (`paired_score`; a tie goes to the lower limit, which
+    groups less), and each limit's score. Why a grid after the search: the search's
+    batches are too small to see the rare large losses of grouping, and the other four
+    numbers are not (their effects are in most episodes).
+
+    Cheap because a dialog groups only where the highest limit would: until a grouped
+    picture is shown, every limit asks the same questions of the same teacher, and at
+    each state a lower limit groups less. So an episode the highest limit plays without
+    a grouped picture is the same episode for every limit, and is played once."""
+    limits = sorted({*GROUP_GRID, params.group_below})
+    top = limits[-1]
+    returns: dict[float, list[float]] = {g: [] for g in limits}
+    for seed in seeds:
+        highest = episode_return(env, replace(params, group_below=top), seed)
+        if not grouped_any(env):
+            for g in limits:
+                returns[g].append(highest)
+            continue
+        for g in limits[:-1]:
+            returns[g].append(episode_return(env, replace(params, group_below=g), seed))
+        returns[top].append(highest)
+    if progress:
+        progress(len(seeds))
+    scores = {g: paired_score(returns[g], baseline, loss_weight) for g in limits}
+    chosen = max(limits, key=lambda g: (round(scores[g], 9), -g))
+    return replace(params, group_below=chosen), {str(g): round(s, 5) for g, s in scores.items()}
 
 
 def condition(env: DialogEnv, seed: int) -> str:
@@ -140,6 +204,7 @@ def train(
     turn_penalty: float = TURN_PENALTY,
     loss_weight: float = LOSS_WEIGHT,
     progress: Callable[[int], None] | None = None,
+    refine: int = REFINE,
 ) -> dict[str, Any]:
     """Search; the policy file's content (parameters, provenance, the training curve),
     the same for the same arguments (no clock in it). `episodes`: the batch every
@@ -148,6 +213,7 @@ def train(
     draws = np.random.default_rng(rng.randrange(1 << 30))
     env = DialogEnv(turn_penalty=turn_penalty)
     validation_seeds = [rng.randrange(1 << 30) for _ in range(validation)]
+    refine_seeds = [rng.randrange(1 << 30) for _ in range(refine)]
     mu, sigma = START.copy(), SPREAD.copy()
     elite = min(ELITE, population)
     curve: list[float] = []
@@ -181,7 +247,13 @@ def train(
         )
         mu = top.mean(axis=0)
         sigma = np.maximum(top.std(axis=0), FLOOR * np.maximum(np.abs(START), SPREAD))
-    found = to_params(mu)
+    searched = to_params(mu)
+    refine_baseline = batch_return(env, BEST, refine_seeds)
+    if progress:
+        progress(refine)
+    found, grid = refine_grouping(
+        env, searched, refine_seeds, refine_baseline, loss_weight, progress
+    )
     found_returns = batch_return(env, found, validation_seeds)
     best_returns = batch_return(env, BEST, validation_seeds)
     if progress:
@@ -209,19 +281,27 @@ def train(
         "validation_return": {
             "imitation": round(best_score, 4),
             "rounds": [round(best_score, 4), round(found_score, 4)],
-            "searched": params_to_json(found),
+            "searched": params_to_json(searched),
+            "refined": params_to_json(found),
             "paired_score": round(score, 4),
             "loss_weight": loss_weight,
             "losing_conditions": losing,
             "shipped": "searched" if shipped is found else "best",
         },
+        "refine": refine,
+        "grouping_scores": grid,
         "history": history,
         "curve": [round(r, 3) for r in curve],
     }
 
 
 def steps_of(
-    episodes: int, rounds: int = 10, validation: int = 300, population: int = POPULATION
+    episodes: int,
+    rounds: int = 10,
+    validation: int = 300,
+    population: int = POPULATION,
+    refine: int = REFINE,
 ) -> int:
-    """How many episodes `train` plays in all, for a progress bar."""
-    return rounds * episodes * (population + 2) + 2 * validation
+    """How many steps of `train`'s progress there are, for a progress bar (the grid's
+    episodes count once each: most are played once, `refine_grouping`)."""
+    return rounds * episodes * (population + 2) + 2 * validation + 2 * refine

@@ -13,7 +13,14 @@ from showme.clients.cli.main import main
 from showme.clients.simulated.dialog_env import HELD_OUT, TRAINING_GAMES, DialogEnv, TeacherDraw
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import run_session
-from showme.clients.simulated.train_policy import losing_conditions, paired_score, train
+from showme.clients.simulated.train_policy import (
+    GROUP_GRID,
+    batch_return,
+    losing_conditions,
+    paired_score,
+    refine_grouping,
+    train,
+)
 from showme.schema.acts import RequestInfo, RequestOtherPlayer
 from showme.schema.events import BeliefValue, TurnExchanged
 from showme.schema.game import builtin_games
@@ -118,17 +125,37 @@ def test_training_is_reproducible_from_the_seed(tmp_path: Path) -> None:
     one, two = tmp_path / "one.json", tmp_path / "two.json"
     for path in (one, two):
         args = ["train-policy", "--episodes", "3", "--rounds", "2", "--validation", "2"]
+        args += ["--refine", "4"]
         args += ["--population", "2"]
         assert main([*args, "--seed", "5", "-o", str(path), "--json"]) == 0
     assert one.read_bytes() == two.read_bytes()
     data = json.loads(one.read_text())
     assert data["held_out"] == HELD_OUT and len(data["curve"]) == 6  # the mean's, 2 x 3
     assert len(data["history"]) == 2 and set(data["params"]) == set(BEST.__dataclass_fields__)
-    other = train(3, 6, rounds=2, validation=2, population=2)
+    other = train(3, 6, rounds=2, validation=2, population=2, refine=4)
     assert other["curve"] != data["curve"]  # another seed, other episodes
     picture = tmp_path / "curve.png"
     assert main(["plot", "training", str(one), "-o", str(picture)]) == 0
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_grouping_grid_plays_once_what_every_limit_would_play() -> None:
+    """`refine_grouping` plays an episode once when the highest limit shows no grouped
+    picture there: its scores must be those of playing every limit on every episode."""
+    env = DialogEnv(games=(("tictactoe-4x4-straight", 1.0),), teacher=TeacherDraw("sim", 0.2))
+    params = dataclasses.replace(shipped_params(), group_below=0.07)
+    seeds = list(range(8))
+    baseline = batch_return(env, BEST, seeds)
+    refined, scores = refine_grouping(env, params, seeds, baseline)
+    limits = sorted({*GROUP_GRID, 0.07})
+    played = {}
+    for g in limits:
+        returns = batch_return(env, dataclasses.replace(params, group_below=g), seeds)
+        played[g] = paired_score(returns, baseline)
+    assert scores == {str(g): round(v, 5) for g, v in played.items()}
+    top = max(played.values())
+    assert refined.group_below == min(g for g in limits if round(played[g], 9) == round(top, 9))
+    assert len(set(played.values())) > 1  # the seeds do group: the shortcut was exercised
 
 
 def _asked_again(game: str, noise: float, seeds: range) -> float:

@@ -350,7 +350,7 @@ def test_the_shipped_policy_keeps_bests_knowledge_on_the_held_out_variant_in_few
     both policies (drawn per question), so the comparison is seed by seed. Judged by the
     true rules: no seed ends knowing less than `best` does, and all together ask fewer."""
     mine_turns = theirs_turns = 0
-    for seed in range(6):
+    for seed in range(20):  # six were too few: the saving is 0.5-0.8 turns a session
         mine = run_session(HELD_OUT, "learned", seed, noise=noise)
         theirs = run_session(HELD_OUT, "best", seed, noise=noise)
         a, b = knowledge_report(mine.state), knowledge_report(theirs.state)

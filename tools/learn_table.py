@@ -8,7 +8,10 @@ coverage, precision and full knowledge side by side, and a verdict: `better` (no
 knowledge in fewer turns, or more knowledge in no more), `same`, or `worse`; then, seed
 by seed (the two met the same teacher on each), on how many seeds A ended knowing less
 than B and on how many more (coverage, precision or full knowledge, by the true rules):
-a row's means can hide a trade of a few seeds each way.
+a row's means can hide a trade of a few seeds each way. Beside the counts, the two-sided
+sign test's p: how likely a split at least this uneven is if neither policy tends to
+know more (a verdict of the means on one sample can flip on the next, and p says when
+it would be no surprise).
 
 Each file is the JSON list of one `showme eval ... --json` run; rows come out by game,
 then condition (sim, sim with noise 0.1 and 0.2, yes), then policy. A row from before
@@ -18,6 +21,7 @@ then condition (sim, sim with noise 0.1 and 0.2, yes), then policy. A row from b
 from __future__ import annotations
 
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -75,6 +79,16 @@ def _knowledge(episode: dict[str, float]) -> tuple[float, float, float]:
     return episode["coverage"], episode["precision"], float(episode["full_knowledge"])
 
 
+def sign_test(less: int, more: int) -> float:
+    """The two-sided exact sign test of `less` against `more` (ties left out): the chance
+    of a split at least as uneven when each seed is a fair coin."""
+    n, k = less + more, min(less, more)
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2**n
+    return min(1.0, 2 * tail)
+
+
 def seed_by_seed(a: dict[str, Any], b: dict[str, Any]) -> str:
     """ "less / more": A's seeds that end knowing less than B's on the same seed, and more
     (more in one measure and less in none); empty for rows written before `per_episode`."""
@@ -89,14 +103,16 @@ def seed_by_seed(a: dict[str, Any], b: dict[str, Any]) -> str:
         lower = any(x < y - EPSILON for x, y in pairs)
         less += lower
         more += not lower and any(x > y + EPSILON for x, y in pairs)
-    return f"{less} / {more}"
+    if less + more == 0:
+        return "0 / 0"
+    return f"{less} / {more} (p {sign_test(less, more):.2g})"
 
 
 def compare(first: str, second: str, paths: list[str]) -> None:
     rows = [row for path in paths for row in json.loads(Path(path).read_text())]
     by_key = {(r["game"], r["teacher"], r["noise"], r["policy"]): r for r in rows}
     header = ["game", "teacher", "noise", "turns", "coverage", "precision", "full", "verdict"]
-    header.append("seeds knowing less / more")
+    header.append("seeds knowing less / more (sign test)")
     print("| " + " | ".join(header) + f" |\n|{'---|' * len(header)}")
     print(f"<!-- each cell: {first} / {second} -->")
     for game, teacher, noise, policy in by_key:

@@ -4,7 +4,7 @@ many sessions of one policy end knowing less, or more, than the other's on the s
 from statistics import mean
 from typing import Any
 
-from learn_table import seed_by_seed, verdict
+from learn_table import seed_by_seed, sign_test, verdict
 
 from showme.clients.simulated.evaluate import evaluate
 
@@ -30,8 +30,8 @@ def test_a_trade_of_seeds_shows_beside_the_verdict_of_the_means() -> None:
     a = _row([(1, 8, 1.0, 1.0), (2, 8, 1.0, 0.9), (3, 8, 1.0, 1.0), (4, 8, 0.8, 0.9)])
     b = _row([(1, 9, 1.0, 1.0), (2, 9, 1.0, 1.0), (3, 9, 0.9, 0.9), (4, 9, 0.9, 0.9)])
     assert verdict(a, b) == "better"
-    assert seed_by_seed(a, b) == "2 / 1"
-    assert seed_by_seed(b, a) == "1 / 2"
+    assert seed_by_seed(a, b) == "2 / 1 (p 1)"
+    assert seed_by_seed(b, a) == "1 / 2 (p 1)"
     assert seed_by_seed(a, a) == "0 / 0"
     del a["per_episode"]
     assert seed_by_seed(a, b) == ""  # a row written before the per-episode record
@@ -44,3 +44,12 @@ def test_the_per_episode_record_is_what_the_means_are_made_of() -> None:
     assert mean(e["turns"] for e in per) == row["turns_mean"]
     assert mean(e["precision"] for e in per) == row["precision_mean"]
     assert sum(e["full_knowledge"] for e in per) / 4 == row["full_knowledge_rate"]
+
+
+def test_the_sign_test_is_the_binomial_tail() -> None:
+    """Worked by hand: 0 against 5 is 2 x (1/2)^5; 1 against 9 is 2 x 11/1024; an even
+    split, or none, is no evidence either way."""
+    assert sign_test(0, 5) == 2 / 32
+    assert sign_test(9, 1) == 2 * 11 / 1024
+    assert sign_test(3, 3) == sign_test(0, 0) == 1.0
+    assert sign_test(59, 20) < 1e-4  # the fifth round's held-out variant at noise 0.2

@@ -30,18 +30,26 @@ lint: $(STAMP)
 	cd $(TYPECHECK) && ../$(BIN)/mypy --config-file ../pyproject.toml -p showme
 
 # The learning figures of the README: every game and variant, every policy, with the
-# simulated teacher, with it at noise 0.1 and 0.2, and with the yes-sayer.
+# simulated teacher, with it at noise 0.1 and 0.2, and with the yes-sayer. A larger
+# paired sample of two policies (the README's "Larger samples"):
+#   make bench-learn LEARN_POLICIES=best,learned LEARN_EPISODES=300 LEARN_LARGE_EPISODES=100 \
+#     LEARN_SEED=30001 LEARN=build/learn-large
 SMALL_GAMES := connect4 tictactoe gobblet connect4-straight tictactoe-4x4 tictactoe-4x4-straight connect5
 LARGE_GAMES := quarto quarto-squares gomoku
-LEARN := build/learn
+LEARN ?= build/learn
+LEARN_POLICIES ?= all
+LEARN_EPISODES ?= 20
+LEARN_LARGE_EPISODES ?= 10
+LEARN_SEED ?= 1
 bench-learn: $(STAMP)
 	rm -rf $(LEARN) && mkdir -p $(LEARN)
 	for game in $(SMALL_GAMES) $(LARGE_GAMES); do \
-	  n=20; case " $(LARGE_GAMES) " in *" $$game "*) n=10;; esac; \
-	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --json > $(LEARN)/$$game-1-sim.json; \
-	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --noise 0.1 --json > $(LEARN)/$$game-2-noise.json; \
-	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --noise 0.2 --json > $(LEARN)/$$game-3-noise.json; \
-	  $(BIN)/showme eval --game $$game --policy all --episodes $$n --seed 1 --teacher yes --json > $(LEARN)/$$game-4-yes.json; \
+	  n=$(LEARN_EPISODES); case " $(LARGE_GAMES) " in *" $$game "*) n=$(LEARN_LARGE_EPISODES);; esac; \
+	  run="$(BIN)/showme eval --game $$game --policy $(LEARN_POLICIES) --episodes $$n --seed $(LEARN_SEED) --json"; \
+	  $$run > $(LEARN)/$$game-1-sim.json; \
+	  $$run --noise 0.1 > $(LEARN)/$$game-2-noise.json; \
+	  $$run --noise 0.2 > $(LEARN)/$$game-3-noise.json; \
+	  $$run --teacher yes > $(LEARN)/$$game-4-yes.json; \
 	done
 	$(BIN)/python tools/learn_table.py $$(ls $(LEARN)/*.json)
 

@@ -17,6 +17,8 @@ from rich.table import Table
 
 from showme.clients.cli import play_commands, store_commands
 from showme.clients.cli.learners import teach_learner
+from showme.clients.cli.policy_args import EVAL_POLICIES, policy_list
+from showme.clients.cli.policy_args import HELP as POLICY_HELP
 from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
@@ -28,8 +30,6 @@ from showme.service.dialog.manager import AnswerError
 from showme.service.dialog.policies import POLICIES, PolicyCannotRunError, UnknownPolicyError
 from showme.service.sessions.local import SessionRefused
 from showme.service.store import StoreError
-
-EVAL_POLICIES = ("best", "semi-random", "visual", "learned")
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
@@ -90,7 +90,7 @@ def cmd_teach(args: argparse.Namespace) -> int:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    policies = EVAL_POLICIES if args.policy == "all" else (args.policy,)
+    policies = args.policy
     for policy in policies:
         check_policy_runs(args.game, policy, args.seed)
     if args.play < 0 or args.depth < 1:
@@ -275,12 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
     teach.set_defaults(run=cmd_teach)
     ev = sub.add_parser("eval", help="many sessions per policy, summarised in a table")
     _session_options(ev)
-    ev.add_argument(
-        "--policy",
-        type=_choice([*POLICIES, "all"], "policy"),
-        default="all",
-        help="a policy, or all",
-    )
+    ev.add_argument("--policy", type=policy_list, default=EVAL_POLICIES, help=POLICY_HELP)
     ev.add_argument("--episodes", type=int, default=100)
     ev.add_argument(
         "--teacher",

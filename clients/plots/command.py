@@ -13,15 +13,15 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from showme.clients.cli.policy_args import EVAL_POLICIES, policy_list
+from showme.clients.cli.policy_args import HELP as POLICY_HELP
 from showme.schema.game import game_spec
-from showme.service.dialog.policies import POLICIES
 from showme.service.knowledge.learner import LearnerState, evolve
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 SUFFIXES = (".png", ".svg", ".pdf")
-EVAL_POLICIES = ("best", "semi-random", "visual", "learned")
 
 
 class PlotError(ValueError):
@@ -68,7 +68,9 @@ def _training(path: Path) -> Figure:
         f"seed {data['seed']}, "
         f"held out {data['held_out']}"
     )
-    return figures.training_figure(curve, history, validation, title)
+    return figures.training_figure(
+        curve, history, validation, title, grouping=data.get("grouping_scores")
+    )
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -81,7 +83,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
             from showme.clients.simulated.curves import learning_curve
 
             game_spec(args.game)
-            policies = EVAL_POLICIES if args.policy == "all" else (args.policy,)
+            policies = args.policy
             curves = [
                 learning_curve(args.game, p, args.episodes, args.seed, args.noise, args.pu)
                 for p in policies
@@ -126,7 +128,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     learning.add_argument(
         "--game", default="connect4", help="a shipped game's name or a game file (.toml, .json)"
     )
-    learning.add_argument("--policy", choices=[*POLICIES, "all"], default="all")
+    learning.add_argument("--policy", type=policy_list, default=EVAL_POLICIES, help=POLICY_HELP)
     learning.add_argument("--noise", type=float, default=0.0, help="the teacher's error rate")
     learning.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence per answer")
     learning.add_argument("--episodes", type=int, default=20, help="sessions per policy")

@@ -25,6 +25,8 @@ from showme.service.knowledge.learner import replay
             "unknown policy 'greedy': choose one of scripted, semi-random, visual, best, play, "
             "learned",
         ),
+        (["eval", "--policy", "best,greedy"], "unknown policy 'greedy'"),
+        (["eval", "--policy", "best,best"], "'best,best' names a policy twice"),
     ],
 )
 def test_unknown_choice_is_one_line_naming_the_choices(

@@ -133,3 +133,5 @@ def test_eval_judges_learning_by_play(capsys: pytest.CaptureFixture[str]) -> Non
     assert rows["visual"]["play_score"] < rows["best"]["play_score"]
     assert main([*argv, "--json"]) == 0
     assert all("play_score" not in r for r in json.loads(capsys.readouterr().out))
+    assert main([*argv, "--policy", "learned,best", "--json"]) == 0  # the order asked for
+    assert [r["policy"] for r in json.loads(capsys.readouterr().out)] == ["learned", "best"]

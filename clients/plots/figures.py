@@ -149,13 +149,17 @@ def training_figure(
     history: Sequence[dict[str, Any]],
     validation: dict[str, Any],
     title: str,
+    grouping: dict[str, float] | None = None,
 ) -> Figure:
     """A training run of the learned policy: the return of each episode the search's mean
     played (dots) and its moving mean, and by round the mean's return against `best`'s on
     the same episodes (common random numbers) and the score the search ranked it by (a
-    loss against `best` weighing ten times a gain), with the final validation returns."""
-    figure = Figure(figsize=(7.5, 5.5), layout="constrained")
-    top, bottom = figure.subplots(2, 1)
+    loss against `best` weighing ten times a gain), with the final validation returns;
+    with `grouping` (files since the sixth round), the score of each grouping limit on
+    the grid the search's result was tried with, where a cliff shows the rare losses."""
+    rows = 3 if grouping else 2
+    figure = Figure(figsize=(7.5, 5.5 if rows == 2 else 8.0), layout="constrained")
+    top, bottom, *rest = figure.subplots(rows, 1)
     figure.suptitle(title, fontsize=12)
     episodes = range(1, len(curve) + 1)
     top.plot(episodes, curve, ".", markersize=2, alpha=0.3, color="#64748b", label="episode")
@@ -181,4 +185,15 @@ def training_figure(
     bottom.set_ylabel("return over best's (mean)")
     bottom.grid(alpha=0.3)
     bottom.legend(loc="lower right")
+    if grouping and rest:
+        limits = sorted((float(k), v) for k, v in grouping.items())
+        grid = rest[0]
+        grid.plot([g for g, _ in limits], [v for _, v in limits], marker="o", color="#9333ea")
+        chosen = float(validation.get("refined", {}).get("group_below", float("nan")))
+        grid.axvline(chosen, color="#16a34a", linestyle=":", label=f"kept: {chosen:g}")
+        grid.axhline(0.0, color="#ea580c", linestyle="--", label="best")
+        grid.set_xlabel("grouping limit (chance that a grouped belief is wrong)")
+        grid.set_ylabel("score against best (losses x10)")
+        grid.grid(alpha=0.3)
+        grid.legend(loc="lower left")
     return figure

@@ -34,9 +34,10 @@ against `best` is kept. A grouped picture loses knowledge only where one of its 
 wrong and the teacher errs on the picture too, a few sessions in a thousand that the
 rounds' batches do not see; the fifth round's search stood at 0.258, which on the
 held-out variant at noise 0.2 ended 56 sessions of 1,000 knowing less than `best` (31
-more). Such losses need a training game where a belief the picture groups is false:
-`tictactoe-4x4-straight` (no diagonals) is that game, the held-out variant's sibling on
-another board; without it the training world had no false "turned" to lose on.
+more; seeds 10001-11000). Such losses need a training game where a belief the picture
+groups is false: `tictactoe-4x4-straight` (no diagonals) is that game, the held-out
+variant's sibling on another board; without it the training world had no false "turned"
+to lose on.
 
 At the end the final mean and `best` play the same validation episodes (their own seeds,
 drawn before training); the file keeps the mean only when its paired score is above 0
@@ -89,7 +90,8 @@ GROUP_GRID = (0.0, 0.01, 0.02, 0.03, 0.05, 0.08, 0.12, 0.18, 0.26, 0.35)
 #: one of its beliefs is wrong and the teacher errs on it too: in a few episodes of a
 #: thousand, each weighing `LOSS_WEIGHT` times its loss, which the search's 200 episodes
 #: a round cannot see (the fifth round shipped 0.258, and on the held-out variant at noise
-#: 0.2 it ended 56 sessions of 1,000 knowing less than `best` and 31 knowing more).
+#: 0.2 it ended 56 sessions of 1,000 knowing less than `best` and 31 knowing more, seeds
+#: 10001-11000).
 REFINE = 2000
 
 
@@ -152,15 +154,15 @@ def refine_grouping(
     returns: dict[float, list[float]] = {g: [] for g in limits}
     for seed in seeds:
         highest = episode_return(env, replace(params, group_below=top), seed)
-        if not grouped_any(env):
-            for g in limits:
+        if grouped_any(env):
+            for g in limits[:-1]:
+                returns[g].append(episode_return(env, replace(params, group_below=g), seed))
+        else:
+            for g in limits[:-1]:
                 returns[g].append(highest)
-            continue
-        for g in limits[:-1]:
-            returns[g].append(episode_return(env, replace(params, group_below=g), seed))
         returns[top].append(highest)
-    if progress:
-        progress(len(seeds))
+        if progress:
+            progress(1)
     scores = {g: paired_score(returns[g], baseline, loss_weight) for g in limits}
     chosen = max(limits, key=lambda g: (round(scores[g], 9), -g))
     return replace(params, group_below=chosen), {str(g): round(s, 5) for g, s in scores.items()}

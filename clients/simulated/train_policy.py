@@ -154,12 +154,10 @@ def refine_grouping(
     returns: dict[float, list[float]] = {g: [] for g in limits}
     for seed in seeds:
         highest = episode_return(env, replace(params, group_below=top), seed)
-        if grouped_any(env):
-            for g in limits[:-1]:
-                returns[g].append(episode_return(env, replace(params, group_below=g), seed))
-        else:
-            for g in limits[:-1]:
-                returns[g].append(highest)
+        grouped = grouped_any(env)  # read before the next episode replaces the state
+        for g in limits[:-1]:
+            lower = replace(params, group_below=g)
+            returns[g].append(episode_return(env, lower, seed) if grouped else highest)
         returns[top].append(highest)
         if progress:
             progress(1)

@@ -180,6 +180,22 @@ class Question(BaseModel):
     )
 
 
+class AnswerChoice(BaseModel):
+    """One of the two answers to a yes/no question, as its words mean it.
+
+    A person answers the sentence, not the claim: to "Does it matter in which order I put
+    my discs?" a "no" says that every order wins, which affirms the claim "every one of
+    these boards is a win". `says` is the whole answer in words ("No, any order ends in a
+    win."), `affirms` whether choosing it affirms `Question.claim` (send `Affirm`, or
+    `Inform(value=True)`), so a teacher client never has to work the polarity out itself."""
+
+    model_config = ConfigDict(frozen=True)
+
+    word: Literal["yes", "no"]
+    says: str
+    affirms: bool
+
+
 def answer_value(act: TeacherStart | TeacherFinish | Inform | Affirm | Negate) -> bool | None:
     """The yes/no content of a teacher act, whatever form it took."""
     if isinstance(act, Affirm):

@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
-from showme.schema.acts import Question, TeacherAct
+from showme.schema.acts import AnswerChoice, Question, TeacherAct
 from showme.schema.board import Board
 from showme.schema.built import built
 from showme.schema.events import Event, Lesson, MovePlayed
@@ -131,7 +131,9 @@ class AskQuestion(_Wire):
     """One question to the teacher, published on `showme/session/<owner>/<session>/question`
     and returned by GetPending. Answer it with AnswerQuestion under its `correlation_id`.
     `robot_observes`: set the demonstration up on the robot's board (Place on
-    `showme/robot/place`), then answer; the robot reads it with its camera."""
+    `showme/robot/place`), then answer; the robot reads it with its camera. `answers`: for a
+    yes/no question, the two answers as its words mean them, each saying whether it affirms
+    the claim; show these to a person, never the bare claim."""
 
     type: Literal["AskQuestion"] = "AskQuestion"
     correlation_id: str
@@ -142,6 +144,7 @@ class AskQuestion(_Wire):
     question: Question
     formal: str
     nl: str
+    answers: tuple[AnswerChoice, ...] = ()
     image_png_b64: str | None = None
     image_source: str | None = None
     robot_observes: bool = False

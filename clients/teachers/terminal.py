@@ -33,7 +33,7 @@ from showme.schema.game import game_spec
 from showme.schema.wire import AskQuestion
 
 HELP = """answers:
-  yes | no            the robot's claim holds / does not hold
+  yes | no            your answer to the robot's words (each question lists what they mean)
   <piece> <column>    (asked for a win) drop a disc, e.g. Y 3  (no gravity: <piece> <cell>)
   undo                take the last disc back
   done <cells>        the board is set up; <cells> are the winning cells, e.g. done 1 2 3 4
@@ -84,7 +84,7 @@ class TerminalTeacher:
                 return TeacherFinish()
             if isinstance(act, RequestNewWinCondition):
                 return self._demonstrate()
-            return self._yes_no(getattr(act, "win_value", None) is not None)
+            return self._yes_no(ask, getattr(act, "win_value", None) is not None)
         except Quit:
             self.console.print("[yellow]pausing the session[/yellow]")
             return None
@@ -92,7 +92,7 @@ class TerminalTeacher:
     def _show(self, ask: AskQuestion) -> None:
         self.console.rule(f"turn {ask.turn}")
         self.console.print(f"[green]Robot:[/green] {ask.nl}")
-        self.console.print(f"[dim]{ask.formal}  claim: {ask.question.claim}[/dim]")
+        self.console.print(f"[dim]{ask.formal}  (formal claim: {ask.question.claim})[/dim]")
         for board in ask.question.boards[:3]:
             self.console.print(board_text(self.spec, board))
         if len(ask.question.boards) > 3:
@@ -111,14 +111,20 @@ class TerminalTeacher:
             path.write_bytes(base64.b64decode(ask.image_png_b64))
             self.console.print(f"image ({ask.image_source}): {path}")
 
-    def _yes_no(self, affirm_form: bool) -> TeacherAct:
+    def _yes_no(self, ask: AskQuestion, affirm_form: bool) -> TeacherAct:
+        """A yes or a no to the robot's words: each choice says what it means and whether it
+        affirms the claim, so "no" to "does the order matter?" says that any order wins."""
+        choices = {choice.word: choice for choice in ask.answers}
+        for choice in ask.answers:
+            self.console.print(f"  [bold]{choice.word:<3}[/bold]  {choice.says}")
         while True:
             word = self._read("yes/no > ").lower()
-            if word in YES or word in NO:
-                value = word in YES
+            picked = "yes" if word in YES else "no" if word in NO else None
+            if picked in choices:
+                affirms = choices[picked].affirms
                 if affirm_form:
-                    return Affirm() if value else Negate()
-                return Inform(value=value)
+                    return Affirm() if affirms else Negate()
+                return Inform(value=affirms)
             self.console.print("please answer yes or no (help: all answers)")
 
     def _demonstrate(self) -> TeacherAct:

@@ -259,7 +259,7 @@ def decide_answer(
         turn=turn,
         agent=spoken_question(state, question),
         teacher=SpokenAct(
-            act=answer, formal=answer.formal(), nl=teacher_says(state.spec, act, answer)
+            act=answer, formal=answer.formal(), nl=teacher_says(state.spec, question, answer)
         ),
         boards=NOTATIONS.get(
             question, state.game, lambda: tuple(_notation(state.game, b) for b in question.boards)

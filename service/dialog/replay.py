@@ -31,7 +31,10 @@ from showme.service.play.decide import robot_move
 from showme.service.play.position import MoveRules
 
 _CONSEQUENCES = (DemonstrationObserved, RuleInitialized, BeliefUpdated, SessionFinished)
-_VOLATILE = {"timings", "images"}
+#: What a replay does not compare: measurements, image digests, and the words of each side
+#: (a sentence may be reworded without changing what is asked or what an answer teaches;
+#: the act, its boards and claim, and the belief updates are compared).
+_VOLATILE: dict[str, Any] = {"timings": True, "images": True, "agent": {"nl"}, "teacher": {"nl"}}
 
 
 @dataclass(frozen=True)

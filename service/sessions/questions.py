@@ -17,6 +17,7 @@ from showme.schema.acts import Question, RequestNewWinCondition
 from showme.schema.ports import Robot, RobotUnavailable
 from showme.schema.wire import AskQuestion
 from showme.service.dialog.manager import spoken_question
+from showme.service.dialog.nl import choices
 from showme.service.knowledge.learner import LearnerState
 
 #: Games whose board stands in front of robotd's Baxter: their demonstrations are read by
@@ -74,6 +75,7 @@ def ask_for(state: LearnerState, question: Question, view: RobotView) -> AskQues
         question=question,
         formal=spoken.formal,
         nl=spoken.nl,
+        answers=choices(state.spec, question),
         image_png_b64=image,
         image_source=source,
         robot_observes=isinstance(question.act, RequestNewWinCondition) and view.on_board(game),

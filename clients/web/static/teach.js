@@ -124,11 +124,13 @@ export class QuestionPanel {
       new DemonstrationEditor(box, this.spec, (demo) => reply(demo)(), () => reply({ type: "Negate" })(),
         (text) => { this.root.querySelector(".refusal").textContent = text; });
     } else {
+      // The two answers as the question's words mean them: "No, any order ends in a win"
+      // affirms the claim of an order question. dialogd says which answer affirms it.
       const affirmForm = act.win_value !== null && act.win_value !== undefined;
-      const yes = affirmForm ? { type: "Affirm" } : { type: "Inform", value: true };
-      const no = affirmForm ? { type: "Negate" } : { type: "Inform", value: false };
-      box.appendChild(button("Yes", "primary yes", reply(yes), "yes"));
-      box.appendChild(button("No", "no", reply(no), "no"));
+      const acts = (affirms) => (affirmForm ? { type: affirms ? "Affirm" : "Negate" } : { type: "Inform", value: affirms });
+      for (const choice of this.ask.answers ?? []) {
+        box.appendChild(button(choice.says, choice.word === "yes" ? "primary yes" : "no", reply(acts(choice.affirms)), choice.word));
+      }
     }
   }
 }

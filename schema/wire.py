@@ -16,6 +16,7 @@ from showme.schema.acts import AnswerChoice, Question, TeacherAct
 from showme.schema.board import Board
 from showme.schema.built import built
 from showme.schema.events import Event, Lesson, MovePlayed
+from showme.schema.keys import NAME_PATTERN
 
 WIRE_VERSION = 1
 SessionState = Literal["running", "paused", "finished", "new"]
@@ -33,13 +34,19 @@ class _Wire(BaseModel):
 class SessionParams(BaseModel):
     """The knobs of one session, as `StartSession.params` carries them. `p_u` is the
     paper's confidence in each answer (eq. 2); `max_turns` caps the question exchanges;
-    `noise` is what a simulated teacher was told (recorded, never read by the robot)."""
+    `noise` is what a simulated teacher was told (recorded, never read by the robot);
+    `study`, `participant` and `condition` tag a study's session."""
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     p_u: float = Field(default=1.0, gt=0.0, le=1.0)
     max_turns: int | None = Field(default=None, ge=1)
     noise: float = Field(default=0.0, ge=0.0, le=1.0)
+    study: str | None = Field(default=None, pattern=NAME_PATTERN.pattern)
+    participant: str | None = Field(default=None, pattern=NAME_PATTERN.pattern)
+    condition: str | None = Field(default=None, pattern=NAME_PATTERN.pattern)
+    """A study's session records whose it is: the study's name, the participant's id and
+    the condition they were assigned (docs/study.md); recorded, never read by the robot."""
 
     def as_params(self) -> dict[str, Any]:
         return self.model_dump(exclude_none=True, exclude_defaults=False)
@@ -58,7 +65,9 @@ class StartSession(_Wire):
     )
     seed: int = 0
     params: dict[str, Any] = Field(
-        default={}, description="SessionParams: p_u, max_turns, noise (at most 4 KiB)"
+        default={},
+        description="SessionParams: p_u, max_turns, noise, study, participant, condition "
+        "(at most 4 KiB)",
     )
     teacher: str = Field(default="sim", description="what kind of teacher (recorded, <= 64)")
     session_id: str | None = Field(

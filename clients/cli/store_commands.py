@@ -13,6 +13,8 @@ from rich.table import Table
 
 from showme.clients.presentation.display import print_transcript
 from showme.clients.presentation.session_report import spoken_side
+from showme.clients.study.table_files import FORMATS, ExportError, write_tables
+from showme.clients.study.tables import TABLES, Tables, stream_tables
 from showme.schema.events import BeliefUpdated, DemonstrationObserved, Event, TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.dialog.replay import check_log
@@ -21,7 +23,7 @@ from showme.service.knowledge.report import belief_report
 from showme.service.sessions.learners import load_learner
 from showme.service.sessions.writers import refuse_if_served
 from showme.service.store import open_store, resolve_db_url, upgrade_database
-from showme.service.store.jsonl import export_jsonl, import_jsonl, parse_jsonl
+from showme.service.store.jsonl import import_jsonl, parse_jsonl, record_to_line
 from showme.service.store.rows import decode_record
 
 
@@ -114,16 +116,70 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    """JSON Lines (the log itself, to import or replay elsewhere) or the study tables
+    (`docs/study.md`); nothing is written unless everything asked for was found."""
     store = _store(args)
-    with args.output.open("w") as out:
+    try:
+        streams = _export_streams(store, args)
+        if args.format == "jsonl":
+            count = _export_log(store, args.output, streams, args.session)
+            print(f"exported {count} events to {args.output}")
+            return 0
+        tables = Tables()
+        for stream in streams:
+            tables.extend(stream_tables(store.read(stream)))
         if args.session:
-            count = export_jsonl(store, out, session_id=args.session)
-        else:
-            streams = {r.stream_id for r in store.sessions(learner=args.learner)}
-            count = sum(export_jsonl(store, out, stream_id=s) for s in sorted(streams))
-    store.close()
-    print(f"exported {count} events to {args.output}")
-    return 0 if count else 2
+            tables = _only_session(tables, args.session)
+        paths = write_tables(tables, args.output, args.format)
+    except ExportError as error:
+        print(f"showme export: {error}", file=sys.stderr)
+        return 2
+    finally:
+        store.close()
+    rows = ", ".join(f"{len(tables.rows(p.stem))} {p.stem}" for p in paths)
+    print(f"exported {rows} to {args.output}/ ({', '.join(p.name for p in paths)})")
+    return 0
+
+
+def _export_streams(store: Any, args: argparse.Namespace) -> list[str]:
+    """The learners' streams to export, or an ExportError naming what is not there."""
+    where = resolve_db_url(args.db)
+    if args.session:
+        summary = store.session(args.session)
+        if summary is None:
+            raise ExportError(f"no session {args.session!r} in {where}")
+        return [summary.stream_id]
+    streams = sorted({r.stream_id for r in store.sessions(learner=args.learner)})
+    if not streams:
+        raise ExportError(
+            f"no learner {args.learner!r} in {where}" if args.learner else f"no sessions in {where}"
+        )
+    return streams
+
+
+def _export_log(store: Any, output: Path, streams: list[str], session: str | None) -> int:
+    """Every record read before the file is opened, written beside it and renamed."""
+    if session:
+        records = store.read_records(session_id=session)
+    else:
+        records = [r for s in streams for r in store.read_records(stream_id=s)]
+    if output.is_dir():
+        raise ExportError(f"{output} is a folder: JSON Lines go into a file (-o FILE)")
+    partial = output.with_name(f".{output.name}.partial")
+    try:
+        with partial.open("w", encoding="utf-8") as out:
+            out.writelines(record_to_line(record) + "\n" for record in records)
+        partial.replace(output)
+    except OSError as error:
+        partial.unlink(missing_ok=True)
+        raise ExportError(f"cannot write {output} ({error.strerror})") from None
+    return len(records)
+
+
+def _only_session(tables: Tables, session: str) -> Tables:
+    return Tables(
+        *([row for row in tables.rows(name) if row["session"] == session] for name in TABLES)
+    )
 
 
 def cmd_import(args: argparse.Namespace) -> int:
@@ -202,12 +258,27 @@ def register(sub: Any) -> None:
     p.add_argument("session")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=cmd_show)
-    p = sub.add_parser("export", help="write a session's or a learner's events as JSON Lines")
+    p = sub.add_parser(
+        "export",
+        help="write events as JSON Lines, or as tables for analysis (csv, parquet)",
+        description="JSON Lines: the event log, as stored, to import or replay elsewhere "
+        "(-o FILE). csv or parquet: tidy tables in the folder -o DIR: exchanges, beliefs and "
+        "sessions (every column in docs/study.md).",
+    )
     _db(p)
     which = p.add_mutually_exclusive_group(required=True)
-    which.add_argument("--session")
-    which.add_argument("--learner")
-    p.add_argument("-o", "--output", type=Path, required=True)
+    which.add_argument("--session", help="one session (its learner's earlier knowledge counts)")
+    which.add_argument("--learner", help="every session of one learner")
+    which.add_argument("--all", action="store_true", help="every learner in the database")
+    p.add_argument(
+        "--format",
+        choices=FORMATS,
+        default="jsonl",
+        help="jsonl (default): the log; csv or parquet: the tables (one file each)",
+    )
+    p.add_argument(
+        "-o", "--output", type=Path, required=True, help="jsonl: a file; csv, parquet: a folder"
+    )
     p.set_defaults(run=cmd_export)
     p = sub.add_parser("import", help="read a JSON Lines log into the database, all or nothing")
     _db(p)

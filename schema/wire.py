@@ -31,6 +31,9 @@ class _Wire(BaseModel):
 # --- session commands (queryables of dialogd) -------------------------------------------
 
 
+_NAME = f"^{NAME_PATTERN.pattern}$"
+
+
 class SessionParams(BaseModel):
     """The knobs of one session, as `StartSession.params` carries them. `p_u` is the
     paper's confidence in each answer (eq. 2); `max_turns` caps the question exchanges;
@@ -42,9 +45,9 @@ class SessionParams(BaseModel):
     p_u: float = Field(default=1.0, gt=0.0, le=1.0)
     max_turns: int | None = Field(default=None, ge=1)
     noise: float = Field(default=0.0, ge=0.0, le=1.0)
-    study: str | None = Field(default=None, pattern=NAME_PATTERN.pattern)
-    participant: str | None = Field(default=None, pattern=NAME_PATTERN.pattern)
-    condition: str | None = Field(default=None, pattern=NAME_PATTERN.pattern)
+    study: str | None = Field(default=None, pattern=_NAME)
+    participant: str | None = Field(default=None, pattern=_NAME)
+    condition: str | None = Field(default=None, pattern=_NAME)
     """A study's session records whose it is: the study's name, the participant's id and
     the condition they were assigned (docs/study.md); recorded, never read by the robot."""
 

@@ -307,6 +307,9 @@ def build_parser() -> argparse.ArgumentParser:
     from showme.clients.plots.command import register as register_plot
 
     register_plot(sub)
+    from showme.clients.study.command import register as register_study
+
+    register_study(sub)
     play_commands.register(sub, game_choice, _choice(list(POLICIES), "policy"))
     from showme.clients.cli.wire_commands import add_wire_commands
 

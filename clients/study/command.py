@@ -1,0 +1,117 @@
+"""`showme study`: write a study file, check it (with its assignment), report its results.
+
+`init` writes the commented template; `check` validates a study file and shows who is
+assigned to what; `report` reads the study's sessions from the event store and gives the
+figures of each condition (docs/study.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from importlib.resources import files
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+from rich.table import Table
+
+from showme.clients.study.assignment import Plan, assign, full_rotation
+from showme.clients.study.study_file import StudyFile, StudyFileError, load_study
+
+
+def template_text() -> str:
+    return (files("showme.clients.study") / "template.toml").read_text()
+
+
+def cmd_init(args: argparse.Namespace) -> int:
+    path: Path = args.file
+    if path.exists():
+        print(f"showme study init: {path} exists: give another file name", file=sys.stderr)
+        return 2
+    try:
+        path.write_text(template_text())
+    except OSError as error:
+        print(f"showme study init: cannot write {path} ({error.strerror})", file=sys.stderr)
+        return 2
+    print(f"wrote {path}: edit it, then run showme study check {path}")
+    return 0
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    study = load_study(args.file)
+    plans = assign(study)
+    if args.json:
+        document = {
+            "study": study.model_dump(mode="json"),
+            "plans": [_plan_row(study, p) for p in plans],
+        }
+        print(json.dumps(document, indent=2))
+        return 0
+    console = Console()
+    console.print(
+        f"{args.file}: study {study.name!r}, {study.participants} participants, "
+        f"{len(study.conditions)} conditions, {len(study.games)} games, "
+        f"{study.assignment.method} assignment"
+    )
+    rotation = full_rotation(study)
+    if study.assignment.method == "counterbalanced" and study.participants % rotation:
+        console.print(
+            f"note: one full counterbalanced rotation takes {rotation} participants; "
+            f"{study.participants} is not a multiple of it, so the last are not balanced"
+        )
+    table = Table(title="who teaches what")
+    for column in ("participant", "condition", "policy", "games, in order", "learners"):
+        table.add_column(column)
+    for plan in plans:
+        row = _plan_row(study, plan)
+        table.add_row(
+            plan.participant,
+            plan.condition,
+            row["policy"],
+            ", ".join(plan.games),
+            ", ".join(row["learners"]),
+        )
+    console.print(table)
+    return 0
+
+
+def _plan_row(study: StudyFile, plan: Plan) -> dict[str, Any]:
+    return {
+        "participant": plan.participant,
+        "condition": plan.condition,
+        "policy": study.condition(plan.condition).policy,
+        "games": list(plan.games),
+        "learners": [plan.learner(study.name, i) for i in range(len(plan.games))],
+    }
+
+
+def _run(command: Any) -> Any:
+    """A study file's problem is one line and exit 2, whatever the subcommand."""
+
+    def run(args: argparse.Namespace) -> int:
+        try:
+            return int(command(args))
+        except StudyFileError as error:
+            print(f"showme study: {error}", file=sys.stderr)
+            return 2
+
+    return run
+
+
+def register(sub: Any) -> None:
+    study = sub.add_parser(
+        "study",
+        help="studies with many participants: write and check a study file, report results",
+        description="A study file (TOML) names the games, the conditions compared and how "
+        "participants are assigned; docs/study.md describes every field.",
+    )
+    study_sub = study.add_subparsers(dest="study_command", required=True)
+    p = study_sub.add_parser("init", help="write a commented study file to edit")
+    p.add_argument("file", nargs="?", type=Path, default=Path("study.toml"))
+    p.set_defaults(run=_run(cmd_init))
+    p = study_sub.add_parser("check", help="validate a study file and show the assignment")
+    p.add_argument("file", type=Path)
+    p.add_argument("--json", action="store_true", help="the study and every plan as JSON")
+    p.set_defaults(run=_run(cmd_check))

@@ -87,6 +87,70 @@ def _plan_row(study: StudyFile, plan: Plan) -> dict[str, Any]:
     }
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from showme.clients.study.report import FIGURES, condition_figures, study_sessions
+    from showme.clients.study.tables import Tables, stream_tables
+    from showme.service.store import open_store, resolve_db_url
+
+    study = load_study(args.file)
+    url = resolve_db_url(args.db)
+    store = open_store(url)
+    try:
+        tables = Tables()
+        for stream in sorted({r.stream_id for r in store.sessions()}):
+            if stream.startswith(f"{study.name}-") or args.any_learner:
+                tables.extend(stream_tables(store.read(stream)))
+    finally:
+        store.close()
+    sessions = study_sessions(study, tables.sessions)
+    figures = condition_figures(study, sessions, by_game=args.by_game)
+    if args.output:
+        _plot(study, figures, args.output)
+    if args.json:
+        print(json.dumps({"study": study.name, "db": url, "conditions": figures}, indent=2))
+        return 0
+    table = Table(
+        title=f"study {study.name}: {len(sessions)} sessions in {url} "
+        "(turns, coverage, precision, duration: means per session)"
+    )
+    columns = ("condition", *(("game",) if args.by_game else ()), "policy", *FIGURES)
+    for column in columns:
+        name = column in ("condition", "game", "policy")
+        table.add_column(
+            _LABELS.get(column, column), justify="left" if name else "right", no_wrap=name
+        )
+    for row in figures:
+        table.add_row(*(_cell(row[c]) for c in columns))
+    Console(width=max(140, Console().width)).print(table)
+    if args.output:
+        print(f"wrote {args.output}")
+    return 0
+
+
+_LABELS = {
+    "turns_mean": "turns",
+    "coverage_mean": "coverage",
+    "precision_mean": "precision",
+    "full_knowledge_rate": "full knowledge",
+    "duration_s_mean": "duration s",
+}
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return "-"
+    return f"{value:.3f}" if isinstance(value, float) else str(value)
+
+
+def _plot(study: StudyFile, figures: list[dict[str, Any]], output: Path) -> None:
+    from showme.clients.study.report import figures_plot
+
+    if output.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise StudyFileError(f"-o {output}: the plot's file must end in .png, .svg or .pdf")
+    output.parent.mkdir(parents=True, exist_ok=True)
+    figures_plot(study, figures).savefig(output, dpi=150)
+
+
 def _run(command: Any) -> Any:
     """A study file's problem is one line and exit 2, whatever the subcommand."""
 
@@ -115,3 +179,24 @@ def register(sub: Any) -> None:
     p.add_argument("file", type=Path)
     p.add_argument("--json", action="store_true", help="the study and every plan as JSON")
     p.set_defaults(run=_run(cmd_check))
+    p = study_sub.add_parser(
+        "report",
+        help="the figures of each condition from the study's recorded sessions",
+        description="Reads the sessions recorded with this study's name (params.study) "
+        "from the event store: per condition the participants, sessions, mean question "
+        "turns, mean coverage and precision by the true rules, the share of sessions that "
+        "ended in full knowledge, and the mean duration.",
+    )
+    p.add_argument("file", type=Path, help="the study file")
+    p.add_argument(
+        "--db", help="database URL or SQLite path (default: $SHOWME_DB, then the user data dir)"
+    )
+    p.add_argument("--by-game", action="store_true", help="one row per condition and game")
+    p.add_argument(
+        "--any-learner",
+        action="store_true",
+        help="look in every learner, not only those named <study>-<participant>-<n>",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("-o", "--output", type=Path, help="also plot the figures (.png, .svg, .pdf)")
+    p.set_defaults(run=_run(cmd_report))

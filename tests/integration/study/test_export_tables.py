@@ -12,45 +12,20 @@ import pandas as pd
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.simulated.sessions import local_engine
-from showme.clients.simulated.teacher import simulated_teacher
-from showme.schema.game import game_spec
-from showme.schema.wire import SessionParams, StartSession
-from showme.service.sessions.local import open_locally, teach_locally
-from showme.service.store import open_store
+from tests.integration.study.teaching import teach_tagged
 
 DATA = Path(__file__).parents[2] / "data"
 #: What each teacher act says to the claim, written apart from `answer_value`.
 AFFIRMED = {"Affirm": True, "Negate": False}
 
 
-def _teach(db: str, learner: str, participant: str, condition: str, **params: Any) -> None:
-    store = open_store(db)
-    engine = local_engine(store)
-    tags = {"study": "pilot", "participant": participant, "condition": condition}
-    start = StartSession(
-        learner=learner,
-        game="connect4",
-        policy="best",
-        seed=7,
-        params=SessionParams(**params, **tags).as_params(),
-        session_id=f"{learner}-1",
-    )
-    info = open_locally(engine, start)
-    noise = params.get("noise", 0.0)
-    teach_locally(
-        engine, info.session_id, simulated_teacher("sim", game_spec("connect4"), 7, noise)
-    )
-    store.close()
-
-
 @pytest.fixture(scope="module")
 def exported(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     root = tmp_path_factory.mktemp("export")
     db = f"sqlite:///{root / 'study.db'}"
-    _teach(db, "pilot-p1", "p1", "full")
-    _teach(db, "pilot-p2", "p2", "short", max_turns=1)
-    _teach(db, "pilot-p3", "p3", "noisy", noise=0.3)
+    teach_tagged(db, "pilot-p1", "p1", "full")
+    teach_tagged(db, "pilot-p2", "p2", "short", max_turns=1)
+    teach_tagged(db, "pilot-p3", "p3", "noisy", noise=0.3)
     assert main(["import", "--db", db, str(DATA / "resumed-twice-connect4.jsonl")]) == 0
     for fmt in ("csv", "parquet"):
         assert main(["export", "--db", db, "--all", "--format", fmt, "-o", str(root / fmt)]) == 0

@@ -1,0 +1,104 @@
+"""`showme study report`: each condition's figures from the sessions recorded for the study,
+checked against the raw log (JSON Lines parsed here) and the exported sessions table."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from statistics import mean
+from typing import Any
+
+import pandas as pd
+import pytest
+
+from showme.clients.cli import main
+from showme.clients.study.assignment import assign
+from showme.clients.study.study_file import load_study
+from tests.integration.study.teaching import teach_tagged
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    root = tmp_path_factory.mktemp("report")
+    db = f"sqlite:///{root / 'study.db'}"
+    study_file = root / "study.toml"
+    assert main(["study", "init", str(study_file)]) == 0
+    study = load_study(study_file)
+    for plan in assign(study)[:4]:  # the first game of four participants, as assigned
+        condition = study.condition(plan.condition)
+        teach_tagged(
+            db,
+            plan.learner(study.name, 0),
+            plan.participant,
+            plan.condition,
+            game=plan.games[0],
+            policy=condition.policy,
+            seed=int(plan.participant[1:]),
+            max_turns=condition.max_turns,
+        )
+    teach_tagged(db, "other-p01-1", "p01", "best", study="other")  # another study's
+    assert main(["export", "--db", db, "--all", "-o", str(root / "all.jsonl")]) == 0
+    assert main(["export", "--db", db, "--all", "--format", "csv", "-o", str(root / "t")]) == 0
+    log = [json.loads(line) for line in (root / "all.jsonl").read_text().splitlines()]
+    return {"root": root, "db": db, "file": study_file, "log": log}
+
+
+def _report(recorded: dict[str, Any], capsys: pytest.CaptureFixture[str], *extra: str) -> Any:
+    capsys.readouterr()
+    argv = ["study", "report", str(recorded["file"]), "--db", recorded["db"], "--json", *extra]
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_each_condition_counts_its_own_sessions_and_turns(
+    recorded: dict[str, Any], capsys: pytest.CaptureFixture[str]
+) -> None:
+    report = _report(recorded, capsys)
+    by_condition = {row["condition"]: row for row in report["conditions"]}
+    assert list(by_condition) == ["best", "random"]
+    starts = {
+        e["session_id"]: e["payload"]["params"]
+        for e in recorded["log"]
+        if e["type"] == "SessionStarted" and e["payload"]["params"].get("study") == "pilot"
+    }
+    for condition, row in by_condition.items():
+        sessions = [s for s, p in starts.items() if p["condition"] == condition]
+        assert row["sessions"] == len(sessions) == 2 and row["participants"] == 2
+        turns = [
+            sum(
+                1
+                for e in recorded["log"]
+                if e["session_id"] == s
+                and e["type"] == "TurnExchanged"
+                and e["payload"]["agent"]["act"]["type"] not in ("Start", "Finish")
+            )
+            for s in sessions
+        ]
+        assert row["turns_mean"] == pytest.approx(mean(turns))
+    table = pd.read_csv(recorded["root"] / "t" / "sessions.csv")
+    mine = table[table["study"] == "pilot"]
+    for condition, group in mine.groupby("condition"):
+        row = by_condition[str(condition)]
+        assert row["coverage_mean"] == pytest.approx(group["coverage"].mean())
+        assert row["full_knowledge_rate"] == pytest.approx(group["full_knowledge"].mean())
+
+
+def test_by_game_and_a_plot(recorded: dict[str, Any], capsys: pytest.CaptureFixture[str]) -> None:
+    plot = recorded["root"] / "figures.png"
+    report = _report(recorded, capsys, "--by-game", "-o", str(plot))
+    assert sum(row["sessions"] for row in report["conditions"]) == 4
+    assert {row["game"] for row in report["conditions"]} == {"connect4", "tictactoe"}
+    assert plot.read_bytes().startswith(b"\x89PNG")
+
+
+def test_the_table_and_its_errors(
+    recorded: dict[str, Any], capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    capsys.readouterr()
+    assert main(["study", "report", str(recorded["file"]), "--db", recorded["db"]]) == 0
+    out = capsys.readouterr().out
+    assert "study pilot: 4 sessions" in out and "semi-random" in out
+    bad = ["study", "report", str(recorded["file"]), "--db", recorded["db"], "-o", "x.gif"]
+    assert main(bad) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    assert main(["study", "report", str(tmp_path / "none.toml")]) == 2

@@ -177,9 +177,7 @@ def _export_log(store: Any, output: Path, streams: list[str], session: str | Non
 
 
 def _only_session(tables: Tables, session: str) -> Tables:
-    return Tables(
-        *([row for row in tables.rows(name) if row["session"] == session] for name in TABLES)
-    )
+    return Tables(**{n: [r for r in tables.rows(n) if r["session"] == session] for n in TABLES})
 
 
 def cmd_import(args: argparse.Namespace) -> int:

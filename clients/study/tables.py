@@ -77,6 +77,9 @@ class Tables:
 
 def stream_tables(records: Sequence[RecordedEvent]) -> Tables:
     """The tables of one learner's stream, in the order its events were committed."""
+    by_session: dict[str, list[RecordedEvent]] = {}
+    for record in records:
+        by_session.setdefault(record.event.session_id, []).append(record)
     last = {r.event.session_id: i for i, r in enumerate(records)}
     tables = Tables()
     started: dict[str, tuple[SessionStarted, datetime]] = {}
@@ -98,8 +101,7 @@ def stream_tables(records: Sequence[RecordedEvent]) -> Tables:
             tables.beliefs.append(_belief(opening[0], event))
             _note_change(open_rows.get((event.session_id, event.turn)), event)
         if last[event.session_id] == index:
-            session_records = [r for r in records if r.event.session_id == event.session_id]
-            tables.sessions.append(_session(opening, session_records, state))
+            tables.sessions.append(_session(opening, by_session[event.session_id], state))
     return tables
 
 

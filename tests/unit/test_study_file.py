@@ -87,3 +87,15 @@ def test_a_game_file_is_found_beside_the_study_file(tmp_path: Path) -> None:
     )
     study = load_study(_edited(tmp_path, '"connect4", "tictactoe"', '"mine.toml"'))
     assert study.games == (str(tmp_path / "mine.toml"),)
+
+
+def test_check_says_when_the_participants_make_no_full_rotation(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = _edited(tmp_path, "participants = 8", "participants = 7")
+    capsys.readouterr()
+    assert main(["study", "check", str(path)]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "one full counterbalanced rotation takes 4 participants" in out and "p07" in out
+    assert main(["study", "check", str(_edited(tmp_path, "", ""))]) == 0
+    assert "rotation" not in capsys.readouterr().out

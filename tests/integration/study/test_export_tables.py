@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 
 from showme.clients.cli import main
+from showme.clients.cli.learners import teach_learner
 from tests.integration.study.teaching import teach_tagged
 
 DATA = Path(__file__).parents[2] / "data"
@@ -26,6 +27,8 @@ def exported(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     teach_tagged(db, "pilot-p1", "p1", "full")
     teach_tagged(db, "pilot-p2", "p2", "short", max_turns=1)
     teach_tagged(db, "pilot-p3", "p3", "noisy", noise=0.3)
+    teach_learner("cy", "connect4", "best", 2, db=db, max_turns=1)  # no study: untagged
+    teach_learner("cy", "connect4", "best", 2, db=db)
     assert main(["import", "--db", db, str(DATA / "resumed-twice-connect4.jsonl")]) == 0
     for fmt in ("csv", "parquet"):
         assert main(["export", "--db", db, "--all", "--format", fmt, "-o", str(root / fmt)]) == 0
@@ -106,6 +109,27 @@ def test_one_row_per_session_with_knowledge_by_the_true_rules(
     assert len(beliefs) == sum(e["type"] == "BeliefUpdated" for e in log)
     exchanges = tables["exchanges"]
     assert exchanges["beliefs_updated"].sum() == len(beliefs)
+
+
+def test_one_session_alone_with_the_knowledge_its_learner_had_at_its_end(
+    exported: dict[str, Any],
+) -> None:
+    root, log = exported["root"], exported["log"]
+    first, second = [
+        e["session_id"] for e in log if e["type"] == "SessionStarted" and e["stream_id"] == "cy"
+    ]
+    for session, coverage in ((first, 1 / 69), (second, 1.0)):
+        out = root / f"only-{session}"
+        argv = ["export", "--db", exported["db"], "--session", session, "--format", "csv"]
+        assert main([*argv, "-o", str(out)]) == 0
+        tables = {n: pd.read_csv(out / f"{n}.csv") for n in ("exchanges", "sessions", "beliefs")}
+        assert all(set(t["session"]) == {session} for t in tables.values() if len(t))
+        turns = [e for e in log if e["session_id"] == session and e["type"] == "TurnExchanged"]
+        assert len(tables["exchanges"]) == len(turns)
+        (row,) = tables["sessions"].itertuples()
+        assert row.coverage == pytest.approx(coverage) and pd.isna(row.participant)
+        started = next(e for e in log if e["session_id"] == session)["payload"]
+        assert (None if pd.isna(row.resumed_from) else row.resumed_from) == started["resumed_from"]
 
 
 def test_a_user_error_is_one_line_and_leaves_no_file(

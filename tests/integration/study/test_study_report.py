@@ -14,7 +14,7 @@ import pytest
 from showme.clients.cli import main
 from showme.clients.study.assignment import assign
 from showme.clients.study.study_file import load_study
-from tests.integration.study.teaching import teach_tagged
+from tests.integration.study.teaching import teach_planned, teach_tagged
 
 
 @pytest.fixture(scope="module")
@@ -24,23 +24,14 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     study_file = root / "study.toml"
     assert main(["study", "init", str(study_file)]) == 0
     study = load_study(study_file)
-    for plan in assign(study)[:4]:  # the first game of four participants, as assigned
-        condition = study.condition(plan.condition)
-        teach_tagged(
-            db,
-            plan.learner(study.name, 0),
-            plan.participant,
-            plan.condition,
-            game=plan.games[0],
-            policy=condition.policy,
-            seed=int(plan.participant[1:]),
-            max_turns=condition.max_turns,
-        )
+    plans = assign(study)
+    for plan in plans[:4]:  # the first game of four participants, as serve will start it
+        teach_planned(db, study, plan, 0)
     teach_tagged(db, "other-p01-1", "p01", "best", study="other")  # another study's
     assert main(["export", "--db", db, "--all", "-o", str(root / "all.jsonl")]) == 0
     assert main(["export", "--db", db, "--all", "--format", "csv", "-o", str(root / "t")]) == 0
     log = [json.loads(line) for line in (root / "all.jsonl").read_text().splitlines()]
-    return {"root": root, "db": db, "file": study_file, "log": log}
+    return {"root": root, "db": db, "file": study_file, "log": log, "study": study, "plans": plans}
 
 
 def _report(recorded: dict[str, Any], capsys: pytest.CaptureFixture[str], *extra: str) -> Any:
@@ -81,6 +72,21 @@ def test_each_condition_counts_its_own_sessions_and_turns(
         row = by_condition[str(condition)]
         assert row["coverage_mean"] == pytest.approx(group["coverage"].mean())
         assert row["full_knowledge_rate"] == pytest.approx(group["full_knowledge"].mean())
+
+
+def test_each_session_starts_as_its_participant_was_assigned(recorded: dict[str, Any]) -> None:
+    study, plans = recorded["study"], {p.participant: p for p in recorded["plans"]}
+    starts = [e["payload"] for e in recorded["log"] if e["type"] == "SessionStarted"]
+    pilot = [s for s in starts if s["params"].get("study") == "pilot"]
+    assert len(pilot) == 4
+    for start in pilot:
+        plan = plans[start["params"]["participant"]]
+        condition = study.condition(plan.condition)
+        assert start["params"]["condition"] == plan.condition
+        assert start["learner"] == f"pilot-{plan.participant}-1"
+        assert (start["game"], start["policy"]) == (plan.games[0], condition.policy)
+        assert start["params"]["max_turns"] == condition.max_turns
+        assert start["params"]["p_u"] == condition.p_u
 
 
 def test_by_game_and_a_plot(recorded: dict[str, Any], capsys: pytest.CaptureFixture[str]) -> None:

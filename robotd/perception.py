@@ -215,8 +215,8 @@ def _lower_top_edge(
 
     def share_blue(points: NDArray[np.float64], tops: NDArray[np.float64]) -> NDArray[Any]:
         xs = np.clip(points[:, 0].round().astype(np.intp), 0, width - 1)
-        ys = tops[:, None] + points[None, :, 1] * (height - tops[:, None]) / height
-        ys = np.clip(ys.round().astype(np.intp), 0, height - 1)
+        heights = tops[:, None] + points[None, :, 1] * (height - tops[:, None]) / height
+        ys = np.clip(heights.round().astype(np.intp), 0, height - 1)
         return np.asarray(blue[ys, xs[None, :]].mean(axis=1))
 
     best = 0.0

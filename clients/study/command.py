@@ -1,8 +1,8 @@
 """`showme study`: write a study file, check it (with its assignment), report its results.
 
 `init` writes the commented template; `check` validates a study file and shows who is
-assigned to what; `report` reads the study's sessions from the event store and gives the
-figures of each condition (docs/study.md).
+assigned to what; `report` reads the study's sessions from the event store (or the tables
+that `showme export` wrote) and gives the figures of each condition (docs/study.md).
 """
 
 from __future__ import annotations
@@ -89,28 +89,28 @@ def _plan_row(study: StudyFile, plan: Plan) -> dict[str, Any]:
 
 def cmd_report(args: argparse.Namespace) -> int:
     from showme.clients.study.report import FIGURES, condition_figures, study_sessions
-    from showme.clients.study.tables import Tables, stream_tables
-    from showme.service.store import open_store, resolve_db_url
+    from showme.clients.study.table_files import ExportError, read_table
+    from showme.service.store import resolve_db_url
 
     study = load_study(args.file)
-    url = resolve_db_url(args.db)
-    store = open_store(url)
-    try:
-        tables = Tables()
-        for stream in sorted({r.stream_id for r in store.sessions()}):
-            if stream.startswith(f"{study.name}-") or args.any_learner:
-                tables.extend(stream_tables(store.read(stream)))
-    finally:
-        store.close()
-    sessions = study_sessions(study, tables.sessions)
+    if args.tables:
+        source = f"{args.tables}/"
+        try:
+            recorded = read_table(args.tables, "sessions")
+        except ExportError as error:
+            raise StudyFileError(str(error)) from None
+    else:
+        source = resolve_db_url(args.db)
+        recorded = _stored_sessions(study, source, args.any_learner)
+    sessions = study_sessions(study, recorded)
     figures = condition_figures(study, sessions, by_game=args.by_game)
     if args.output:
         _plot(study, figures, args.output)
     if args.json:
-        print(json.dumps({"study": study.name, "db": url, "conditions": figures}, indent=2))
+        print(json.dumps({"study": study.name, "source": source, "conditions": figures}, indent=2))
         return 0
     table = Table(
-        title=f"study {study.name}: {len(sessions)} sessions in {url} "
+        title=f"study {study.name}: {len(sessions)} sessions in {source} "
         "(turns, coverage, precision, duration: means per session)"
     )
     columns = ("condition", *(("game",) if args.by_game else ()), "policy", *FIGURES)
@@ -134,6 +134,21 @@ _LABELS = {
     "full_knowledge_rate": "full knowledge",
     "duration_s_mean": "duration s",
 }
+
+
+def _stored_sessions(study: StudyFile, url: str, any_learner: bool) -> list[dict[str, Any]]:
+    from showme.clients.study.tables import Tables, stream_tables
+    from showme.service.store import open_store
+
+    store = open_store(url)
+    try:
+        tables = Tables()
+        for stream in sorted({r.stream_id for r in store.sessions()}):
+            if stream.startswith(f"{study.name}-") or any_learner:
+                tables.extend(stream_tables(store.read(stream)))
+    finally:
+        store.close()
+    return tables.sessions
 
 
 def _cell(value: Any) -> str:
@@ -183,13 +198,19 @@ def register(sub: Any) -> None:
         "report",
         help="the figures of each condition from the study's recorded sessions",
         description="Reads the sessions recorded with this study's name (params.study) "
-        "from the event store: per condition the participants, sessions, mean question "
+        "from the event store, or from the sessions table of showme export (--tables): "
+        "per condition the participants, sessions, mean question "
         "turns, mean coverage and precision by the true rules, the share of sessions that "
         "ended in full knowledge, and the mean duration.",
     )
     p.add_argument("file", type=Path, help="the study file")
     p.add_argument(
         "--db", help="database URL or SQLite path (default: $SHOWME_DB, then the user data dir)"
+    )
+    p.add_argument(
+        "--tables",
+        type=Path,
+        help="read the sessions table that showme export wrote in this folder, not the store",
     )
     p.add_argument("--by-game", action="store_true", help="one row per condition and game")
     p.add_argument(

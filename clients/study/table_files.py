@@ -51,6 +51,42 @@ def write_tables(tables: Tables, folder: Path, fmt: str) -> list[Path]:
     return [final for _, final in written]
 
 
+def read_table(folder: Path, name: str) -> list[Row]:
+    """The rows of `folder/<name>.parquet` or, failing that, `<name>.csv`, typed as written."""
+    columns = TABLES[name]
+    parquet, text = folder / f"{name}.parquet", folder / f"{name}.csv"
+    if parquet.is_file():
+        import pyarrow.parquet as pq
+
+        try:
+            rows: list[Row] = pq.read_table(parquet).to_pylist()
+        except (OSError, ValueError) as error:
+            raise ExportError(f"{parquet}: not a table showme wrote ({error})") from None
+    elif text.is_file():
+        with text.open(newline="", encoding="utf-8") as lines:
+            rows = [_typed(row, columns) for row in csv.DictReader(lines)]
+    else:
+        raise ExportError(f"no {name}.parquet or {name}.csv in {folder}")
+    missing = set(columns) - set(rows[0]) if rows else set()
+    if missing:
+        raise ExportError(f"{folder}/{name}: no column {sorted(missing)[0]!r}")
+    return rows
+
+
+def _typed(row: dict[str, str], columns: dict[str, type]) -> Row:
+    def value(text: str | None, kind: type) -> Any:
+        if text is None or text == "":
+            return None
+        if kind is bool:
+            return text == "True"
+        return kind(text)
+
+    try:
+        return {name: value(row.get(name), kind) for name, kind in columns.items()}
+    except ValueError as error:
+        raise ExportError(f"a value does not read ({error})") from None
+
+
 def _remove_empty(folder: Path) -> None:
     with contextlib.suppress(OSError):  # something else is in it now: not ours to remove
         folder.rmdir()

@@ -30,6 +30,7 @@ def recorded(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     teach_tagged(db, "other-p01-1", "p01", "best", study="other")  # another study's
     assert main(["export", "--db", db, "--all", "-o", str(root / "all.jsonl")]) == 0
     assert main(["export", "--db", db, "--all", "--format", "csv", "-o", str(root / "t")]) == 0
+    assert main(["export", "--db", db, "--all", "--format", "parquet", "-o", str(root / "p")]) == 0
     log = [json.loads(line) for line in (root / "all.jsonl").read_text().splitlines()]
     return {"root": root, "db": db, "file": study_file, "log": log, "study": study, "plans": plans}
 
@@ -89,6 +90,19 @@ def test_each_session_starts_as_its_participant_was_assigned(recorded: dict[str,
         assert start["params"]["p_u"] == condition.p_u
 
 
+@pytest.mark.parametrize("folder", ["t", "p"])
+def test_the_exported_tables_give_the_same_figures(
+    recorded: dict[str, Any], capsys: pytest.CaptureFixture[str], folder: str
+) -> None:
+    from_store = _report(recorded, capsys, "--by-game")["conditions"]
+    tables = str(recorded["root"] / folder)
+    from_tables = _report(recorded, capsys, "--by-game", "--tables", tables)["conditions"]
+    for mine, theirs in zip(from_tables, from_store, strict=True):
+        assert mine.keys() == theirs.keys()
+        for key, value in theirs.items():
+            assert mine[key] == (pytest.approx(value) if isinstance(value, float) else value)
+
+
 def test_by_game_and_a_plot(recorded: dict[str, Any], capsys: pytest.CaptureFixture[str]) -> None:
     plot = recorded["root"] / "figures.png"
     report = _report(recorded, capsys, "--by-game", "-o", str(plot))
@@ -108,3 +122,6 @@ def test_the_table_and_its_errors(
     assert main(bad) == 2
     assert capsys.readouterr().err.count("\n") == 1
     assert main(["study", "report", str(tmp_path / "none.toml")]) == 2
+    capsys.readouterr()
+    assert main(["study", "report", str(recorded["file"]), "--tables", str(tmp_path)]) == 2
+    assert "no sessions.parquet or sessions.csv" in capsys.readouterr().err

@@ -164,6 +164,9 @@ class MovePlayed(_Event):
     claim: bool | None = None
     aimed: int | None = None
     """The cell the mover chose, when the camera saw the piece land elsewhere (`cell`)."""
+    depth: int | None = Field(default=None, ge=1)
+    """The plies the robot's search saw, when its time ran out before the game's depth
+    (None: the game's depth): the move is the one a search of this depth makes."""
 
 
 class GameEnded(_Event):

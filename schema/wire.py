@@ -304,6 +304,8 @@ ErrorCode = Literal[
     "no_game",
     "illegal_move",
     "out_of_turn",
+    "busy",
+    "bad_text",
     "internal",
 ]
 

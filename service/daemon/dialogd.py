@@ -15,9 +15,12 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from pydantic import BaseModel
 
 from showme.bus import Bus, add_bus_options, bus_from_args, wait_alive, wait_for_signal
 from showme.schema.keys import SESSION_COMMANDS
@@ -25,15 +28,22 @@ from showme.schema.wire import (
     AskQuestion,
     CommittedEvent,
     ErrorReply,
+    GetGame,
+    ListSessions,
+    ReadStream,
     SessionStatus,
     WireError,
     decode,
     encode,
 )
+from showme.service.daemon.admission import Admission
+from showme.service.daemon.lease_keeper import LeaseKeeper
 from showme.service.daemon.robot_remote import RemoteRobot
+from showme.service.daemon.searches import MOVE_TIME_S, BackgroundSearches, SearchesFull
 from showme.service.sessions.checks import MAX_PAYLOAD_BYTES
 from showme.service.sessions.engine import TEACHER_GRACE_S, SessionEngine
 from showme.service.sessions.games import RegisteredGames
+from showme.service.sessions.games_hosted import SearchPending
 from showme.service.sessions.ports import RandomSessionIds
 from showme.service.sessions.questions import BOARD_GAMES
 from showme.service.sessions.writers import DaemonLease
@@ -44,8 +54,8 @@ log = logging.getLogger("dialogd")
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
 ROBOT_AT_BOOT_S = 5.0
 """How long a restarted dialogd waits for robotd before it takes up sessions on the board."""
-RENEW_S = 2.0
-"""How often the store lease is renewed and an absent robot looked for again."""
+RECHECK_S = 2.0
+"""How often an absent robot is looked for again."""
 
 
 COMMAND_OF = {
@@ -62,10 +72,6 @@ COMMAND_OF = {
     "JudgeClaim": "game-judge",
 }
 """Which of dialogd's keys takes each request (`schema/keys.py`)."""
-
-
-class PayloadTooLarge(ValueError):
-    """A message larger than dialogd reads: refused before it is parsed."""
 
 
 class BusPublisher:
@@ -85,36 +91,89 @@ class BusPublisher:
         self.bus.publish(self.bus.keys.events(event.learner, event.session_id, owner), event)
 
 
+@dataclass(frozen=True)
+class Parked:
+    """A command waiting for its learner's move search: the query to answer, and what to
+    apply once the move is found (the command itself, or `GetGame` after a commit)."""
+
+    query: Any
+    message: BaseModel
+    caller: str
+
+
+READS = (ListSessions, ReadStream)
+"""Commands answered even while their learner's move is searched: they only read."""
+
+
 class Dialogd:
     """The session engine behind Zenoh. Zenoh delivers queries on its own threads; they
-    only enqueue, and one worker applies them in order, so the engine has one writer and
-    robot requests are never made from inside a Zenoh callback."""
+    are weighed and counted in there (`admission.py`) and queued, and one worker applies
+    them in order, so the engine has one writer and robot requests are never made from
+    inside a Zenoh callback. The robot's move searches run in worker processes
+    (`searches.py`): a learner waits for its move, every other learner goes on."""
 
-    def __init__(self, bus: Bus, engine: SessionEngine, lease: DaemonLease) -> None:
-        self.bus, self.engine, self.lease = bus, engine, lease
+    def __init__(
+        self,
+        bus: Bus,
+        engine: SessionEngine,
+        lease: DaemonLease,
+        searches: BackgroundSearches | None = None,
+    ) -> None:
+        self.bus, self.engine, self.lease, self.searches = bus, engine, lease, searches
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
+        self.admission = Admission()
+        self.parked: dict[str, Parked] = {}
+        self.lost: str | None = None
+        """Why dialogd stopped serving (its lease was taken): it answers nothing more."""
 
     def on_query(self, query: Any) -> None:
-        self.inbox.put(("query", (query, time.perf_counter())))
+        size = 0 if query.payload is None else len(query.payload)
+        if size > MAX_PAYLOAD_BYTES:  # weighed before anything is queued or copied
+            message = f"the message is too large: {size} bytes; dialogd reads {MAX_PAYLOAD_BYTES}"
+            self._reply(query, ErrorReply(code="too_large", message=message))
+            return
+        caller = self.bus.keys.caller_of(str(query.key_expr))
+        refusal = self.admission.admit(caller, size)
+        if refusal is not None:
+            self._reply(query, ErrorReply(code="busy", message=refusal))
+            return
+        self.inbox.put(("query", (query, caller, size, time.perf_counter())))
 
     def run(self, stop: threading.Event) -> None:
         last_tick = time.monotonic()
-        while not stop.is_set():
+        while not stop.is_set() and self.lost is None:
             try:
                 kind, item = self.inbox.get(timeout=0.5)
             except queue.Empty:
                 kind, item = "idle", None
-            if kind == "robot":
-                self._robot_changed(bool(item))
-            elif kind == "teacher":
-                self._teacher_changed(*item)
-            elif kind == "query":
-                self._answer_query(*item)
-            self.engine.tick()
-            if time.monotonic() - last_tick > RENEW_S:
-                last_tick = time.monotonic()
-                self.lease.renew()
-                self._recheck_robot()
+            if self.lost is not None:
+                break
+            try:
+                self._act_on(kind, item)
+                self.engine.tick()
+                if time.monotonic() - last_tick > RECHECK_S:
+                    last_tick = time.monotonic()
+                    self._recheck_robot()
+            except Exception:  # the one worker must outlive a bug: it is all dialogd does
+                log.exception("dialogd's worker failed on a %s; it goes on", kind)
+
+    def _act_on(self, kind: str, item: Any) -> None:
+        if kind == "robot":
+            self._robot_changed(bool(item))
+        elif kind == "teacher":
+            self._teacher_changed(*item)
+        elif kind == "query":
+            self._answer_query(*item)
+        elif kind == "found":
+            self._take_up(item)
+
+    def move_found(self, learner: str) -> None:
+        """A search ended (on its pool's thread): the learner's command goes on in turn."""
+        self.inbox.put(("found", learner))
+
+    def lose_lease(self, why: str) -> None:
+        """Another process holds the store now: stop serving before anything more is done."""
+        self.lost = why
 
     def _robot_changed(self, up: bool) -> None:
         """Act on robotd's token coming or going, once it is confirmed: a router may
@@ -139,31 +198,64 @@ class Dialogd:
             log.info("robotd answers again")
             self.engine.robot_changed(True)
 
-    def _answer_query(self, query: Any, arrived: float) -> None:
-        payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
+    def _answer_query(self, query: Any, caller: str, size: int, arrived: float) -> None:
         try:
-            if len(payload) > MAX_PAYLOAD_BYTES:
-                raise PayloadTooLarge(f"{len(payload)} bytes; dialogd reads {MAX_PAYLOAD_BYTES}")
-            caller = self.bus.keys.caller_of(str(query.key_expr))
+            payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
             message = decode(payload)
             command = str(query.key_expr).rsplit("/", 1)[-1]
             if COMMAND_OF.get(message.type) != command:
                 raise WireError(f"a {message.type} is not sent to dialogd's {command!r} key")
-            received_ms = (time.perf_counter() - arrived) * 1e3
-            steps = self.engine.turn_steps
-            before = len(steps) if steps is not None else 0
-            reply = self.engine.handle(message, caller)
-            if steps is not None and len(steps) > before:
-                steps[-1]["receive_ms"] = received_ms
-        except PayloadTooLarge as error:
-            log.warning("too large a payload on %s: %s", query.key_expr, error)
-            reply = ErrorReply(code="too_large", message=f"the message is too large: {error}")
         except WireError as error:
             log.warning("malformed payload on %s: %s", query.key_expr, error)
-            reply = ErrorReply(code="malformed", message=str(error))
+            self._reply(query, ErrorReply(code="malformed", message=str(error)))
+            return
+        finally:
+            self.admission.done(caller, size)
+        busy = self._searching_for(message)
+        if busy is not None:
+            text = f"the robot is choosing its move for learner {busy!r}: ask again in a moment"
+            self._reply(query, ErrorReply(code="busy", message=text))
+            return
+        steps = self.engine.turn_steps
+        before = len(steps) if steps is not None else 0
+        self._apply(Parked(query, message, caller))
+        if steps is not None and len(steps) > before:
+            steps[-1]["receive_ms"] = (time.perf_counter() - arrived) * 1e3
+
+    def _searching_for(self, message: BaseModel) -> str | None:
+        """The learner `message` acts on, when its move is being searched."""
+        if not self.parked or isinstance(message, READS):
+            return None
+        learner = getattr(message, "learner", None)
+        session_id = getattr(message, "session_id", None)
+        if not isinstance(learner, str) and isinstance(session_id, str):
+            live = self.engine.live.get(session_id)
+            row = None if live else self.engine.store.session(session_id)
+            learner = live.state.learner if live else row.stream_id if row else None
+        return learner if isinstance(learner, str) and learner in self.parked else None
+
+    def _apply(self, work: Parked) -> None:
+        """Apply a command and answer it, or park it while its learner's move is searched."""
+        try:
+            reply: BaseModel = self.engine.handle(work.message, work.caller)
+        except SearchPending as pending:
+            again = work.message if pending.rerun else GetGame(learner=pending.learner)
+            self.parked[pending.learner] = Parked(work.query, again, work.caller)
+            return
+        except SearchesFull as error:
+            reply = ErrorReply(code="busy", message=f"{error}: ask again in a moment")
         except Exception as error:  # a bug answers as an error and dialogd goes on
-            log.exception("command on %s failed", query.key_expr)
+            log.exception("command on %s failed", work.query.key_expr)
             reply = ErrorReply(code="internal", message=f"{type(error).__name__}: {error}")
+        self._reply(work.query, reply)
+
+    def _take_up(self, learner: str) -> None:
+        work = self.parked.pop(learner, None)
+        if work is not None:
+            self._apply(work)
+
+    @staticmethod
+    def _reply(query: Any, reply: BaseModel) -> None:
         query.reply(query.key_expr, encode(reply))
         query.drop()
 
@@ -174,12 +266,14 @@ def bootstrap(
     no_robot: bool,
     teacher_grace_s: float = TEACHER_GRACE_S,
     games: RegisteredGames | None = None,
+    move_time_s: float = MOVE_TIME_S,
 ) -> Dialogd:
     """Wire everything, take up unfinished sessions, then open for business (queryables
     and the liveliness token last, so a teacher that sees dialogd finds its question)."""
     lease = DaemonLease(store)
     lease.renew()  # one dialogd per store: a second one stops here, in one line
     robot = None if no_robot else RemoteRobot(bus)
+    searches = BackgroundSearches(lambda learner: daemon.move_found(learner), move_time_s)
     engine = SessionEngine(
         store,
         robot=robot,
@@ -189,8 +283,9 @@ def bootstrap(
         holder=lease.holder,
         teacher_grace_s=teacher_grace_s,
         games=games or RegisteredGames(),
+        moves=searches,
     )
-    daemon = Dialogd(bus, engine, lease)
+    daemon = Dialogd(bus, engine, lease, searches)
     if robot is not None:
         alive_key = bus.keys.alive("robotd")
         waits = any(r.status != "finished" and r.game in BOARD_GAMES for r in store.sessions())
@@ -257,6 +352,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         "this only the shipped games (showme games) are taken",
     )
     parser.add_argument(
+        "--move-time",
+        type=float,
+        default=MOVE_TIME_S,
+        metavar="S",
+        help="seconds the robot may think over one move of a hosted game (default "
+        f"{MOVE_TIME_S:g}): its search stops at the deepest depth finished by then, and the "
+        "move records that depth (replay searches as deep). Other learners are served "
+        "meanwhile; the learner's own commands are refused as busy",
+    )
+    parser.add_argument(
         "--no-robot",
         action="store_true",
         help="run without robotd: demonstrations are taken as the teacher states them and "
@@ -275,30 +380,54 @@ def main(argv: Sequence[str] | None = None) -> int:
     store = open_store(url, synchronous="NORMAL" if args.synchronous == "normal" else "FULL")
     stop = threading.Event()
     daemon: Dialogd | None = None
+    keeper: LeaseKeeper | None = None
     try:
         games = RegisteredGames(tuple(d.resolve() for d in args.games_dir))
-        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace, games)
+        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace, games, args.move_time)
         if args.turn_profile:
             daemon.engine.turn_steps = []
+        keeper = LeaseKeeper(daemon.lease, _losing(daemon, stop))
+        keeper.start()
         worker = threading.Thread(target=daemon.run, args=(stop,), daemon=True)
         worker.start()
         log.info("ready (store %s, %s)", url, "no robot" if args.no_robot else "robotd")
-        wait_for_signal()
+        wait_for_signal(stop)
         stop.set()
+        if daemon.lost is not None:
+            bus.close()  # the queryables and the token go first: nobody waits on us
         worker.join(timeout=5)
     except LeaseHeldError as error:
         print(f"dialogd: {error}", file=sys.stderr)
         return 2
     finally:
+        if keeper is not None:
+            keeper.stop()
         if daemon is not None:
-            daemon.lease.release()
+            if daemon.searches is not None:
+                daemon.searches.close()
+            if daemon.lost is None:
+                daemon.lease.release()
             if args.turn_profile and daemon.engine.turn_steps is not None:
                 args.turn_profile.write_text(json.dumps(daemon.engine.turn_steps))
         bus.close()
         store.close()
         if scratch:
             scratch.cleanup()
+    if daemon is not None and daemon.lost is not None:
+        print(f"dialogd: stopped serving: {daemon.lost}", file=sys.stderr)
+        return 1
     return 0
+
+
+def _losing(daemon: Dialogd, stop: threading.Event) -> Callable[[str], None]:
+    """What the lease keeper calls when another process holds the store: no command is
+    applied from then on, and the main thread withdraws dialogd from the bus."""
+
+    def lost(why: str) -> None:
+        daemon.lose_lease(why)
+        stop.set()
+
+    return lost
 
 
 if __name__ == "__main__":

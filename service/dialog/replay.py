@@ -187,7 +187,7 @@ def _check_move(state: LearnerState, event: MovePlayed) -> Divergence | None:
     """A robot's move must be the one its search makes from the state (DESIGN section 7)."""
     if event.by != "robot":
         return None
-    cell, piece, give = robot_move(state)
+    cell, piece, give = robot_move(state, event.depth)
     rules = MoveRules(state.spec)
     chosen = event.cell if event.aimed is None else event.aimed
     expected = {"cell": chosen, "piece": event.piece, "give": event.give}

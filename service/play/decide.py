@@ -15,7 +15,7 @@ from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import GameInPlay, LearnerState
 from showme.service.play.learned import learned_predicate
 from showme.service.play.position import NO_PIECE, Move, MoveRules, Position
-from showme.service.play.search import Search
+from showme.service.play.search import Search, TimeUp
 
 
 def move_chooser(by: str, seed: int, index: int, ply: int) -> SeededDraws:
@@ -57,12 +57,22 @@ def board_of(rules: MoveRules, pos: Position) -> Board:
     return Board(rows=rules.spec.rows, cols=rules.spec.cols, cells=cells)
 
 
-def robot_move(state: LearnerState) -> Move:
-    """The move the robot makes next in its game in play."""
+def robot_move(state: LearnerState, depth: int | None = None) -> Move:
+    """The move the robot makes next in its game in play, searched `depth` plies deep
+    (None: the game's depth; a move recorded with a depth was cut short by time)."""
+    return robot_move_within(state, None, depth)[0]
+
+
+def robot_move_within(
+    state: LearnerState, time_up: TimeUp | None, depth: int | None = None
+) -> tuple[Move, int | None]:
+    """The robot's next move, and the depth it saw when `time_up` stopped the search
+    before the game's depth (None when it saw all of it)."""
     game = state.game_in_play
     if game is None:
         raise ValueError("the learner has no game in play")
     rules = MoveRules(state.spec)
     pos = position_of(rules, game)
-    search = Search(rules, learned_predicate(state, rules), game.depth)
-    return search.choose(pos, move_chooser("robot", game.seed, game.index, pos.ply))
+    search = Search(rules, learned_predicate(state, rules), depth or game.depth)
+    move = search.choose(pos, move_chooser("robot", game.seed, game.index, pos.ply), time_up)
+    return move, search.stats.depth if search.stats.cut else None

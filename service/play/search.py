@@ -14,7 +14,7 @@ move; a win found with more depth left (sooner) is worth more.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -24,6 +24,14 @@ from showme.service.play.predicate import WinPredicate
 WIN = 1_000_000
 _EXACT, _LOWER, _UPPER = 0, 1, 2
 _TABLE_LIMIT = 1 << 20
+_CHECK_EVERY = 2048
+"""Nodes searched between two looks at the time left (a look costs a clock read)."""
+TimeUp = Callable[[], bool]
+"""Whether the search must stop now: the edge passes a deadline, the pure core no clock."""
+
+
+class _OutOfTime(Exception):
+    """Unwinds a depth that time did not let finish."""
 
 
 class Chooser(Protocol):
@@ -36,6 +44,8 @@ class Chooser(Protocol):
 class SearchStats:
     nodes: int = 0
     depth: int = 0
+    cut: bool = False
+    """Time ran out before `Search.depth`: the move is the one `depth` plies deep."""
 
 
 @dataclass
@@ -47,6 +57,8 @@ class Search:
     depth: int
     table: dict[object, tuple[int, int, int, Move | None]] = field(default_factory=dict)
     stats: SearchStats = field(default_factory=SearchStats)
+    _time_up: TimeUp | None = field(default=None, init=False, repr=False)
+    _next_look: int = field(default=0, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._weights = {p: self.predicate.cell_weights(p) for p in self.rules.player_ids}
@@ -68,6 +80,10 @@ class Search:
     def value(self, pos: Position, depth: int, alpha: int, beta: int) -> int:
         """Negamax value of `pos` for the player to move, searched `depth` plies deep."""
         self.stats.nodes += 1
+        if self._time_up is not None and self.stats.nodes >= self._next_look:
+            self._next_look = self.stats.nodes + _CHECK_EVERY
+            if self._time_up():
+                raise _OutOfTime()
         moves = self.rules.moves(pos)
         if not moves:
             return 0
@@ -124,15 +140,26 @@ class Search:
         entry = self.table.get(self._key(pos))
         return entry[3] if entry else None
 
-    def choose(self, pos: Position, chooser: Chooser) -> Move:
+    def choose(self, pos: Position, chooser: Chooser, time_up: TimeUp | None = None) -> Move:
         """The best move at full depth; ties broken by `chooser`, so that two equal players
-        do not replay one game forever."""
+        do not replay one game forever. When `time_up` says so before the full depth, the
+        best move of the deepest depth finished (depth 1 always finishes), and
+        `stats.cut`: `Search` at `stats.depth` chooses that very move again (replay)."""
         # A table kept from earlier moves would hold deeper values and so search deeper
         # than `depth`: two players at equal depth must see equally far.
         self.table.clear()
+        self.stats.cut = False
         values: list[tuple[Move, int]] = []
         for depth in range(1, self.depth + 1):
-            values = self.root_values(pos, depth)
+            self._time_up, self._next_look = (time_up if values else None), 0
+            try:
+                found = self.root_values(pos, depth)
+            except _OutOfTime:
+                self.stats.cut = True
+                break
+            finally:
+                self._time_up = None
+            values = found
             self.stats.depth = depth
             if max(v for _, v in values) >= WIN:
                 break

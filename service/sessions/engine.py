@@ -56,7 +56,7 @@ from showme.service.dialog.policies import policy_named
 from showme.service.sessions import opening, presence, turns
 from showme.service.sessions.checks import ANY_GAME
 from showme.service.sessions.games import GameNames
-from showme.service.sessions.games_hosted import HostedGames
+from showme.service.sessions.games_hosted import HostedGames, RobotMoves
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.live import REASONS, Live, info_of_row
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
@@ -81,6 +81,7 @@ class SessionEngine:
         holder: str = "",
         teacher_grace_s: float = TEACHER_GRACE_S,
         games: GameNames = ANY_GAME,
+        moves: RobotMoves | None = None,
     ) -> None:
         self.store, self.robot, self.publisher = store, robot, publisher
         self.games = games
@@ -96,7 +97,8 @@ class SessionEngine:
         """Where each answered turn's step times go, when someone measures them."""
         self._outbox: list[tuple[str, str, int, tuple[Event, ...]]] = []
         """(owner, learner, version before, events) of each commit not yet published."""
-        self.hosted = HostedGames(self)
+        self.hosted = HostedGames(self, moves)
+        """Games against the robot; `moves` searches its moves (default: in this thread)."""
 
     def handle(self, message: BaseModel, caller: str = DEFAULT_IDENTITY) -> BaseModel:
         """Apply one command from `caller`; committed events go out after its question."""

@@ -25,7 +25,7 @@ from __future__ import annotations
 import weakref
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, Protocol
 
 from pydantic import BaseModel
 
@@ -44,7 +44,13 @@ from showme.schema.wire import (
     StartGame,
 )
 from showme.service.knowledge.learner import GameInPlay, LearnerState
-from showme.service.play.decide import board_of, move_of, next_game, position_of, robot_move
+from showme.service.play.decide import (
+    board_of,
+    move_of,
+    next_game,
+    position_of,
+    robot_move_within,
+)
 from showme.service.play.learned import learned_predicate
 from showme.service.play.position import NO_PIECE, Move, MoveRules, Position
 from showme.service.sessions.checks import game_refusal, legal_move, line_problem
@@ -52,6 +58,33 @@ from showme.service.sessions.learners import commit, load_learner
 
 if TYPE_CHECKING:
     from showme.service.sessions.engine import SessionEngine
+
+
+class RobotMoves(Protocol):
+    """Where the robot's next move is searched: here and now (`InlineMoves`), or away
+    from the command path (dialogd's searches, `service/daemon/searches.py`)."""
+
+    def move(self, state: LearnerState) -> tuple[Move, int | None] | None:
+        """The robot's move in `state` and the depth it saw when time cut it short; None
+        while it is being searched (the command is taken up again when it is found)."""
+        ...
+
+
+class InlineMoves:
+    """The search in the caller's thread, to the game's full depth."""
+
+    def move(self, state: LearnerState) -> tuple[Move, int | None]:
+        return robot_move_within(state, None)
+
+
+class SearchPending(Exception):
+    """The robot's move is being searched: nothing more was done. `rerun`: nothing was
+    committed for the command either, so it is applied again once the move is found;
+    otherwise the game is read again (`GetGame`), as it stands after what was committed."""
+
+    def __init__(self, learner: str, rerun: bool) -> None:
+        super().__init__(f"the robot is choosing its move for {learner!r}")
+        self.learner, self.rerun = learner, rerun
 
 
 @dataclass(frozen=True)
@@ -78,12 +111,18 @@ def _cells(cells: Sequence[int]) -> str:
 
 
 class HostedGames:
-    def __init__(self, engine: SessionEngine) -> None:
+    def __init__(self, engine: SessionEngine, moves: RobotMoves | None = None) -> None:
         # The engine holds its hosted games; they hold it back weakly, so that an engine
         # nobody holds any more (one per in-process session: eval, replay, benches) is
         # freed at once with its store and events, not left to the cycle collector.
         self._engine = weakref.ref(engine)
         self.held: dict[str, _Held] = {}
+        self.moves = moves or InlineMoves()
+        self._found: dict[str, tuple[int, Move, int | None]] = {}
+        """Per learner, the robot's move found at a stream version: asked for its verdict
+        and then played, it is searched once."""
+        self._began: dict[str, int] = {}
+        """Per learner, the stream version the command being applied began at."""
 
     @property
     def engine(self) -> SessionEngine:
@@ -114,6 +153,7 @@ class HostedGames:
         if engine.held_elsewhere(learner):
             return ErrorReply(code="conflict", message=f"learner {learner!r} is busy elsewhere")
         state = load_learner(engine.store, learner)
+        self._began[learner] = state.version
         if not state.game:
             return ErrorReply(code="no_game", message=f"no learner {learner!r}: teach it first")
         if state.status == "running":
@@ -230,10 +270,22 @@ class HostedGames:
         pos = position_of(rules, game)
         if pos.to_move != game.robot_player or not rules.moves(pos):
             return None
-        move = robot_move(state)
+        move, depth = self._robot_move(state)
         after = rules.play(pos, move)
         cells = learned_predicate(state, rules).completed_cells(after, pos.to_move, move[0])
-        return _played(rules, game, pos.ply, pos.to_move, "robot", move), cells
+        played = _played(rules, game, pos.ply, pos.to_move, "robot", move)
+        return played.model_copy(update={"depth": depth}) if depth else played, cells
+
+    def _robot_move(self, state: LearnerState) -> tuple[Move, int | None]:
+        found = self._found.get(state.learner)
+        if found is not None and found[0] == state.version:
+            return found[1], found[2]
+        searched = self.moves.move(state)
+        if searched is None:
+            rerun = self._began.get(state.learner) == state.version
+            raise SearchPending(state.learner, rerun)
+        self._found[state.learner] = (state.version, *searched)
+        return searched
 
     def _advance(self, state: LearnerState) -> GameView:
         """Play the robot's moves until the teacher is asked something, or the game ends."""
@@ -295,6 +347,7 @@ class HostedGames:
             lesson=lesson,
         )
         self.held.pop(state.learner, None)
+        self._found.pop(state.learner, None)
         self._commit(state, [*moves, ended])
         return _view(state, "over").model_copy(
             update={

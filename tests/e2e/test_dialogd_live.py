@@ -1,0 +1,91 @@
+"""dialogd stays live while the robot thinks (real dialogd, Zenoh loopback, a real SQLite
+file): a Connect Four move searched 12 plies deep (about 40 s in full) runs off the command
+path with a time limit, another learner's commands are answered meanwhile, the searching
+learner's own are refused as `busy`, and the move that time cut short replays exactly."""
+
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+
+from showme.bus import Bus, BusError, wait_alive
+from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.schema.events import MovePlayed
+from showme.schema.wire import (
+    GameView,
+    GetGame,
+    GetPending,
+    ListSessions,
+    PendingQuestion,
+    SessionInfo,
+    SessionList,
+    StartGame,
+    StartSession,
+)
+from showme.service.sessions.ports import CountingSessionIds
+from showme.service.store import open_store
+from tests.e2e.conftest import Processes, export_and_replay, until
+
+MOVE_TIME_S = 6.0
+PROMPT_S = 2.0
+"""What 'at once' means on a loaded two-core machine (the search alone took 40 s before)."""
+
+
+def _two_learners(db: Path) -> None:
+    store = open_store(f"sqlite:///{db}")
+    try:
+        for learner in ("ada", "bob"):
+            run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, learner=learner,
+                        store=store, ids=CountingSessionIds(f"{learner}.s"))  # fmt: skip
+    finally:
+        store.close()
+
+
+def _timed(call: object) -> float:
+    began = time.monotonic()
+    assert callable(call)
+    call()
+    return time.monotonic() - began
+
+
+def test_a_long_search_holds_up_nobody_else(procs: Processes, client: Bus, tmp_path: Path) -> None:
+    db_file = tmp_path / "events.db"
+    _two_learners(db_file)
+    db = f"sqlite:///{db_file}"
+    procs.dialogd("--no-robot", "--db", db, "--move-time", str(MOVE_TIME_S))
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    replies: list[object] = []
+
+    def start_game() -> None:
+        start = StartGame(learner="ada", depth=12)
+        replies.append(client.expect(client.keys.dialogd("game-start"), start, GameView, 60))
+
+    began = time.monotonic()
+    game = threading.Thread(target=start_game)
+    game.start()
+    time.sleep(1.0)  # the robot thinks over its first move
+    listed = _timed(
+        lambda: client.expect(client.keys.dialogd("list"), ListSessions(learner="bob"), SessionList)
+    )
+    assert listed < PROMPT_S, f"ListSessions waited {listed:.1f} s behind another's search"
+    opening = StartSession(learner="bob", policy="best", seed=1)
+    info = client.expect(client.keys.dialogd("start"), opening, SessionInfo)
+    pending = GetPending(session_id=info.session_id)
+    asked = _timed(lambda: client.expect(client.keys.dialogd("pending"), pending, PendingQuestion))
+    assert asked < PROMPT_S
+    try:
+        client.request(client.keys.dialogd("game"), GetGame(learner="ada"))
+        raise AssertionError("a command of the searching learner was applied during its search")
+    except BusError as error:
+        assert error.reply is not None and error.reply.code == "busy", error
+    assert time.monotonic() - began < MOVE_TIME_S, "the checks above ran after the search"
+    game.join(timeout=60)
+    view = replies[0]
+    assert isinstance(view, GameView) and view.waiting == "move"
+    (robot,) = [m for m in view.moves if isinstance(m, MovePlayed) and m.by == "robot"]
+    assert robot.depth is not None and robot.depth < 12  # time cut it short, and says so
+    took = time.monotonic() - began
+    assert MOVE_TIME_S - 1 < took < MOVE_TIME_S + 10, f"the search took {took:.1f} s"
+    until(lambda: client.expect(client.keys.dialogd("game"), GetGame(learner="ada"), GameView))
+    export_and_replay(db, "ada", tmp_path)  # the cut move is the one its depth makes

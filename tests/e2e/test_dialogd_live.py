@@ -1,13 +1,17 @@
 """dialogd stays live while the robot thinks (real dialogd, Zenoh loopback, a real SQLite
 file): a Connect Four move searched 12 plies deep (about 40 s in full) runs off the command
 path with a time limit, another learner's commands are answered meanwhile, the searching
-learner's own are refused as `busy`, and the move that time cut short replays exactly."""
+learner's own are refused as `busy`, and the move that time cut short replays exactly.
+A dialogd whose store lease is taken stops serving at once."""
 
 from __future__ import annotations
 
 import threading
 import time
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
+
+from sqlalchemy import update
 
 from showme.bus import Bus, BusError, wait_alive
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
@@ -25,6 +29,8 @@ from showme.schema.wire import (
 )
 from showme.service.sessions.ports import CountingSessionIds
 from showme.service.store import open_store
+from showme.service.store import tables as t
+from showme.service.store.leases import DAEMON_LEASE
 from tests.e2e.conftest import Processes, export_and_replay, until
 
 MOVE_TIME_S = 6.0
@@ -89,3 +95,27 @@ def test_a_long_search_holds_up_nobody_else(procs: Processes, client: Bus, tmp_p
     assert MOVE_TIME_S - 1 < took < MOVE_TIME_S + 10, f"the search took {took:.1f} s"
     until(lambda: client.expect(client.keys.dialogd("game"), GetGame(learner="ada"), GameView))
     export_and_replay(db, "ada", tmp_path)  # the cut move is the one its depth makes
+
+
+def test_a_dialogd_that_loses_its_lease_stops_serving_at_once(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    """Another host's dialogd took the store (the lease is renewed on its own thread, so
+    only a stalled process ever loses it): this one withdraws and exits, in one line."""
+    db = f"sqlite:///{tmp_path / 'taken.db'}"
+    dialogd = procs.dialogd("--no-robot", "--db", db)
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    store = open_store(db)
+    try:
+        later = datetime.now(UTC) + timedelta(seconds=60)
+        with store.engine.begin() as conn:  # type: ignore[attr-defined]
+            taken = update(t.leases).where(t.leases.c.name == DAEMON_LEASE)
+            conn.execute(taken.values(holder="dialogd@elsewhere:1:abcdef", expires_at=later))
+    finally:
+        store.close()
+    code = dialogd.wait(timeout=15)
+    assert code == 1
+    assert not client.is_alive(client.keys.alive("dialogd"), timeout=1.0)
+    lines = (tmp_path / "dialogd.log").read_text().strip().splitlines()
+    assert lines[-1].startswith("dialogd: stopped serving: ") and "elsewhere" in lines[-1]
+    assert not any("Traceback" in line for line in lines)

@@ -92,6 +92,12 @@ class BackgroundSearches:
         return ProcessPoolExecutor(max_workers=SEARCH_WORKERS, mp_context=context)
 
     def close(self) -> None:
-        """Stop taking searches; a running one ends within its time limit."""
-        if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
+        """Stop the searches: dialogd answers none of them any more, so nothing is lost."""
+        if self._pool is None:
+            return
+        # The pool would wait for a running search at exit (up to its time limit), and the
+        # executor has no public way to end a worker: its processes are ended here.
+        workers = list(self._pool._processes.values())
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        for worker in workers:
+            worker.terminate()

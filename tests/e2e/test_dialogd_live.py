@@ -26,6 +26,7 @@ from showme.schema.wire import (
     SessionList,
     StartGame,
     StartSession,
+    decode,
 )
 from showme.service.sessions.ports import CountingSessionIds
 from showme.service.store import open_store
@@ -48,6 +49,15 @@ def _two_learners(db: Path) -> None:
         store.close()
 
 
+def _start_game(client: Bus, replies: list[object]) -> None:
+    """ada's next game at depth 12, whose first move is the robot's; its reply kept."""
+    start = StartGame(learner="ada", depth=12)
+    try:
+        replies.append(client.expect(client.keys.dialogd("game-start"), start, GameView, 60))
+    except BusError as error:
+        replies.append(error)
+
+
 def _timed(call: object) -> float:
     began = time.monotonic()
     assert callable(call)
@@ -62,13 +72,8 @@ def test_a_long_search_holds_up_nobody_else(procs: Processes, client: Bus, tmp_p
     procs.dialogd("--no-robot", "--db", db, "--move-time", str(MOVE_TIME_S))
     assert wait_alive(client, client.keys.alive("dialogd"), 20)
     replies: list[object] = []
-
-    def start_game() -> None:
-        start = StartGame(learner="ada", depth=12)
-        replies.append(client.expect(client.keys.dialogd("game-start"), start, GameView, 60))
-
     began = time.monotonic()
-    game = threading.Thread(target=start_game)
+    game = threading.Thread(target=_start_game, args=(client, replies))
     game.start()
     time.sleep(1.0)  # the robot thinks over its first move
     listed = _timed(
@@ -119,3 +124,41 @@ def test_a_dialogd_that_loses_its_lease_stops_serving_at_once(
     lines = (tmp_path / "dialogd.log").read_text().strip().splitlines()
     assert lines[-1].startswith("dialogd: stopped serving: ") and "elsewhere" in lines[-1]
     assert not any("Traceback" in line for line in lines)
+
+
+def _rss_mib(pid: int) -> float:
+    status = Path(f"/proc/{pid}/status").read_text()
+    return int(next(x for x in status.splitlines() if x.startswith("VmRSS:")).split()[1]) / 1024
+
+
+def test_a_flood_of_large_queries_is_refused_before_it_is_queued(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    """300 queries of 1 MiB while the robot thinks: each is refused `too_large` at once,
+    and dialogd's memory stays where it was (they queued behind the search before)."""
+    db_file = tmp_path / "events.db"
+    _two_learners(db_file)
+    dialogd = procs.dialogd("--no-robot", "--db", f"sqlite:///{db_file}", "--move-time", "20")
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    threading.Thread(target=_start_game, args=(client, []), daemon=True).start()
+    time.sleep(1.0)
+    before = _rss_mib(dialogd.pid)
+    payload = b"x" * (1 << 20)
+    codes: list[str] = []
+
+    def send() -> None:
+        for reply in client.session.get(client.keys.dialogd("list"), payload=payload, timeout=15):
+            answer = decode(bytes(reply.ok.payload.to_bytes())) if reply.ok else None
+            codes.append(getattr(answer, "code", "no reply"))
+
+    senders = [threading.Thread(target=send) for _ in range(300)]
+    began = time.monotonic()
+    for sender in senders:
+        sender.start()
+    peak = before
+    while any(s.is_alive() for s in senders):
+        peak = max(peak, _rss_mib(dialogd.pid))
+        time.sleep(0.05)
+    assert codes == ["too_large"] * 300
+    assert time.monotonic() - began < 15, "the refusals waited for the search"
+    assert peak - before < 100, f"dialogd grew from {before:.0f} to {peak:.0f} MiB"

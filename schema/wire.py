@@ -21,10 +21,16 @@ WIRE_VERSION = 1
 SessionState = Literal["running", "paused", "finished", "new"]
 
 
+Seed = Annotated[int, Field(ge=-(2**63), le=2**63 - 1)]
+"""A seed is a 64-bit integer (a longer one only costs the draws' hashing time)."""
+
+
 class _Wire(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    schema_version: int = WIRE_VERSION
+    schema_version: int = Field(
+        default=WIRE_VERSION, ge=1, le=WIRE_VERSION, description="the wire's version this speaks"
+    )
 
 
 # --- session commands (queryables of dialogd) -------------------------------------------
@@ -37,7 +43,7 @@ class SessionParams(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    p_u: float = Field(default=1.0, gt=0.0, le=1.0)
+    p_u: float = Field(default=1.0, ge=0.01, le=1.0)
     max_turns: int | None = Field(default=None, ge=1)
     noise: float = Field(default=0.0, ge=0.0, le=1.0)
 
@@ -56,7 +62,7 @@ class StartSession(_Wire):
     policy: str = Field(
         default="best", description="best, semi-random, visual, scripted or learned"
     )
-    seed: int = 0
+    seed: Seed = 0
     params: dict[str, Any] = Field(
         default={}, description="SessionParams: p_u, max_turns, noise (at most 4 KiB)"
     )
@@ -82,7 +88,7 @@ class ListSessions(_Wire):
 class PauseSession(_Wire):
     type: Literal["PauseSession"] = "PauseSession"
     session_id: str
-    reason: str = "the teacher paused"
+    reason: str = Field(default="the teacher paused", max_length=200)
 
 
 class GetPending(_Wire):
@@ -216,7 +222,7 @@ class StartGame(_Wire):
     learner: str
     game: str = Field(default="connect4", description="the game the learner learned")
     depth: int = Field(default=4, ge=1, le=12, description="plies the robot's search sees")
-    seed: int = 0
+    seed: Seed = 0
     opponent: str = Field(default="terminal", description="who plays the robot (recorded, <= 64)")
 
 

@@ -8,9 +8,11 @@ the README's wire table.
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Sequence
+from typing import Any
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from showme.schema.game import UnknownGameError, game_spec
 from showme.schema.game_file import GameFileError
@@ -39,6 +41,49 @@ def one_line(error: ValidationError) -> str:
 def name_refusal(kind: str, name: str) -> ErrorReply | None:
     problem = name_problem(name)
     return ErrorReply(code="bad_name", message=f"{kind} {problem}") if problem else None
+
+
+IDS = ("learner", "session_id", "correlation_id")
+"""The fields of a command that name something: every one must follow the name rule,
+whatever the command (they become key chunks, and they are echoed in replies)."""
+CONTROL = re.compile("[\x00-\x1f\x7f-\x9f\u202a-\u202e\u2066-\u2069]")
+"""Characters that move a terminal's cursor, clear it, or turn text around (C0, DEL, C1
+and the bidirectional overrides): refused in every text a command carries, since a text
+is stored and later printed to somebody's terminal."""
+
+
+def command_refusal(m: BaseModel) -> ErrorReply | None:
+    """Why a command cannot be taken whatever it is (None: it can): an id that breaks the
+    name rule, or a control character in any of its texts."""
+    for field in IDS:
+        value = getattr(m, field, None)
+        if isinstance(value, str) and (refusal := name_refusal(field, value)):
+            return refusal
+    where = _control_in(m.model_dump(), "")
+    if where is not None:
+        return ErrorReply(code="bad_text", message=f"{where}: control characters are not taken")
+    return None
+
+
+def _control_in(value: Any, where: str) -> str | None:
+    """The first place in `value` (as `field.field[index]`) holding a control character."""
+    if isinstance(value, str):
+        found = CONTROL.search(value)
+        if found is None:
+            return None
+        return f"{where or 'text'} (U+{ord(found.group()):04X} at {found.start()})"
+    if isinstance(value, dict):
+        items: Any = value.items()
+    elif isinstance(value, list | tuple):
+        items = ((f"[{i}]", v) for i, v in enumerate(value))
+    else:
+        return None
+    for key, inner in items:
+        joined = f"{where}{key}" if str(key).startswith("[") else f"{where}.{key}".lstrip(".")
+        found_at = _control_in(inner, joined)
+        if found_at is not None:
+            return found_at
+    return None
 
 
 def start_refusal(m: StartSession, games: GameNames = ANY_GAME) -> ErrorReply | None:

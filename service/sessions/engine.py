@@ -54,7 +54,7 @@ from showme.schema.wire import (
 from showme.service.dialog.manager import decide_next_question
 from showme.service.dialog.policies import policy_named
 from showme.service.sessions import opening, presence, turns
-from showme.service.sessions.checks import ANY_GAME
+from showme.service.sessions.checks import ANY_GAME, command_refusal
 from showme.service.sessions.games import GameNames
 from showme.service.sessions.games_hosted import HostedGames, RobotMoves
 from showme.service.sessions.learners import commit, load_learner
@@ -116,6 +116,9 @@ class SessionEngine:
         if handler is None:
             kind = getattr(message, "type", type(message).__name__)
             return ErrorReply(code="malformed", message=f"dialogd does not take {kind}")
+        refusal = command_refusal(message)
+        if refusal is not None:
+            return refusal
         try:
             return handler(message, caller)
         finally:

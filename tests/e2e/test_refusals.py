@@ -31,6 +31,7 @@ from showme.schema.wire import (
     SessionList,
     decode,
 )
+from showme.service.sessions.checks import CONTROL
 from showme.service.store import open_store
 
 
@@ -103,6 +104,65 @@ def test_bad_starts_are_refused_before_anything_is_written(
     assert until(lambda: wait_alive(client, client.keys.alive("dialogd"), 5) or None)
     info = decode_info(_send(client, "start", _start("g1", game="tictactoe")))
     assert info.status == "running"
+
+
+def test_no_text_that_could_hurt_a_terminal_is_taken(
+    procs: Processes, client: Bus, db: str
+) -> None:
+    """Control characters in any text, ids that break the name rule on every command,
+    seeds, p_u and wire versions out of range: each refused, nothing written or echoed."""
+    procs.dialogd("--no-robot", "--db", db)
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    info = decode_info(_send(client, "start", _start("t1", game="tictactoe")))
+    cases: list[tuple[str, dict[str, Any], str]] = [
+        (
+            "pause",
+            {"type": "PauseSession", "session_id": info.session_id, "reason": "\x1b[2Jgone"},
+            "bad_text",
+        ),
+        (
+            "pause",
+            {"type": "PauseSession", "session_id": info.session_id, "reason": "a\u202eb"},
+            "bad_text",
+        ),
+        (
+            "pause",
+            {"type": "PauseSession", "session_id": info.session_id, "reason": "r" * 201},
+            "malformed",
+        ),
+        ("start", _start("t2", teacher="sim\r\n"), "bad_text"),
+        ("start", _start("t2", game="tic\x07tactoe"), "bad_text"),
+        (
+            "game-start",
+            {"type": "StartGame", "learner": "t1", "opponent": "\x1b]0;x\x07"},
+            "bad_text",
+        ),
+        ("pause", {"type": "PauseSession", "session_id": "x\nINJECTED"}, "bad_name"),
+        ("pending", {"type": "GetPending", "session_id": "x\n"}, "bad_name"),
+        ("list", {"type": "ListSessions", "learner": "a/b"}, "bad_name"),
+        ("stream", {"type": "ReadStream", "learner": "*"}, "bad_name"),
+        ("resume", {"type": "ResumeSession", "learner": "x y"}, "bad_name"),
+        (
+            "answer",
+            {
+                "type": "AnswerQuestion",
+                "session_id": info.session_id,
+                "correlation_id": "c\n",
+                "answer": {"type": "TeacherStart"},
+            },
+            "bad_name",
+        ),
+        ("start", _start("t2", params={"p_u": 5e-324}), "bad_params"),
+        ("start", _start("t2", seed=10**30), "malformed"),
+        ("game-start", {"type": "StartGame", "learner": "t1", "seed": -(10**30)}, "malformed"),
+        ("list", {"type": "ListSessions", "schema_version": -1}, "malformed"),
+        ("list", {"type": "ListSessions", "schema_version": 2}, "malformed"),
+    ]
+    for command, payload, code in cases:
+        message = _refused(client, command, payload, code)
+        assert not CONTROL.search(message), (payload, message)
+    listed = _send(client, "list", ListSessions(learner="t1").model_dump())
+    assert isinstance(listed, SessionList) and [s.status for s in listed.sessions] == ["running"]
 
 
 def decode_info(reply: Any) -> SessionInfo:

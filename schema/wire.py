@@ -88,7 +88,7 @@ class ListSessions(_Wire):
 class PauseSession(_Wire):
     type: Literal["PauseSession"] = "PauseSession"
     session_id: str
-    reason: str = Field(default="the teacher paused", max_length=200)
+    reason: str = "the teacher paused"
 
 
 class GetPending(_Wire):

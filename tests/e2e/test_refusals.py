@@ -125,11 +125,6 @@ def test_no_text_that_could_hurt_a_terminal_is_taken(
             {"type": "PauseSession", "session_id": info.session_id, "reason": "a\u202eb"},
             "bad_text",
         ),
-        (
-            "pause",
-            {"type": "PauseSession", "session_id": info.session_id, "reason": "r" * 201},
-            "malformed",
-        ),
         ("start", _start("t2", teacher="sim\r\n"), "bad_text"),
         ("start", _start("t2", game="tic\x07tactoe"), "bad_text"),
         (

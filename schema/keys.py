@@ -10,9 +10,10 @@ on. Layout (with the default prefix):
 
     showme/dialogd/<identity>/{start,resume,list,pause,pending,answer,stream}  dialogd's queryables
     showme/dialogd/<identity>/{game-start,game,game-move,game-judge}          its hosted games
+    showme/dialogd/<identity>/place                   a teacher's disc on the robot's board
     showme/session/<owner>/<session>/{question,status}                         published per session
     showme/events/<owner>/<learner>/<session>                                  committed events
-    showme/robot/{observe,place,render,reset}                                  robotd's queryables
+    showme/robot/{observe,place,render,reset}                  robotd's queryables (dialogd's only)
     showme/alive/{dialogd,robotd}                                              the daemons' tokens
     showme/alive/teacher/<identity>/<session>/<zid>                            a teacher's token
 
@@ -29,7 +30,7 @@ DEFAULT_PREFIX = "showme"
 DEFAULT_IDENTITY = "local"
 SESSION_COMMANDS = (
     "start", "resume", "list", "pause", "pending", "answer", "stream",
-    "game-start", "game", "game-move", "game-judge",
+    "game-start", "game", "game-move", "game-judge", "place",
 )  # fmt: skip
 ROBOT_SERVICES = ("observe", "place", "render", "reset")
 NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]{0,63}")

@@ -137,7 +137,7 @@ class AskQuestion(_Wire):
     """One question to the teacher, published on `showme/session/<owner>/<session>/question`
     and returned by GetPending. Answer it with AnswerQuestion under its `correlation_id`.
     `robot_observes`: set the demonstration up on the robot's board (Place on
-    `showme/robot/place`), then answer; the robot reads it with its camera."""
+    `showme/dialogd/<you>/place`), then answer; the robot reads it with its camera."""
 
     type: Literal["AskQuestion"] = "AskQuestion"
     correlation_id: str

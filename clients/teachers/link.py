@@ -94,7 +94,7 @@ def place_demonstration(bus: Bus, board: Board, question: str) -> None:
         piece = board.top(cell)
         if piece:
             bus.expect(
-                bus.keys.robot("place"),
+                bus.keys.dialogd("place"),  # dialogd lends the board to one set-up at a time
                 Place(column=cell % board.cols, piece=piece, by="hand", board_for=setup),
                 Placed,
             )

@@ -70,6 +70,7 @@ COMMAND_OF = {
     "GetGame": "game",
     "PlayMove": "game-move",
     "JudgeClaim": "game-judge",
+    "Place": "place",
 }
 """Which of dialogd's keys takes each request (`schema/keys.py`)."""
 

@@ -44,6 +44,7 @@ from showme.schema.wire import (
     GetPending,
     ListSessions,
     PauseSession,
+    Place,
     ReadStream,
     ResumeSession,
     SessionList,
@@ -53,7 +54,7 @@ from showme.schema.wire import (
 )
 from showme.service.dialog.manager import decide_next_question
 from showme.service.dialog.policies import policy_named
-from showme.service.sessions import opening, presence, turns
+from showme.service.sessions import board, opening, presence, turns
 from showme.service.sessions.checks import ANY_GAME, command_refusal
 from showme.service.sessions.games import GameNames
 from showme.service.sessions.games_hosted import HostedGames, RobotMoves
@@ -97,6 +98,8 @@ class SessionEngine:
         """Where each answered turn's step times go, when someone measures them."""
         self._outbox: list[tuple[str, str, int, tuple[Event, ...]]] = []
         """(owner, learner, version before, events) of each commit not yet published."""
+        self.board = board.BoardLoan()
+        """Which question's demonstration the robot's board is lent to (`board.py`)."""
         self.hosted = HostedGames(self, moves)
         """Games against the robot; `moves` searches its moves (default: in this thread)."""
 
@@ -110,6 +113,7 @@ class SessionEngine:
             AnswerQuestion: self.answer,
             ListSessions: self.list,
             ReadStream: self.read_stream,
+            Place: self.place,
             **self.hosted.handlers(),
         }
         handler = handlers.get(type(message))
@@ -272,6 +276,9 @@ class SessionEngine:
 
     def pause(self, m: PauseSession, caller: str) -> BaseModel:
         return opening.pause(self, m, caller)
+
+    def place(self, m: Place, caller: str) -> BaseModel:
+        return board.place(self, m, caller)
 
     def pending(self, m: GetPending, caller: str) -> BaseModel:
         return turns.pending(self, m, caller)

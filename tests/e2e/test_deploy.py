@@ -33,19 +33,24 @@ from showme.schema.keys import Keys
 from showme.schema.wire import (
     Observe,
     Place,
+    Reset,
 )
 
 
 @NEEDS_OPENSSL
-def test_acl_refuses_a_teacher_the_robots_camera(procs: Processes, tmp_path: Path) -> None:
+def test_acl_refuses_a_teacher_the_robots_camera_and_board(
+    procs: Processes, tmp_path: Path
+) -> None:
     config = deployment_configs(tmp_path, procs.port)
     start_all(procs, config)
     teacher = bus_as(config, "teacher-ada")
     try:
         assert wait_alive(teacher, teacher.keys.alive("robotd"), 20)
-        assert teacher.request(teacher.keys.robot("place"), Place(column=0, piece="Y"))
-        # a teacher may not look through the robot's camera
+        # a teacher may neither look through the robot's camera nor command its board: the
+        # hand goes through dialogd, which lends the board to one demonstration at a time
         assert refused_by_acl(teacher, teacher.keys.robot("observe"), Observe())
+        assert refused_by_acl(teacher, teacher.keys.robot("place"), Place(column=0, piece="Y"))
+        assert refused_by_acl(teacher, teacher.keys.robot("reset"), Reset())
     finally:
         teacher.close()
 

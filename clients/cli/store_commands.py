@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from showme.clients.presentation.display import print_transcript
@@ -18,6 +19,7 @@ from showme.schema.game import game_spec
 from showme.service.dialog.replay import check_log
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.report import belief_report
+from showme.service.sessions.checks import CONTROL
 from showme.service.sessions.learners import load_learner
 from showme.service.sessions.writers import refuse_if_served
 from showme.service.store import open_store, resolve_db_url, upgrade_database
@@ -45,19 +47,17 @@ def cmd_sessions(args: argparse.Namespace) -> int:
     for column in (*columns, "reason"):
         table.add_column(column, no_wrap=column != "reason")
     for r in rows:
-        table.add_row(
-            r.session_id,
-            r.learner,
-            owners[r.stream_id],
-            r.game,
-            r.policy,
-            r.status,
-            str(r.turns),
-            r.started_at.strftime("%Y-%m-%d %H:%M:%S"),
-            r.reason or "",
-        )
+        cells = (r.session_id, r.learner, owners[r.stream_id], r.game, r.policy, r.status)
+        started = r.started_at.strftime("%Y-%m-%d %H:%M:%S")
+        table.add_row(*map(_shown, (*cells, str(r.turns), started, r.reason or "")))
     Console(width=max(140, Console().width)).print(table)
     return 0
+
+
+def _shown(text: str) -> str:
+    """A stored text as a terminal can show it harmlessly: control characters written as
+    escapes (a store may hold an imported log dialogd never checked), markup as text."""
+    return escape(CONTROL.sub(lambda found: found.group().encode("unicode_escape").decode(), text))
 
 
 def _summary(row: Any) -> dict[str, Any]:

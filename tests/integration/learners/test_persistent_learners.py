@@ -9,6 +9,7 @@ from showme.clients.cli import main
 from showme.clients.cli.learners import teach_learner
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.sessions import local_engine, run_session
+from showme.schema.events import SessionPaused, SessionStarted
 from showme.schema.keys import DEFAULT_IDENTITY
 from showme.schema.wire import SessionInfo, StartSession
 from showme.service.knowledge.learner import replay
@@ -127,3 +128,20 @@ def test_sessions_says_whose_each_learner_is(
     assert main(["sessions", "--db", db]) == 0
     table = capsys.readouterr().out
     assert "owner" in table and "teacher-ada" in table and DEFAULT_IDENTITY == "local"
+
+
+def test_sessions_shows_a_stored_reason_harmlessly(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A reason that reached the store unchecked (an imported log) cannot clear the
+    terminal or restyle the table of `showme sessions`."""
+    db = f"sqlite:///{tmp_path / 'raw.db'}"
+    store = open_store(db)
+    started = SessionStarted(session_id="s1", learner="raw", game="connect4", policy="best", seed=0)
+    paused = SessionPaused(session_id="s1", reason="\x1b[2J\x1b[Hgone [blink]away")
+    store.append("raw", 0, [started, paused])
+    store.close()
+    assert main(["sessions", "--db", db]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out
+    assert "\\x1b[2J" in out and "[blink]away" in out

@@ -36,6 +36,12 @@ class _Wire(BaseModel):
 # --- session commands (queryables of dialogd) -------------------------------------------
 
 
+P_U_LEAST = 1e-6
+"""The least confidence an answer may carry: below it an answer moves no belief a session
+could see (the store's bench teaches with 5e-5 for streams that never converge), and the
+smallest floats are subnormal."""
+
+
 class SessionParams(BaseModel):
     """The knobs of one session, as `StartSession.params` carries them. `p_u` is the
     paper's confidence in each answer (eq. 2); `max_turns` caps the question exchanges;
@@ -43,7 +49,7 @@ class SessionParams(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    p_u: float = Field(default=1.0, ge=0.01, le=1.0)
+    p_u: float = Field(default=1.0, ge=P_U_LEAST, le=1.0)
     max_turns: int | None = Field(default=None, ge=1)
     noise: float = Field(default=0.0, ge=0.0, le=1.0)
 

@@ -2,8 +2,8 @@
 
 `bootstrap` wires the store, the bus, the robot and the clock once; everything a command
 does is the engine's, and how commands come and go is `serving.py`'s. The store lease is
-renewed on its own thread (`lease_keeper.py`). A teacher may take as long as they like: dialogd never times out a
-question, it just keeps it pending.
+renewed on its own thread (`lease_keeper.py`). A teacher may take as long as they like:
+dialogd never times out a question, it just keeps it pending.
 """
 
 from __future__ import annotations

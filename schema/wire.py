@@ -22,16 +22,27 @@ WIRE_VERSION = 1
 SessionState = Literal["running", "paused", "finished", "new"]
 
 
+Seed = Annotated[int, Field(ge=-(2**63), le=2**63 - 1)]
+"""A seed is a 64-bit integer (a longer one only costs the draws' hashing time)."""
+
+
 class _Wire(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    schema_version: int = WIRE_VERSION
+    schema_version: int = Field(
+        default=WIRE_VERSION, ge=1, le=WIRE_VERSION, description="the wire's version this speaks"
+    )
 
 
 # --- session commands (queryables of dialogd) -------------------------------------------
 
 
 _NAME = f"^{NAME_PATTERN.pattern}$"
+
+P_U_LEAST = 1e-6
+"""The least confidence an answer may carry: below it an answer moves no belief a session
+could see (the store's bench teaches with 5e-5 for streams that never converge), and the
+smallest floats are subnormal."""
 
 
 class SessionParams(BaseModel):
@@ -42,7 +53,7 @@ class SessionParams(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    p_u: float = Field(default=1.0, gt=0.0, le=1.0)
+    p_u: float = Field(default=1.0, ge=P_U_LEAST, le=1.0)
     max_turns: int | None = Field(default=None, ge=1)
     noise: float = Field(default=0.0, ge=0.0, le=1.0)
     study: str | None = Field(default=None, pattern=_NAME)
@@ -66,7 +77,7 @@ class StartSession(_Wire):
     policy: str = Field(
         default="best", description="best, semi-random, visual, scripted or learned"
     )
-    seed: int = 0
+    seed: Seed = 0
     params: dict[str, Any] = Field(
         default={},
         description="SessionParams: p_u, max_turns, noise, study, participant, condition "
@@ -143,9 +154,9 @@ class AskQuestion(_Wire):
     """One question to the teacher, published on `showme/session/<owner>/<session>/question`
     and returned by GetPending. Answer it with AnswerQuestion under its `correlation_id`.
     `robot_observes`: set the demonstration up on the robot's board (Place on
-    `showme/robot/place`), then answer; the robot reads it with its camera. `answers`: for a
-    yes/no question, the two answers as its words mean them, each saying whether it affirms
-    the claim; show these to a person, never the bare claim."""
+    `showme/dialogd/<you>/place`), then answer; the robot reads it with its camera. `answers`:
+    for a yes/no question, the two answers as its words mean them, each saying whether it
+    affirms the claim; show these to a person, never the bare claim."""
 
     type: Literal["AskQuestion"] = "AskQuestion"
     correlation_id: str
@@ -231,7 +242,7 @@ class StartGame(_Wire):
     learner: str
     game: str = Field(default="connect4", description="the game the learner learned")
     depth: int = Field(default=4, ge=1, le=12, description="plies the robot's search sees")
-    seed: int = 0
+    seed: Seed = 0
     opponent: str = Field(default="terminal", description="who plays the robot (recorded, <= 64)")
 
 
@@ -319,6 +330,8 @@ ErrorCode = Literal[
     "no_game",
     "illegal_move",
     "out_of_turn",
+    "busy",
+    "bad_text",
     "internal",
 ]
 

@@ -1,8 +1,9 @@
 """dialogd: the session engine (`showme.service.sessions`) behind Zenoh.
 
 `bootstrap` wires the store, the bus, the robot and the clock once; everything a command
-does is the engine's. A teacher may take as long as they like: dialogd never times out a
-question, it just keeps it pending.
+does is the engine's, and how commands come and go is `serving.py`'s. The store lease is
+renewed on its own thread (`lease_keeper.py`). A teacher may take as long as they like:
+dialogd never times out a question, it just keeps it pending.
 """
 
 from __future__ import annotations
@@ -10,28 +11,19 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import queue
 import sys
 import tempfile
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
 
 from showme.bus import Bus, add_bus_options, bus_from_args, wait_alive, wait_for_signal
 from showme.schema.keys import SESSION_COMMANDS
-from showme.schema.wire import (
-    AskQuestion,
-    CommittedEvent,
-    ErrorReply,
-    SessionStatus,
-    WireError,
-    decode,
-    encode,
-)
+from showme.service.daemon.lease_keeper import LeaseKeeper
 from showme.service.daemon.robot_remote import RemoteRobot
-from showme.service.sessions.checks import MAX_PAYLOAD_BYTES
+from showme.service.daemon.searches import MOVE_TIME_S, BackgroundSearches
+from showme.service.daemon.serving import COMMAND_OF, BusPublisher, Dialogd
 from showme.service.sessions.engine import TEACHER_GRACE_S, SessionEngine
 from showme.service.sessions.games import RegisteredGames
 from showme.service.sessions.ports import RandomSessionIds
@@ -44,128 +36,7 @@ log = logging.getLogger("dialogd")
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
 ROBOT_AT_BOOT_S = 5.0
 """How long a restarted dialogd waits for robotd before it takes up sessions on the board."""
-RENEW_S = 2.0
-"""How often the store lease is renewed and an absent robot looked for again."""
-
-
-COMMAND_OF = {
-    "StartSession": "start",
-    "ResumeSession": "resume",
-    "ListSessions": "list",
-    "PauseSession": "pause",
-    "GetPending": "pending",
-    "AnswerQuestion": "answer",
-    "ReadStream": "stream",
-    "StartGame": "game-start",
-    "GetGame": "game",
-    "PlayMove": "game-move",
-    "JudgeClaim": "game-judge",
-}
-"""Which of dialogd's keys takes each request (`schema/keys.py`)."""
-
-
-class PayloadTooLarge(ValueError):
-    """A message larger than dialogd reads: refused before it is parsed."""
-
-
-class BusPublisher:
-    """The engine's publisher on Zenoh: questions and statuses per session, committed
-    events per learner and session."""
-
-    def __init__(self, bus: Bus) -> None:
-        self.bus = bus
-
-    def question(self, owner: str, ask: AskQuestion) -> None:
-        self.bus.publish(self.bus.keys.question(ask.session_id, owner), ask)
-
-    def status(self, owner: str, status: SessionStatus) -> None:
-        self.bus.publish(self.bus.keys.status(status.session_id, owner), status)
-
-    def committed(self, owner: str, event: CommittedEvent) -> None:
-        self.bus.publish(self.bus.keys.events(event.learner, event.session_id, owner), event)
-
-
-class Dialogd:
-    """The session engine behind Zenoh. Zenoh delivers queries on its own threads; they
-    only enqueue, and one worker applies them in order, so the engine has one writer and
-    robot requests are never made from inside a Zenoh callback."""
-
-    def __init__(self, bus: Bus, engine: SessionEngine, lease: DaemonLease) -> None:
-        self.bus, self.engine, self.lease = bus, engine, lease
-        self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
-
-    def on_query(self, query: Any) -> None:
-        self.inbox.put(("query", (query, time.perf_counter())))
-
-    def run(self, stop: threading.Event) -> None:
-        last_tick = time.monotonic()
-        while not stop.is_set():
-            try:
-                kind, item = self.inbox.get(timeout=0.5)
-            except queue.Empty:
-                kind, item = "idle", None
-            if kind == "robot":
-                self._robot_changed(bool(item))
-            elif kind == "teacher":
-                self._teacher_changed(*item)
-            elif kind == "query":
-                self._answer_query(*item)
-            self.engine.tick()
-            if time.monotonic() - last_tick > RENEW_S:
-                last_tick = time.monotonic()
-                self.lease.renew()
-                self._recheck_robot()
-
-    def _robot_changed(self, up: bool) -> None:
-        """Act on robotd's token coming or going, once it is confirmed: a router may
-        replay a token's removal when another client leaves, while robotd is still there."""
-        if not up and self.bus.is_alive(self.bus.keys.alive("robotd"), timeout=1.0):
-            log.info("robotd's token was withdrawn but robotd still answers: going on")
-            return
-        if up != self.engine.robot_alive or not up:
-            self.engine.robot_changed(up)
-
-    def _teacher_changed(self, key: str, up: bool) -> None:
-        found = self.bus.keys.session_of_teacher(key)
-        if found is not None:
-            identity, session_id = found
-            self.engine.teacher_seen(session_id, key, up, identity)
-
-    def _recheck_robot(self) -> None:
-        """While sessions wait for the robot, ask for its token now and then: a token's
-        return can go unnoticed (seen with a router between), a query cannot."""
-        waiting = any(v.state.paused_by == "robot" for v in self.engine.live.values())
-        if waiting and self.bus.is_alive(self.bus.keys.alive("robotd"), timeout=0.5):
-            log.info("robotd answers again")
-            self.engine.robot_changed(True)
-
-    def _answer_query(self, query: Any, arrived: float) -> None:
-        payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
-        try:
-            if len(payload) > MAX_PAYLOAD_BYTES:
-                raise PayloadTooLarge(f"{len(payload)} bytes; dialogd reads {MAX_PAYLOAD_BYTES}")
-            caller = self.bus.keys.caller_of(str(query.key_expr))
-            message = decode(payload)
-            command = str(query.key_expr).rsplit("/", 1)[-1]
-            if COMMAND_OF.get(message.type) != command:
-                raise WireError(f"a {message.type} is not sent to dialogd's {command!r} key")
-            received_ms = (time.perf_counter() - arrived) * 1e3
-            steps = self.engine.turn_steps
-            before = len(steps) if steps is not None else 0
-            reply = self.engine.handle(message, caller)
-            if steps is not None and len(steps) > before:
-                steps[-1]["receive_ms"] = received_ms
-        except PayloadTooLarge as error:
-            log.warning("too large a payload on %s: %s", query.key_expr, error)
-            reply = ErrorReply(code="too_large", message=f"the message is too large: {error}")
-        except WireError as error:
-            log.warning("malformed payload on %s: %s", query.key_expr, error)
-            reply = ErrorReply(code="malformed", message=str(error))
-        except Exception as error:  # a bug answers as an error and dialogd goes on
-            log.exception("command on %s failed", query.key_expr)
-            reply = ErrorReply(code="internal", message=f"{type(error).__name__}: {error}")
-        query.reply(query.key_expr, encode(reply))
-        query.drop()
+__all__ = ["COMMAND_OF", "Dialogd", "bootstrap", "main"]
 
 
 def bootstrap(
@@ -174,12 +45,14 @@ def bootstrap(
     no_robot: bool,
     teacher_grace_s: float = TEACHER_GRACE_S,
     games: RegisteredGames | None = None,
+    move_time_s: float = MOVE_TIME_S,
 ) -> Dialogd:
     """Wire everything, take up unfinished sessions, then open for business (queryables
     and the liveliness token last, so a teacher that sees dialogd finds its question)."""
     lease = DaemonLease(store)
     lease.renew()  # one dialogd per store: a second one stops here, in one line
     robot = None if no_robot else RemoteRobot(bus)
+    searches = BackgroundSearches(lambda learner: daemon.move_found(learner), move_time_s)
     engine = SessionEngine(
         store,
         robot=robot,
@@ -189,8 +62,9 @@ def bootstrap(
         holder=lease.holder,
         teacher_grace_s=teacher_grace_s,
         games=games or RegisteredGames(),
+        moves=searches,
     )
-    daemon = Dialogd(bus, engine, lease)
+    daemon = Dialogd(bus, engine, lease, searches)
     if robot is not None:
         alive_key = bus.keys.alive("robotd")
         waits = any(r.status != "finished" and r.game in BOARD_GAMES for r in store.sessions())
@@ -257,6 +131,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         "this only the shipped games (showme games) are taken",
     )
     parser.add_argument(
+        "--move-time",
+        type=float,
+        default=MOVE_TIME_S,
+        metavar="S",
+        help="seconds the robot may think over one move of a hosted game (default "
+        f"{MOVE_TIME_S:g}): its search stops at the deepest depth finished by then, and the "
+        "move records that depth (replay searches as deep). Other learners are served "
+        "meanwhile; the learner's own commands are refused as busy",
+    )
+    parser.add_argument(
         "--no-robot",
         action="store_true",
         help="run without robotd: demonstrations are taken as the teacher states them and "
@@ -275,30 +159,54 @@ def main(argv: Sequence[str] | None = None) -> int:
     store = open_store(url, synchronous="NORMAL" if args.synchronous == "normal" else "FULL")
     stop = threading.Event()
     daemon: Dialogd | None = None
+    keeper: LeaseKeeper | None = None
     try:
         games = RegisteredGames(tuple(d.resolve() for d in args.games_dir))
-        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace, games)
+        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace, games, args.move_time)
         if args.turn_profile:
             daemon.engine.turn_steps = []
+        keeper = LeaseKeeper(daemon.lease, _losing(daemon, stop))
+        keeper.start()
         worker = threading.Thread(target=daemon.run, args=(stop,), daemon=True)
         worker.start()
         log.info("ready (store %s, %s)", url, "no robot" if args.no_robot else "robotd")
-        wait_for_signal()
+        wait_for_signal(stop)
         stop.set()
+        if daemon.lost is not None:
+            bus.close()  # the queryables and the token go first: nobody waits on us
         worker.join(timeout=5)
     except LeaseHeldError as error:
         print(f"dialogd: {error}", file=sys.stderr)
         return 2
     finally:
+        if keeper is not None:
+            keeper.stop()
         if daemon is not None:
-            daemon.lease.release()
+            if daemon.searches is not None:
+                daemon.searches.close()
+            if daemon.lost is None:
+                daemon.lease.release()
             if args.turn_profile and daemon.engine.turn_steps is not None:
                 args.turn_profile.write_text(json.dumps(daemon.engine.turn_steps))
         bus.close()
         store.close()
         if scratch:
             scratch.cleanup()
+    if daemon is not None and daemon.lost is not None:
+        print(f"dialogd: stopped serving: {daemon.lost}", file=sys.stderr)
+        return 1
     return 0
+
+
+def _losing(daemon: Dialogd, stop: threading.Event) -> Callable[[str], None]:
+    """What the lease keeper calls when another process holds the store: no command is
+    applied from then on, and the main thread withdraws dialogd from the bus."""
+
+    def lost(why: str) -> None:
+        daemon.lose_lease(why)
+        stop.set()
+
+    return lost
 
 
 if __name__ == "__main__":

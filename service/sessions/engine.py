@@ -44,6 +44,7 @@ from showme.schema.wire import (
     GetPending,
     ListSessions,
     PauseSession,
+    Place,
     ReadStream,
     ResumeSession,
     SessionList,
@@ -53,10 +54,10 @@ from showme.schema.wire import (
 )
 from showme.service.dialog.manager import decide_next_question
 from showme.service.dialog.policies import policy_named
-from showme.service.sessions import opening, presence, turns
-from showme.service.sessions.checks import ANY_GAME
+from showme.service.sessions import board, opening, presence, turns
+from showme.service.sessions.checks import ANY_GAME, command_refusal
 from showme.service.sessions.games import GameNames
-from showme.service.sessions.games_hosted import HostedGames
+from showme.service.sessions.games_hosted import HostedGames, RobotMoves
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.live import REASONS, Live, info_of_row
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
@@ -81,6 +82,7 @@ class SessionEngine:
         holder: str = "",
         teacher_grace_s: float = TEACHER_GRACE_S,
         games: GameNames = ANY_GAME,
+        moves: RobotMoves | None = None,
     ) -> None:
         self.store, self.robot, self.publisher = store, robot, publisher
         self.games = games
@@ -96,7 +98,10 @@ class SessionEngine:
         """Where each answered turn's step times go, when someone measures them."""
         self._outbox: list[tuple[str, str, int, tuple[Event, ...]]] = []
         """(owner, learner, version before, events) of each commit not yet published."""
-        self.hosted = HostedGames(self)
+        self.board = board.BoardLoan()
+        """Which question's demonstration the robot's board is lent to (`board.py`)."""
+        self.hosted = HostedGames(self, moves)
+        """Games against the robot; `moves` searches its moves (default: in this thread)."""
 
     def handle(self, message: BaseModel, caller: str = DEFAULT_IDENTITY) -> BaseModel:
         """Apply one command from `caller`; committed events go out after its question."""
@@ -108,12 +113,16 @@ class SessionEngine:
             AnswerQuestion: self.answer,
             ListSessions: self.list,
             ReadStream: self.read_stream,
+            Place: self.place,
             **self.hosted.handlers(),
         }
         handler = handlers.get(type(message))
         if handler is None:
             kind = getattr(message, "type", type(message).__name__)
             return ErrorReply(code="malformed", message=f"dialogd does not take {kind}")
+        refusal = command_refusal(message)
+        if refusal is not None:
+            return refusal
         try:
             return handler(message, caller)
         finally:
@@ -267,6 +276,9 @@ class SessionEngine:
 
     def pause(self, m: PauseSession, caller: str) -> BaseModel:
         return opening.pause(self, m, caller)
+
+    def place(self, m: Place, caller: str) -> BaseModel:
+        return board.place(self, m, caller)
 
     def pending(self, m: GetPending, caller: str) -> BaseModel:
         return turns.pending(self, m, caller)

@@ -29,11 +29,12 @@ from showme.schema.acts import (
     TeacherStart,
 )
 from showme.schema.board import Board, board_problems
-from showme.schema.game import game_spec
+from showme.schema.game import GameSpec, game_spec
 from showme.schema.wire import AskQuestion
 
 HELP = """answers:
   yes | no            your answer to the robot's words (each question lists what they mean)
+  more                every board and game of the question, when it has more than three
   <piece> <column>    (asked for a win) drop a disc, e.g. Y 3  (no gravity: <piece> <cell>)
   undo                take the last disc back
   done <cells>        the board is set up; <cells> are the winning cells, e.g. done 1 2 3 4
@@ -43,6 +44,21 @@ HELP = """answers:
 
 YES = {"yes", "y", "affirm", "true"}
 NO = {"no", "n", "negate", "false"}
+
+
+def demonstration_help(spec: GameSpec) -> str:
+    """One sentence that says whose win to set up and how, in this game's own pieces."""
+    player = spec.players[0]
+    mine = [code for code, _ in spec.supply if spec.owner_of(code) == player.owns]
+    piece = mine[0]
+    whose = f"a win for {player.name} (pieces {', '.join(mine[:3])})" if player.owns else "a win"
+    where = f"{piece} 3: into column 3" if spec.gravity else f"{piece} 4: on cell 4"
+    example = " ".join(str(c) for c in range(min(3, spec.cols)))
+    return (
+        f"Set up {whose}: place pieces ({where}), `undo` takes one back, then type `done` "
+        f"and the winning cells (cell = row * {spec.cols} + column, e.g. `done {example}`); "
+        "`none` if there is no other way to win."
+    )
 
 
 class Quit(Exception):
@@ -93,13 +109,8 @@ class TerminalTeacher:
         self.console.rule(f"turn {ask.turn}")
         self.console.print(f"[green]Robot:[/green] {ask.nl}")
         self.console.print(f"[dim]{ask.formal}  (formal claim: {ask.question.claim})[/dim]")
-        for board in ask.question.boards[:3]:
-            self.console.print(board_text(self.spec, board))
-        if len(ask.question.boards) > 3:
-            self.console.print(f"[dim](and {len(ask.question.boards) - 3} more boards)[/dim]")
+        self._boards(ask, 3)
         orders = ask.question.sequences
-        for moves in orders[:3]:  # a question about order: games, move by move
-            self.console.print("game: " + " ".join(f"{cell}:{code}" for cell, code in moves))
         if orders:
             self.console.print(
                 f"[dim]{len(orders)} games in all; the claim also says each reaches the win "
@@ -111,6 +122,17 @@ class TerminalTeacher:
             path.write_bytes(base64.b64decode(ask.image_png_b64))
             self.console.print(f"image ({ask.image_source}): {path}")
 
+    def _boards(self, ask: AskQuestion, most: int | None) -> None:
+        """The question's boards and games (a question about order), `most` of each."""
+        boards, orders = ask.question.boards, ask.question.sequences
+        for board in boards[:most]:
+            self.console.print(board_text(self.spec, board))
+        for moves in orders[:most]:  # a question about order: games, move by move
+            self.console.print("game: " + " ".join(f"{cell}:{code}" for cell, code in moves))
+        hidden = max(len(boards), len(orders)) - (most or 0)
+        if most is not None and hidden > 0:
+            self.console.print(f"[dim](and {hidden} more: type more to see them all)[/dim]")
+
     def _yes_no(self, ask: AskQuestion, affirm_form: bool) -> TeacherAct:
         """A yes or a no to the robot's words: each choice says what it means and whether it
         affirms the claim, so "no" to "does the order matter?" says that any order wins."""
@@ -119,6 +141,9 @@ class TerminalTeacher:
             self.console.print(f"  [bold]{choice.word:<3}[/bold]  {choice.says}")
         while True:
             word = self._read("yes/no > ").lower()
+            if word == "more":
+                self._boards(ask, None)
+                continue
             picked = "yes" if word in YES else "no" if word in NO else None
             if picked in choices:
                 affirms = choices[picked].affirms
@@ -130,7 +155,7 @@ class TerminalTeacher:
     def _demonstrate(self) -> TeacherAct:
         board = Board.empty(self.spec)
         placed: list[Board] = []
-        self.console.print("set up a win: e.g. `Y 3`, then `done 1 2 3 4`; or `none`")
+        self.console.print(demonstration_help(self.spec))
         while True:
             words = self._read("demo > ").split()
             head = words[0].lower()

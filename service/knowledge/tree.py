@@ -81,9 +81,11 @@ def knowledge_tree(state: LearnerState) -> dict[str, Any]:
         moves = rule.moves()
         if not (moves.translate_all or moves.offsets):
             continue
-        by_shape: dict[str, list[tuple[int, ...]]] = {}
+        # A placement is a set of cells: a line turned half round is the same line with
+        # its pivot at the other end, one path on the board, not two.
+        by_shape: dict[str, set[tuple[int, ...]]] = {}
         for member in rule.members(spec):
-            by_shape.setdefault(shape_of(member.cells, spec.cols), []).append(member.cells)
+            by_shape.setdefault(shape_of(member.cells, spec.cols), set()).add(member.cells)
         for shape, members in sorted(by_shape.items()):
             abstract_cells.update(members)
             branches.append(
@@ -133,8 +135,10 @@ def tree_text(tree: dict[str, Any]) -> str:
         )
         if branch["kind"] == "abstract":
             example = " ".join(str(s) for s in branch["example"])
+            many = branch["paths"] > 1
             lines.append(
-                f"{joint} [all {branch['paths']} paths] every {branch['shape']}"
+                f"{joint} [{'all ' if many else ''}{branch['paths']} path{'s' if many else ''}]"
+                f" {'every' if many else 'the one'} {branch['shape']}"
                 f" (rule {branch['rule']}{order}),"
                 f" e.g. {example} -> win"
             )

@@ -42,7 +42,7 @@ def test_tree_svg_names_every_line_of_four_for_both_players(
     assert main(["plot", "tree", session, "--db", db, "-o", str(out)]) == 0
     text = out.read_text()
     counts = [int(n) for n in re.findall(r"all (\d+): [a-z-]+ line of 4", text)]
-    assert sum(counts) == 2 * 69  # 69 lines of four in Connect Four, for each player
+    assert sum(counts) == 69  # the lines of four in Connect Four, each counted once
     assert "yellow to move" in text
 
 

@@ -65,6 +65,16 @@ def teacher_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+def dialogd_missing(args: argparse.Namespace, what: str) -> str:
+    """The line a person reads when dialogd is not there: what to start, not the key of a
+    request nobody heard."""
+    where = ", ".join(args.connect or [DEFAULT_ENDPOINT])
+    return (
+        f"showme: dialogd at {where} is {what}: start it with `dialogd --listen {where}`, "
+        "or leave --connect out and `showme teach` starts its own"
+    )
+
+
 def wire_name(game: str) -> str:
     """How a game is named over the wire: a shipped game by its name, a file of your own
     by its file name without the suffix (dialogd finds it in its --games-dir)."""
@@ -93,42 +103,58 @@ def run_remote(args: argparse.Namespace, make_teacher: Any, kind: str) -> tuple[
     bus = bus_from_args(args, default_connect=DEFAULT_ENDPOINT)
     if not wait_alive(bus, bus.keys.alive("dialogd"), args.wait):
         bus.close()
-        raise SystemExit(
-            f"showme: no dialogd answered within {args.wait:g} s "
-            "(start dialogd, or run showme teach without --connect)"
-        )
+        raise SystemExit(dialogd_missing(args, f"not running (waited {args.wait:g} s for it)"))
     if args.wait_robot and not wait_alive(bus, bus.keys.alive("robotd"), args.wait_robot):
         print("showme: no robotd yet; dialogd will pause until it comes", file=sys.stderr)
     try:
         info = open_session(bus, start_request(args, kind), args.session, args.learner or "learner")
     except BusError as error:
-        hint = identity_hint(bus) if identity_refused(bus, error) else ""
+        refused = identity_refused(bus, error)
         bus.close()
-        raise SystemExit(f"showme: {error}{hint}") from error
+        if error.reply is None and not refused:
+            raise SystemExit(dialogd_missing(args, "not answering")) from error
+        raise SystemExit(f"showme: {error}{identity_hint(bus) if refused else ''}") from error
     except BaseException:
         bus.close()
         raise
     try:
-        teacher = make_teacher(info.game)
+        teacher = make_teacher(info.game, resume_command(args, info.session_id))
         link = TeacherLink(bus, teacher, info)
         link.attach()
         return bus, link.run()
     except BusError as error:
         bus.close()
+        if error.reply is None:
+            raise SystemExit(dialogd_missing(args, "not answering")) from error
         raise SystemExit(f"showme: {error}") from error
     except BaseException:
         bus.close()
         raise
 
 
-def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> int:
+def resume_command(args: argparse.Namespace, session_id: str) -> str:
+    """The command that takes a paused session up again from where this one runs: `showme
+    teach` stops the dialogd it started, so its session resumes with another `showme teach`
+    on the same store; a session on a dialogd of one's own, with `showme teacher`."""
+    kind = getattr(args, "teacher", "sim")
+    if getattr(args, "own_stack", False):
+        words = ["showme teach", f"--teacher {kind}", f"--session {session_id}"]
+        words += [f"--db {args.db}"] if args.db else []
+        words += ["--symbolic"] if args.symbolic else []
+        return " ".join(words)
+    command = "showme teacher" if kind == "terminal" else f"showme simteacher --teacher {kind}"
+    words = [command, f"--session {session_id}"]
+    words += [f"--connect {where}" for where in args.connect or []]
+    words += [f"--config {args.config}"] if args.config else []
+    words += [f"--prefix {args.prefix}"] if getattr(args, "prefix", None) else []
+    words += [f"--identity {args.identity}"] if getattr(args, "identity", None) else []
+    return " ".join(words)
+
+
+def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None, resume: str) -> int:
     try:
         if outcome.status != "finished":
-            print(
-                f"session {outcome.session_id} paused: resume it with "
-                f"--session {outcome.session_id}",
-                file=sys.stderr,
-            )
+            print(f"session {outcome.session_id} paused: resume it with  {resume}", file=sys.stderr)
             return 0
         events = session_events(bus, outcome.learner)
     finally:
@@ -146,19 +172,21 @@ def cmd_simteacher(args: argparse.Namespace) -> int:
     kind = getattr(args, "teacher", "sim")
     bus, outcome = run_remote(
         args,
-        lambda game: SpeakingOracle(
+        lambda game, _: SpeakingOracle(
             simulated_teacher(kind, game_spec(game), args.seed, args.noise, script)
         ),
         kind,
     )
-    return finish(bus, outcome, args.json, args.timings)
+    return finish(bus, outcome, args.json, args.timings, resume_command(args, outcome.session_id))
 
 
 def cmd_teacher(args: argparse.Namespace) -> int:
     from showme.clients.teachers.terminal import TerminalTeacher
 
-    bus, outcome = run_remote(args, lambda game: TerminalTeacher(game, args.images), "terminal")
-    return finish(bus, outcome, args.json, None)
+    bus, outcome = run_remote(
+        args, lambda game, resume: TerminalTeacher(game, args.images, resume), "terminal"
+    )
+    return finish(bus, outcome, args.json, None, resume_command(args, outcome.session_id))
 
 
 def now() -> float:
@@ -278,4 +306,5 @@ def teach_through_stack(args: Any) -> int:
     robotd_args = ["--symbolic"] if args.symbolic else []
     with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
         args.connect, args.wait_robot = [stack.endpoint], max(args.wait_robot, 60.0)
+        args.own_stack = True
         return command(args)

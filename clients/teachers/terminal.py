@@ -40,7 +40,8 @@ HELP = """answers:
   done <cells>        the board is set up; <cells> are the winning cells, e.g. done 1 2 3 4
   none                there is no other way to win
   help                this text
-  quit                pause the session; resume later with  showme teacher --session ID"""
+  quit                pause the session; resume it later with
+                        {resume}"""
 
 YES = {"yes", "y", "affirm", "true"}
 NO = {"no", "n", "negate", "false"}
@@ -68,8 +69,9 @@ class Quit(Exception):
 class TerminalTeacher:
     kind = "terminal"
 
-    def __init__(self, game: str, images: str | None = None) -> None:
+    def __init__(self, game: str, images: str | None = None, resume: str | None = None) -> None:
         self.spec = game_spec(game)
+        self.help = HELP.format(resume=resume or "showme teacher --session ID")
         self.console = Console(highlight=False)
         self.images = Path(images or tempfile.mkdtemp(prefix="showme-images-"))
 
@@ -83,7 +85,7 @@ class TerminalTeacher:
             except EOFError as error:
                 raise Quit from error
             if line.lower() == "help":
-                self.console.print(HELP)
+                self.console.print(self.help, markup=False, soft_wrap=True)
             elif line.lower() in ("quit", "exit", "pause"):
                 raise Quit
             elif line:

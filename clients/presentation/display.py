@@ -67,7 +67,8 @@ def print_transcript(
         console.print(f"  [green]Robot[/green]   [dim]{escape(agent['formal'])}[/dim]")
         console.print(f"          {escape(agent['nl'])}")
         if turn["boards"]:
-            console.print(f"          [dim](about {turn['boards']} board(s))[/dim]")
+            n = turn["boards"]
+            console.print(f"          [dim]({n} board{'' if n == 1 else 's'} asked about)[/dim]")
         console.print(f"  [cyan]Teacher[/cyan] [dim]{escape(teacher['formal'])}[/dim]")
         console.print(f"          {escape(teacher['nl'])}")
         if turn["turn"] in boards:
@@ -89,14 +90,48 @@ def compact_beliefs(rules: list[dict[str, Any]]) -> str:
     return ", ".join(parts) or "(nothing yet)"
 
 
+#: What a belief position means when it is believed (eq. 1's vectors, in words).
+MEANINGS = {
+    ("property", "quantity"): "every one of its pieces is needed",
+    ("property", "pattern"): "the shape matters",
+    ("property", "longer"): "a longer line wins too",
+    ("property", "shared"): "another shared feature wins too",
+    ("property", "as_before"): "features count as in the first rule",
+    ("permute", "any_order"): "any order wins",
+    ("translate", "All"): "wins anywhere it fits",
+    ("rotate", "All"): "wins turned to any angle that fits",
+    ("other_player", "no_effect"): "the other player's pieces elsewhere do not spoil it",
+}
+
+
+def belief_meaning(component: str, vector: dict[str, float]) -> str:
+    """A component's vector in words: what is believed (p >= 0.5), or that nothing is."""
+    if component == "coordinate":
+        return "shown on cells " + " ".join(k for k, p in vector.items() if p >= 0.5)
+    held = [k for k, p in vector.items() if k != "None" and p >= 0.5]
+    if not held:
+        if vector.get("None", 1) >= 0.5:
+            return "nothing learned"
+        return "not so: " + ", ".join(k for k in vector if k != "None")
+    words = []
+    for position in held:
+        meaning = MEANINGS.get((component, position))
+        if meaning is None and component == "translate":
+            meaning = f"wins moved by {position} (rows, columns)"
+        if meaning is None and component == "rotate":
+            meaning = f"wins turned {position} degrees"
+        words.append(meaning or f"{component} {position}")
+    return "; ".join(words)
+
+
 def belief_table(description: dict[str, Any]) -> Table:
     table = Table(title="Final beliefs (eq. 1), one row per rule and component")
-    for column in ("rule", "component", "vector"):
+    for column in ("rule", "component", "vector", "what it means"):
         table.add_column(column)
     for rule in description["beliefs"]["final"]:
         for component, vector in rule["vectors"].items():
             shown = ", ".join(f"{k}: {v:g}" for k, v in vector.items()) or "(empty)"
-            table.add_row(str(rule["rule"]), component, shown)
+            table.add_row(str(rule["rule"]), component, shown, belief_meaning(component, vector))
     return table
 
 

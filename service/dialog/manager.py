@@ -128,7 +128,8 @@ def _orders(state: LearnerState, act: RobotAct) -> tuple[PlaySequence, ...]:
 
 
 def _spoken_robot(state: LearnerState, act: RobotAct) -> SpokenAct:
-    return SpokenAct(act=act, formal=act.formal(), nl=robot_says(state.spec, act, not state.rules))
+    words = robot_says(state.spec, act, not state.rules, _pieces_of(state, act))
+    return SpokenAct(act=act, formal=act.formal(), nl=words)
 
 
 SPOKEN: PerQuestion[SpokenAct] = PerQuestion()
@@ -137,11 +138,23 @@ SPOKEN: PerQuestion[SpokenAct] = PerQuestion()
 
 def spoken_question(state: LearnerState, question: Question) -> SpokenAct:
     """The robot's side of the exchange: the act, its formal form and its words, which
-    depend on nothing but the act, the game and whether a rule is known yet (the wire
-    question and the recorded exchange both say them)."""
+    depend on nothing but the act, the game, whether a rule is known yet and how many
+    pieces the rule asked about has (the wire question and the recorded exchange both
+    say them)."""
     return SPOKEN.get(
-        question, (state.game, not state.rules), lambda: _spoken_robot(state, question.act)
+        question,
+        (state.game, not state.rules, _pieces_of(state, question.act)),
+        lambda: _spoken_robot(state, question.act),
     )
+
+
+def _pieces_of(state: LearnerState, act: RobotAct) -> int | None:
+    """How many pieces the rule a question is about has: its words name them ("my four
+    discs"), never "it"."""
+    rule = getattr(act, "rule", None)
+    if rule is None or not 1 <= rule <= len(state.rules):
+        return None
+    return len(state.rule(rule).base.pieces)
 
 
 def _demonstration_events(

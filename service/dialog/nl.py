@@ -37,31 +37,48 @@ from showme.schema.functions import (
 )
 from showme.schema.game import GameSpec
 
+_NUMBERS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
 
-def _clause(spec: GameSpec, f: Function) -> str:
-    pieces = spec.piece_word + "s"
+
+def _mine(spec: GameSpec, count: int | None) -> str:
+    """What moves, named: "my four discs" (shared pieces: "these four pieces")."""
+    number = "" if count is None else f"{_NUMBERS[count] if count < 10 else count} "
+    owner = "my" if spec.owner_feature is not None else "these"
+    return f"{owner} {number}{spec.piece_word}{'' if count == 1 else 's'}"
+
+
+def _steps(count: int, unit: str, forward: str, back: str) -> str:
+    many = "" if abs(count) == 1 else "s"
+    return f"{abs(count)} {unit}{many} {forward if count > 0 else back}"
+
+
+def _clause(spec: GameSpec, f: Function, count: int | None) -> str:
+    pieces, mine = spec.piece_word + "s", _mine(spec, count)
     if isinstance(f, Permute):
         if spec.owner_feature is None:
-            return f"the {pieces} are placed in any order"
-        return f"I place my {pieces} in any order"
+            return f"{mine} are placed in any order"
+        return f"I place {mine} in any order"
     if isinstance(f, Translate):
         if f.offset is None:
-            return "I move it to any row and column where it fits"
-        return f"I shift it by {f.offset[0]} row(s) and {f.offset[1]} column(s)"
+            return f"I move {mine} to any row and column where they fit"
+        rows, cols = f.offset
+        moves = [_steps(rows, "row", "up", "down")] if rows else []
+        moves += [_steps(cols, "column", "to the right", "to the left")] if cols else []
+        return f"I move {mine} {' and '.join(moves)}"
     if isinstance(f, Rotate):
         if f.angle is None:
-            return "I turn it to every angle that fits on the board"
-        return f"I turn it by {f.angle} degrees"
+            return f"I turn {mine} to every angle that fits on the board"
+        way = "anticlockwise" if f.angle > 0 else "clockwise"
+        return f"I turn {mine} {abs(f.angle)} degrees {way}"
     if isinstance(f, AddPiece):
+        where = "anywhere" if f.position is None else f"on cell {f.position}"
         if spec.owner_feature is None:  # shared pieces: nobody's own
-            return "another piece is added anywhere" if f.position is None else "one is added there"
-        if f.position is None:
-            return f"you add one of your {pieces} anywhere"
-        return "you add one there"
+            return f"another piece is added {where}"
+        return f"one of the other player's {pieces} is added {where}"
     if isinstance(f, RemovePiece):
-        return "I take one of these away"
+        return f"I take one of {mine} away"
     if isinstance(f, ReplacePieces):
-        return f"all these pieces had another {f.feature}, the same for all"
+        return f"{mine} all had another {f.feature}, the same for all of them"
     return f"the {f.feature} changes"
 
 
@@ -80,8 +97,8 @@ class Sentence:
     yes_means_win: bool
 
 
-def _property_sentence(spec: GameSpec, feature: str) -> Sentence:
-    pieces = spec.piece_word + "s"
+def _property_sentence(spec: GameSpec, feature: str, count: int | None) -> Sentence:
+    pieces, mine = spec.piece_word + "s", _mine(spec, count)
     if feature == "quantity":
         # Asked as a need, not as a cause: "is it a win because of the number?" can be
         # answered "no, because of the shape" by someone who agrees that all are needed.
@@ -93,7 +110,7 @@ def _property_sentence(spec: GameSpec, feature: str) -> Sentence:
         )
     if feature == "pattern":
         return Sentence(
-            f"Does the shape my {pieces} make matter for this win?",
+            f"Does the shape {mine} make matter for this win?",
             "Yes, the shape matters.",
             f"No, these {pieces} win however they are placed.",
             yes_means_win=False,
@@ -108,7 +125,7 @@ def _property_sentence(spec: GameSpec, feature: str) -> Sentence:
         )
     if feature == "shared":
         return Sentence(
-            f"If my {pieces} shared another feature instead, the same for all of them, "
+            f"If {mine} shared another feature instead, the same for all of them, "
             "would it still be a win?",
             "Yes, sharing another feature wins too.",
             "No, it has to be this one.",
@@ -132,7 +149,7 @@ def _property_sentence(spec: GameSpec, feature: str) -> Sentence:
 _STILL_WINS = ("Yes, that is still a win.", "No, that is no win.")
 
 
-def _request_info(spec: GameSpec, act: RequestInfo) -> Sentence:
+def _request_info(spec: GameSpec, act: RequestInfo, count: int | None) -> Sentence:
     player = spec.player(act.player).name
     if act.visual:
         return Sentence(
@@ -143,39 +160,50 @@ def _request_info(spec: GameSpec, act: RequestInfo) -> Sentence:
         )
     first = act.functions[0]
     if isinstance(first, WinProperty):
-        return _property_sentence(spec, first.feature)
+        return _property_sentence(spec, first.feature, count)
     if len(act.functions) == 1 and isinstance(first, Permute):
         return Sentence(
-            f"Does it matter in which order I put my {spec.piece_word}s on the board?",
+            f"Does it matter in which order I put {_mine(spec, count)} on the board?",
             "Yes, the order matters.",
             "No, any order ends in a win.",
             yes_means_win=False,
         )
     if len(act.functions) == 1 and isinstance(first, Translate) and first.offset is None:
         return Sentence(
-            "Is it still a win in any row and any column?", "Yes!", "No.", yes_means_win=True
+            f"Do {_mine(spec, count)} still win in any row and any column where they fit?",
+            "Yes, anywhere they fit.",
+            "No, not everywhere.",
+            yes_means_win=True,
         )
-    clauses = " and ".join(_clause(spec, f) for f in act.functions)
+    # What moves is named once, then "them": "If I move my four discs ... and turn them".
+    mine, said = _mine(spec, count), []
+    for clause in (_clause(spec, f, count) for f in act.functions):
+        if any(mine in before for before in said):
+            clause = clause.replace(mine, "them").replace("I turn", "turn")
+        said.append(clause)
+    clauses = " and ".join(said)
     if act.win_value is True:
         return Sentence(f"If {clauses}, I still win, right?", "Yes!", "No.", yes_means_win=True)
     return Sentence(f"If {clauses}, do I still win?", *_STILL_WINS, yes_means_win=True)
 
 
-def _other_player(spec: GameSpec) -> Sentence:
+def _other_player(spec: GameSpec, count: int | None) -> Sentence:
     return Sentence(
-        "If the other player has pieces elsewhere on the board, is it still my win?",
+        f"If the other player has {spec.piece_word}s elsewhere on the board, "
+        f"do {_mine(spec, count)} still win?",
         "Yes, they have no effect on it.",
         "No, they can spoil it.",
         yes_means_win=True,
     )
 
 
-def sentence(spec: GameSpec, act: RobotAct) -> Sentence | None:
-    """The words of a yes/no question; None for the acts that are not one."""
+def sentence(spec: GameSpec, act: RobotAct, count: int | None = None) -> Sentence | None:
+    """The words of a yes/no question; None for the acts that are not one. `count`: how
+    many pieces the rule asked about has, so the words name what moves ("my four discs")."""
     if isinstance(act, RequestInfo):
-        return _request_info(spec, act)
+        return _request_info(spec, act, count)
     if isinstance(act, RequestOtherPlayer):
-        return _other_player(spec)
+        return _other_player(spec, count)
     return None
 
 
@@ -194,7 +222,10 @@ def choices(spec: GameSpec, question: Question) -> tuple[AnswerChoice, ...]:
     )
 
 
-def robot_says(spec: GameSpec, act: RobotAct, first_rule: bool = True) -> str:
+def robot_says(
+    spec: GameSpec, act: RobotAct, first_rule: bool = True, count: int | None = None
+) -> str:
+    """The robot's words; `count`, the pieces of the rule a question is about."""
     if isinstance(act, Start):
         return f"Hello! Would you teach me how to play {spec.title}?"
     if isinstance(act, Finish):
@@ -205,7 +236,7 @@ def robot_says(spec: GameSpec, act: RobotAct, first_rule: bool = True) -> str:
             if first_rule
             else "Could you show me another way to win?"
         )
-    words = sentence(spec, act)
+    words = sentence(spec, act, count)
     assert words is not None  # every other act is a yes/no question
     return words.text
 

@@ -192,7 +192,7 @@ READINGS: list[tuple[re.Pattern[str], Callable[[Seen], bool]]] = [
     # "Does the shape ... matter" / "Does the <feature> ... matter": yes, when some
     # board with that changed is no win
     (re.compile(r"\bmatter\b", re.I), lambda s: not s.all_win()),
-    # "... do I still win?", "... I still win, right?", "... is it still my win?",
+    # "... do I still win?", "... I still win, right?", "... do my four discs still win?",
     # "Is this a win for ...?", "... would it still be a win?", "... still a win in any
     # row ...", "... count here as they did ...": yes, when every board shown is a win
     (re.compile(r"still (?:be )?(?:a |my )?win|is this a win|as they did", re.I), Seen.all_win),

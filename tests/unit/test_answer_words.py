@@ -19,13 +19,13 @@ SPEC = game_spec("connect4")
 CASES = [
     # "Does it matter in which order ...?" -- "No, any sequence ends up in a win" (the paper)
     (RequestInfo(rule=1, functions=(Permute(),)), "all", "no", True),
-    # "... is it still my win?" with the other player's discs elsewhere: yes
+    # "If the other player has discs elsewhere ..., do my four discs still win?": yes
     (RequestOtherPlayer(rule=1), "all", "yes", True),
     # "Do I need every one of these discs to win?" -- yes, four are needed
     (RequestInfo(rule=1, functions=(WinProperty(feature="quantity"),)), "none", "yes", True),
     # "Does the shape my discs make matter?" -- yes
     (RequestInfo(rule=1, functions=(WinProperty(feature="pattern"),)), "none", "yes", True),
-    # "Is it still a win in any row and any column?" -- yes, for a horizontal line
+    # "Do my four discs still win in any row and any column ...?" -- yes, for a row
     (RequestInfo(rule=1, functions=(Translate(),)), "all", "yes", True),
     # "If I take one of these away, do I still win?" -- no (claim: none of them is a win)
     (RequestInfo(rule=1, functions=(RemovePiece(),)), "none", "no", True),

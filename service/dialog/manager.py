@@ -128,7 +128,7 @@ def _orders(state: LearnerState, act: RobotAct) -> tuple[PlaySequence, ...]:
 
 
 def _spoken_robot(state: LearnerState, act: RobotAct) -> SpokenAct:
-    words = robot_says(state.spec, act, not state.rules, _pieces_of(state, act))
+    words = robot_says(state.spec, act, not state.rules, _pieces_of(state, act), _doubt(state))
     return SpokenAct(act=act, formal=act.formal(), nl=words)
 
 
@@ -138,14 +138,23 @@ SPOKEN: PerQuestion[SpokenAct] = PerQuestion()
 
 def spoken_question(state: LearnerState, question: Question) -> SpokenAct:
     """The robot's side of the exchange: the act, its formal form and its words, which
-    depend on nothing but the act, the game, whether a rule is known yet and how many
-    pieces the rule asked about has (the wire question and the recorded exchange both
-    say them)."""
+    depend on nothing but the act, the game, whether a rule is known yet, how many
+    pieces the rule asked about has and whether "no other way to win" is asked again (the
+    wire question and the recorded exchange both say them)."""
     return SPOKEN.get(
         question,
-        (state.game, not state.rules, _pieces_of(state, question.act)),
+        (state.game, not state.rules, _pieces_of(state, question.act), _doubt(state)),
         lambda: _spoken_robot(state, question.act),
     )
+
+
+def _doubt(state: LearnerState) -> str | None:
+    """Why "there is no other way to win" is asked again, if it is: the teacher answered
+    yes and no to one thing, or a rule may neither move nor turn (`_heard_no_more`)."""
+    if not state.doubted_no_more:
+        return None
+    beliefs = (v for r in state.rules for v in r.beliefs.values())
+    return "contradicted" if any(v.yes and v.no for v in beliefs) else "narrow"
 
 
 def _pieces_of(state: LearnerState, act: RobotAct) -> int | None:

@@ -223,14 +223,30 @@ def choices(spec: GameSpec, question: Question) -> tuple[AnswerChoice, ...]:
 
 
 def robot_says(
-    spec: GameSpec, act: RobotAct, first_rule: bool = True, count: int | None = None
+    spec: GameSpec,
+    act: RobotAct,
+    first_rule: bool = True,
+    count: int | None = None,
+    doubted: str | None = None,
 ) -> str:
-    """The robot's words; `count`, the pieces of the rule a question is about."""
+    """The robot's words; `count`, the pieces of the rule a question is about; `doubted`,
+    why "there is no other way to win", heard once, is asked again ("contradicted" or
+    "narrow", `LearnerState.doubted_no_more`): the robot says that it asks again, and why."""
     if isinstance(act, Start):
         return f"Hello! Would you teach me how to play {spec.title}?"
     if isinstance(act, Finish):
         return "I think I know enough to play now. Thank you, goodbye!"
     if isinstance(act, RequestNewWinCondition):
+        if doubted:
+            why = (
+                "you answered yes and no to the same thing"
+                if doubted == "contradicted"
+                else "some of what I learned holds only where you showed it"
+            )
+            return (
+                f"You said there is no other way to win, but {why}, so I ask once more: "
+                "is there another way to win? If there is, could you show me?"
+            )
         return (
             "Could you show me a way to win?"
             if first_rule

@@ -4,6 +4,7 @@ four discs", never "it"; "one of the other player's discs", never "one of your d
 
 from __future__ import annotations
 
+import itertools
 import re
 
 import pytest
@@ -34,3 +35,19 @@ def test_every_question_names_what_it_is_about(game: str) -> None:
                 assert NUMBERS[number] == sizes[turn.act.rule], words
                 assert piece.endswith("s"), words
     assert asked
+
+
+def test_asked_again_after_no_other_way_the_robot_says_so_and_why() -> None:
+    """connect4-straight: a rule that may not turn makes the first "no other way to win"
+    worth hearing twice; the second asking says that it asks again, and why."""
+    result = run_session("connect4-straight", "best", 0)
+    asks = [
+        e
+        for e in result.events
+        if getattr(e, "agent", None) is not None and e.agent.act.type == "RequestNewWinCondition"
+    ]
+    again = [b for a, b in itertools.pairwise(asks) if a.teacher.act.type == "Negate"]
+    assert again
+    for exchange in again:
+        assert "You said there is no other way to win, but " in exchange.agent.nl
+        assert "once more" in exchange.agent.nl

@@ -16,6 +16,7 @@ from pathlib import Path
 from rich.console import Console
 
 from showme.clients.presentation.display import board_text
+from showme.clients.teachers.marked import MarkError, doubts, winner
 from showme.schema.acts import (
     Affirm,
     Demonstration,
@@ -29,7 +30,7 @@ from showme.schema.acts import (
     TeacherStart,
 )
 from showme.schema.board import Board, board_problems
-from showme.schema.game import GameSpec, game_spec
+from showme.schema.game import GameSpec, Player, game_spec
 from showme.schema.wire import AskQuestion
 
 HELP = """answers:
@@ -49,10 +50,17 @@ NO = {"no", "n", "negate", "false"}
 
 def demonstration_help(spec: GameSpec) -> str:
     """One sentence that says whose win to set up and how, in this game's own pieces."""
-    player = spec.players[0]
-    mine = [code for code, _ in spec.supply if spec.owner_of(code) == player.owns]
-    piece = mine[0]
-    whose = f"a win for {player.name} (pieces {', '.join(mine[:3])})" if player.owns else "a win"
+    def pieces(player: Player) -> list[str]:
+        return [code for code, _ in spec.supply if spec.owner_of(code) == player.owns]
+
+    first, second = spec.players[0], spec.players[-1]
+    piece = pieces(first)[0]
+    whose = (
+        f"a win for {first.name} (pieces {', '.join(pieces(first)[:3])}; or for "
+        f"{second.name}, pieces {', '.join(pieces(second)[:3])})"
+        if first.owns
+        else "a win"
+    )
     where = f"{piece} 3: into column 3" if spec.gravity else f"{piece} 4: on cell 4"
     example = " ".join(str(c) for c in range(min(3, spec.cols)))
     return (
@@ -197,14 +205,31 @@ class TerminalTeacher:
         raise ValueError(f"column {where} is full")
 
     def _finished(self, board: Board, cells: list[str]) -> Demonstration | None:
+        """The demonstration as marked, once it is a legal board and a mark of one
+        player's pieces; a mark a person may not have meant is shown and asked about."""
         if not cells:
             cells = self._read("which cells win? (e.g. 1 2 3 4) > ").split()
         if not all(c.isdigit() for c in cells):
             self.console.print("[red]cells are numbers: row * columns + column[/red]")
             return None
         problems = board_problems(self.spec, board)
-        pattern = tuple(sorted(int(c) for c in cells))
-        if problems or any(not board.cells[c] for c in pattern if c < len(board.cells)):
-            self.console.print(f"[red]{'; '.join(problems) or 'those cells are empty'}[/red]")
+        pattern = tuple(sorted({int(c) for c in cells}))
+        try:
+            if problems:
+                raise MarkError("; ".join(problems))
+            player = winner(self.spec, board, pattern)
+        except MarkError as error:
+            self.console.print(f"[red]{error}[/red]")
             return None
-        return Demonstration(board=board, pattern=pattern)
+        concerns = doubts(self.spec, board, pattern, player)
+        if concerns:
+            self.console.print(board_text(self.spec, board, highlight=pattern))
+            marked = " ".join(str(c) for c in pattern)
+            self.console.print(
+                f"You marked cells {marked} (underlined) as a win for "
+                f"{self.spec.player(player).name}, but {'; and '.join(concerns)}."
+            )
+            if self._read("Is that the win you mean? (yes / no) > ").lower() not in YES:
+                self.console.print("go on setting up, or type `done` with the cells again")
+                return None
+        return Demonstration(board=board, pattern=pattern, player=player)

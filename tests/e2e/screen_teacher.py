@@ -49,9 +49,10 @@ PROMPTS = [
     r"yes/no > ",
     r"demo > ",
     r"which cells win\? \(e\.g\. [^)]*\) > ",
+    r"Is that the win you mean\? \(yes / no\) > ",
     pexpect.EOF,
 ]
-START, YES_NO, DEMO, CELLS, END = range(5)
+START, YES_NO, DEMO, CELLS, CONFIRM, END = range(6)
 
 #: Colours a person tells pieces apart by, as the terminal draws them: (pyte colour) ->
 #: the colour's word in the game file (`[[features]] words`).
@@ -240,6 +241,7 @@ class ScreenTeacher:
         self.accepted: set[tuple[int, ...]] = set()
         self.questions = 0
         self.demonstrations = 0
+        self.marked: tuple[int, ...] = ()
 
     def whose(self, text: str) -> None:
         """Whose win the terminal asks for: `Set up a win for yellow ...`."""
@@ -271,6 +273,14 @@ class ScreenTeacher:
         self.questions += 1
         child.sendline("yes" if yes else "no")
 
+    def confirm(self, child: pexpect.spawn, screen: str) -> None:
+        """The terminal shows the mark back when it may not be what was meant (the win's
+        pieces beside others of the same player): yes when it is the cells marked."""
+        shown = re.search(r"You marked cells ([\d ]+) \(underlined\)", plain(rendered(screen)))
+        assert shown, screen
+        cells = tuple(int(c) for c in shown.group(1).split())
+        child.sendline("yes" if cells == self.marked else "no")
+
     def unseen(self) -> list[tuple[tuple[int, str], ...]]:
         """The true wins whose cells the robot was never shown or told to win."""
         return [
@@ -291,6 +301,7 @@ class ScreenTeacher:
                 child.sendline(move)
                 child.expect(PROMPTS[DEMO])
             child.sendline("done " + " ".join(str(c) for c in cells))
+            self.marked = cells
             self.accepted.add(cells)
             self.demonstrations += 1
             return
@@ -370,6 +381,8 @@ def teach(game: str, seed: int, workdir: Path, timeout: float = 120.0) -> Outcom
         elif index == DEMO:
             teacher.whose(plain(rendered(screen)))
             teacher.demonstrate(child)
+        elif index == CONFIRM:
+            teacher.confirm(child, screen)
         elif index == CELLS:
             raise AssertionError(f"asked for the cells again:\n{plain(rendered(screen))}")
         else:

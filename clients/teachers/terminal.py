@@ -50,6 +50,7 @@ NO = {"no", "n", "negate", "false"}
 
 def demonstration_help(spec: GameSpec) -> str:
     """One sentence that says whose win to set up and how, in this game's own pieces."""
+
     def pieces(player: Player) -> list[str]:
         return [code for code, _ in spec.supply if spec.owner_of(code) == player.owns]
 

@@ -176,7 +176,7 @@ def _request_info(spec: GameSpec, act: RequestInfo, count: int | None) -> Senten
             yes_means_win=True,
         )
     # What moves is named once, then "them": "If I move my four discs ... and turn them".
-    mine, said = _mine(spec, count), []
+    mine, said = _mine(spec, count), list[str]()
     for clause in (_clause(spec, f, count) for f in act.functions):
         if any(mine in before for before in said):
             clause = clause.replace(mine, "them").replace("I turn", "turn")

@@ -84,17 +84,21 @@ def knowledge_tree(state: LearnerState) -> dict[str, Any]:
         # A placement is a set of cells: a line turned half round is the same line with
         # its pivot at the other end, one path on the board, not two.
         by_shape: dict[str, set[tuple[int, ...]]] = {}
+        codes: dict[tuple[int, ...], dict[int, str]] = {}
         for member in rule.members(spec):
             by_shape.setdefault(shape_of(member.cells, spec.cols), set()).add(member.cells)
+            codes.setdefault(member.cells, dict(member.pieces))
         for shape, members in sorted(by_shape.items()):
             abstract_cells.update(members)
+            example = min(members)
             branches.append(
                 {
                     "kind": "abstract",
                     "rule": rule.id,
                     "shape": shape,
                     "paths": len(members),
-                    "example": _path(min(members)),
+                    "example": _path(example),
+                    "pieces": [codes[example][cell] for cell in example],
                     "order": "any" if any_order else "as shown",
                     "orders": legal_orders(spec, min(members)) if any_order else 1,
                 }
@@ -110,6 +114,7 @@ def knowledge_tree(state: LearnerState) -> dict[str, Any]:
                     "rule": rule.id,
                     "shape": shape_of(member.cells, spec.cols),
                     "path": _path(member.cells),
+                    "pieces": [dict(member.pieces)[cell] for cell in member.cells],
                     "via": _how(rule, member, spec),
                     "order": "any" if any_order else "as shown",
                     "orders": legal_orders(spec, member.cells) if any_order else 1,

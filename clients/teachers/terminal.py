@@ -137,12 +137,23 @@ class TerminalTeacher:
         """The question's boards and games (a question about order), `most` of each."""
         boards, orders = ask.question.boards, ask.question.sequences
         for board in boards[:most]:
-            self.console.print(board_text(self.spec, board))
+            self.console.print(board_text(self.spec, board, self._pattern(ask, board)))
         for moves in orders[:most]:  # a question about order: games, move by move
             self.console.print("game: " + " ".join(f"{cell}:{code}" for cell, code in moves))
         hidden = max(len(boards), len(orders)) - (most or 0)
         if most is not None and hidden > 0:
             self.console.print(f"[dim](and {hidden} more: type more to see them all)[/dim]")
+
+    def _pattern(self, ask: AskQuestion, board: Board) -> tuple[int, ...]:
+        """The cells a question's board is about, underlined: the asking player's pieces
+        (the other player's, added to spoil the win, stay plain); every piece where pieces
+        are shared."""
+        owns = self.spec.player(getattr(ask.question.act, "player", 1)).owns
+        return tuple(
+            cell
+            for cell, piece in board.tops().items()
+            if owns is None or self.spec.owner_of(piece) == owns
+        )
 
     def _yes_no(self, ask: AskQuestion, affirm_form: bool) -> TeacherAct:
         """A yes or a no to the robot's words: each choice says what it means and whether it

@@ -7,7 +7,7 @@ the paper's example only shows the kind of sentence meant.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from showme.schema.acts import (
     AnswerChoice,
@@ -201,10 +201,25 @@ def sentence(spec: GameSpec, act: RobotAct, count: int | None = None) -> Sentenc
     """The words of a yes/no question; None for the acts that are not one. `count`: how
     many pieces the rule asked about has, so the words name what moves ("my four discs")."""
     if isinstance(act, RequestInfo):
-        return _request_info(spec, act, count)
+        return _of_player(spec, act.player, _request_info(spec, act, count))
     if isinstance(act, RequestOtherPlayer):
-        return _other_player(spec, count)
+        return _of_player(spec, act.player, _other_player(spec, count))
     return None
+
+
+def _of_player(spec: GameSpec, player: int, words: Sentence) -> Sentence:
+    """The words about a rule of the second player's (a red four shown): the robot still
+    moves the pieces, but the pieces and the win are red's, not "my" and "I"."""
+    if player == spec.players[0].id or spec.owner_feature is None:
+        return words
+    name = spec.player(player).name
+    text = (
+        words.text.replace("do I still win", f"does {name} still win")
+        .replace("I still win, right", f"{name} still wins, right")
+        .replace("Do I need", f"Does {name} need")
+        .replace("my ", f"{name}'s ")
+    )
+    return replace(words, text=text)
 
 
 def choices(spec: GameSpec, question: Question) -> tuple[AnswerChoice, ...]:

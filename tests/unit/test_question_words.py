@@ -51,3 +51,24 @@ def test_asked_again_after_no_other_way_the_robot_says_so_and_why() -> None:
     for exchange in again:
         assert "You said there is no other way to win, but " in exchange.agent.nl
         assert "once more" in exchange.agent.nl
+
+
+def test_a_rule_of_the_second_player_is_theirs_in_the_words() -> None:
+    """A red four shown at the terminal is red's rule: its questions say "red's four
+    discs" and "does red still win", never "my" or "I win"."""
+    from showme.schema.acts import RequestInfo, RequestOtherPlayer
+    from showme.schema.functions import Permute, RemovePiece, Rotate, Translate, WinProperty
+    from showme.service.dialog.nl import sentence
+
+    spec = game_spec("connect4")
+    acts = [
+        RequestInfo(player=2, rule=1, functions=(f,))
+        for f in (Permute(), Translate(), Translate(offset=(1, 0)), RemovePiece(), Rotate())
+    ]
+    acts += [RequestInfo(player=2, rule=1, functions=(WinProperty(feature="quantity"),))]
+    acts += [RequestOtherPlayer(player=2, rule=1)]
+    for act in acts:
+        words = sentence(spec, act, 4)
+        assert words is not None
+        assert not re.search(r"\bmy\b|\bI (still )?(win|need)|\bdo I\b", words.text), words.text
+        assert "red" in words.text, words.text

@@ -1,10 +1,13 @@
 """The terminal teacher: a person answers dialogd's questions at a keyboard.
 
-Each question shows its board(s) in colour, its words and its formal form; the picture of
-a visual question is saved and its path printed. Answers: `yes`, `no`; asked for a new
-win, the teacher sets discs up (`Y 3`: a yellow disc into column 3; in games without
-gravity `X 4`: an X on cell 4), then `done` and the cells that win, or `none`. `help`
-explains, `quit` pauses the session (resume it later with --session). Nothing times out.
+Each question shows its boards in colour (`more` shows those past the third), its words,
+the two answers as the words mean them, and its formal form; the picture of a visual
+question is saved and its path printed. Answers: `yes`, `no`; asked for a new win, the
+teacher sets pieces up (`Y 3`: a yellow disc into column 3; in games without gravity
+`X 4`: an X on cell 4), then `done` and the cells that win, or `none`; a mark that leaves
+some of the winner's pieces out or has a gap is shown back and asked about. `help`
+explains, `quit` pauses the session and prints the command that resumes it. Nothing
+times out.
 """
 
 from __future__ import annotations

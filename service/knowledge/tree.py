@@ -81,18 +81,24 @@ def knowledge_tree(state: LearnerState) -> dict[str, Any]:
         moves = rule.moves()
         if not (moves.translate_all or moves.offsets):
             continue
-        by_shape: dict[str, list[tuple[int, ...]]] = {}
+        # A placement is a set of cells: a line turned half round is the same line with
+        # its pivot at the other end, one path on the board, not two.
+        by_shape: dict[str, set[tuple[int, ...]]] = {}
+        codes: dict[tuple[int, ...], dict[int, str]] = {}
         for member in rule.members(spec):
-            by_shape.setdefault(shape_of(member.cells, spec.cols), []).append(member.cells)
+            by_shape.setdefault(shape_of(member.cells, spec.cols), set()).add(member.cells)
+            codes.setdefault(member.cells, dict(member.pieces))
         for shape, members in sorted(by_shape.items()):
             abstract_cells.update(members)
+            example = min(members)
             branches.append(
                 {
                     "kind": "abstract",
                     "rule": rule.id,
                     "shape": shape,
                     "paths": len(members),
-                    "example": _path(min(members)),
+                    "example": _path(example),
+                    "pieces": [codes[example][cell] for cell in example],
                     "order": "any" if any_order else "as shown",
                     "orders": legal_orders(spec, min(members)) if any_order else 1,
                 }
@@ -108,6 +114,7 @@ def knowledge_tree(state: LearnerState) -> dict[str, Any]:
                     "rule": rule.id,
                     "shape": shape_of(member.cells, spec.cols),
                     "path": _path(member.cells),
+                    "pieces": [dict(member.pieces)[cell] for cell in member.cells],
                     "via": _how(rule, member, spec),
                     "order": "any" if any_order else "as shown",
                     "orders": legal_orders(spec, member.cells) if any_order else 1,
@@ -133,8 +140,10 @@ def tree_text(tree: dict[str, Any]) -> str:
         )
         if branch["kind"] == "abstract":
             example = " ".join(str(s) for s in branch["example"])
+            many = branch["paths"] > 1
             lines.append(
-                f"{joint} [all {branch['paths']} paths] every {branch['shape']}"
+                f"{joint} [{'all ' if many else ''}{branch['paths']} path{'s' if many else ''}]"
+                f" {'every' if many else 'the one'} {branch['shape']}"
                 f" (rule {branch['rule']}{order}),"
                 f" e.g. {example} -> win"
             )

@@ -14,15 +14,14 @@ from __future__ import annotations
 
 import json
 import sqlite3
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from showme.schema.events import Event
-from showme.service.store import Synchronous, mapper, open_store
+from showme.service.store import StateSource, Synchronous, mapper, open_store
 from showme.service.store.append import datetime_binder
-from showme.service.store.port import JsonObject
 from showme.service.store.rows import utc_now
 
 _INSERT = (
@@ -47,7 +46,7 @@ class PreparedExchange:
     session_id: str
     turns: int
     last_version: int
-    snapshot: Callable[[], JsonObject] | None
+    snapshot: StateSource | None
 
 
 class PlainWriter:
@@ -65,7 +64,7 @@ class PlainWriter:
         self._kept: list[int] = []
 
     def prepare(
-        self, version: int, events: Sequence[Event], state: Callable[[], JsonObject]
+        self, version: int, events: Sequence[Event], state: StateSource
     ) -> PreparedExchange:
         """The exchange's rows, encoded, as versions version+1..."""
         rows = []
@@ -92,8 +91,11 @@ class PlainWriter:
         last = exchange.last_version
         conn.execute(_ADVANCE, (exchange.turns, now, last, exchange.session_id))
         if exchange.snapshot is not None:
-            state = json.dumps(exchange.snapshot())
-            conn.execute(_SNAPSHOT, (self.stream, last, self.policy.state_version, now, state))
+            state, state_version = (
+                json.dumps(exchange.snapshot.dump()),
+                exchange.snapshot.state_version,
+            )
+            conn.execute(_SNAPSHOT, (self.stream, last, state_version, now, state))
             self._kept = [*self._kept, last][-max(self.policy.keep, 1) :]
             conn.execute(_PRUNE, (self.stream, self._kept[0]))
         conn.execute("COMMIT")

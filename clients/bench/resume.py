@@ -4,7 +4,9 @@ The real dialogd code path on the bench's long logs: `bootstrap` wires the sessi
 to a Zenoh session on loopback and to the SQLite store (taking the store's lease and its
 unfinished sessions, as a daemon does), then each `StartSession` for an existing learner
 is timed from its arrival at the engine to the resumed learner's next question published
-on the bus. The store loads the learner from its latest snapshot and the events after it.
+on the bus. The store loads the learner from its latest snapshot and the events after it:
+each start after the first finds the learner no longer live in the daemon (as after a
+restart), so every repeat reads the store.
 """
 
 from __future__ import annotations
@@ -38,6 +40,7 @@ def dialogd_resume_ms(url: str, streams: dict[int, str], start: StartSession) ->
                 times.append((time.perf_counter() - began) * 1e3)
                 if not isinstance(reply, SessionInfo) or reply.status != "running":
                     raise RuntimeError(f"dialogd did not resume {stream}: {reply}")
+                daemon.engine.forget(reply.session_id)  # the next start reads the store again
             figures[str(length)] = round(statistics.median(times), 2)
         daemon.lease.release()
     finally:

@@ -32,7 +32,7 @@ from typing import Any, Generic, TypeVar
 
 from showme.clients.bench.plain_writer import PlainWriter
 from showme.schema.events import Event
-from showme.service.store import SnapshotPolicy, Synchronous, open_store, resume
+from showme.service.store import SnapshotPolicy, StateSource, Synchronous, open_store, resume
 from showme.service.store.port import JsonObject
 
 S = TypeVar("S")
@@ -128,7 +128,7 @@ def _append_side_by_side(
     store.append(stream, 0, [work.start])
     plain = PlainWriter(folder / f"plain-{sync}.db", sync, stream, work.start)
     versions = list(accumulate((len(b) for b in work.batches[:-1]), initial=1))
-    dumps = [partial(learner.dump, s) for s in work.states]
+    dumps = [StateSource(learner.state_version, partial(learner.dump, s)) for s in work.states]
     together = zip(versions, work.batches, dumps, strict=True)
     prepared = [plain.prepare(v, b, d) for v, b, d in together]
     floor = PlainWriter(folder / f"floor-{sync}.db", sync, stream, work.start)
@@ -173,17 +173,19 @@ def _build_log(
         state = learner.evolve(state, event)
     for offset in range(0, len(log), 2000):
         store.append(stream, offset, log[offset : offset + 2000])
-    store.save_snapshot(stream, snap_at, learner.dump(state))
+    store.save_snapshot(stream, snap_at, learner.dump(state), state_version=learner.state_version)
     store.close()
     return len(log)
 
 
 def _resume_ms(url: str, stream: str, learner: LearnerFold[Any], snapshot: bool) -> float:
-    store = open_store(url, policy=SnapshotPolicy(state_version=learner.state_version))
+    """The median ms to resume `stream`; with `snapshot`, refusing a figure that did not
+    come through the snapshot (a resume that folded everything is no resume figure)."""
+    store = open_store(url)
     times = []
     for _ in range(5 if snapshot else 1):
         started = time.perf_counter()
-        resume(
+        resumed = resume(
             store,
             stream,
             initial=learner.initial,
@@ -193,6 +195,8 @@ def _resume_ms(url: str, stream: str, learner: LearnerFold[Any], snapshot: bool)
             use_snapshot=snapshot,
         )
         times.append((time.perf_counter() - started) * 1000)
+        if snapshot and resumed.snapshot_version is None:
+            raise RuntimeError(f"resuming {stream} used no snapshot: it folded every event")
     store.close()
     return round(statistics.median(times), 2)
 

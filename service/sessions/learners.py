@@ -13,11 +13,12 @@ from collections.abc import Sequence
 from showme.schema.events import Event
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.snapshot import SNAPSHOT_VERSION, state_from_json, state_to_json
-from showme.service.store import EventStore, resume
+from showme.service.store import EventStore, Resumed, StateSource, resume
 
 
-def load_learner(store: EventStore, learner: str) -> LearnerState:
-    """The learner's state now (a new, empty state when it has no stream yet)."""
+def resume_learner(store: EventStore, learner: str) -> Resumed[LearnerState]:
+    """The learner's state now, with how it was found (which snapshot, how many events
+    folded after it)."""
     return resume(
         store,
         learner,
@@ -25,7 +26,12 @@ def load_learner(store: EventStore, learner: str) -> LearnerState:
         evolve=evolve,
         load_state=state_from_json,
         state_version=SNAPSHOT_VERSION,
-    ).state
+    )
+
+
+def load_learner(store: EventStore, learner: str) -> LearnerState:
+    """The learner's state now (a new, empty state when it has no stream yet)."""
+    return resume_learner(store, learner).state
 
 
 def commit(
@@ -36,5 +42,6 @@ def commit(
     after = state
     for event in events:
         after = evolve(after, event)
-    store.append(learner, state.version, list(events), state=lambda: state_to_json(after))
+    snapshot = StateSource(SNAPSHOT_VERSION, lambda: state_to_json(after))
+    store.append(learner, state.version, list(events), state=snapshot)
     return after

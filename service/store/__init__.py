@@ -26,6 +26,7 @@ from showme.service.store.port import (
     SessionSummary,
     Snapshot,
     SnapshotPolicy,
+    StateSource,
     StoredRecord,
 )
 from showme.service.store.resume import Resumed, resume
@@ -75,6 +76,7 @@ __all__ = [
     "Snapshot",
     "SnapshotPolicy",
     "SqlAlchemyEventStore",
+    "StateSource",
     "StoreError",
     "StoredRecord",
     "Synchronous",

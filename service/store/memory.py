@@ -65,7 +65,9 @@ class InMemoryEventStore(EventStore):
         else:
             positions = [self._add(stream_id, stream, now, e) for e in events]
         if state is not None and self.policy.due(expected_version, new_version):
-            self.save_snapshot(stream_id, new_version, state())
+            self.save_snapshot(
+                stream_id, new_version, state.dump(), state_version=state.state_version
+            )
         return positions
 
     def _add(self, stream_id: str, stream: list[RecordedEvent], at: datetime, e: Event) -> int:
@@ -116,10 +118,10 @@ class InMemoryEventStore(EventStore):
     def latest_snapshot(self, stream_id: str) -> Snapshot | None:
         return self._snapshots.get(stream_id)
 
-    def save_snapshot(self, stream_id: str, version: int, state: JsonObject) -> None:
-        self._snapshots[stream_id] = Snapshot(
-            stream_id, version, self.policy.state_version, state, utc_now()
-        )
+    def save_snapshot(
+        self, stream_id: str, version: int, state: JsonObject, *, state_version: int
+    ) -> None:
+        self._snapshots[stream_id] = Snapshot(stream_id, version, state_version, state, utc_now())
 
     def sessions(self, *, learner: str | None = None) -> list[SessionSummary]:
         rows = sorted(self._sessions.values(), key=lambda r: (r.started_at, r.session_id))

@@ -18,8 +18,18 @@ from typing import Any
 from showme.schema.events import Event
 
 JsonObject = dict[str, Any]
-StateSource = Callable[[], JsonObject]
-"""Gives the learner state after an append, as JSON; called only when a snapshot is due."""
+
+
+@dataclass(frozen=True, slots=True)
+class StateSource:
+    """The learner state after an append, for a snapshot: `dump` gives it as JSON in the
+    format `state_version`, and is called only when a snapshot is due. The writer names
+    the format it writes, as `resume`'s caller names the one it reads: a store-wide
+    default would stamp a new format with an old number, and every reader would then
+    ignore every snapshot and fold the whole stream."""
+
+    state_version: int
+    dump: Callable[[], JsonObject]
 
 
 @dataclass(frozen=True)
@@ -62,12 +72,12 @@ class Snapshot:
 class SnapshotPolicy:
     """Snapshot when an append crosses a multiple of `every` stream versions.
 
-    A snapshot is only a cache of the fold: `state_version` names the format of the
-    state, and a reader that expects another format ignores the snapshot and folds.
+    A snapshot is only a cache of the fold: its `state_version` (given by the writer,
+    `StateSource`) names the format of the state, and a reader that expects another
+    format ignores the snapshot and folds.
     """
 
     every: int = 250
-    state_version: int = 1
     keep: int = 2
 
     def due(self, old_version: int, new_version: int) -> bool:
@@ -136,8 +146,10 @@ class EventStore(ABC):
         """The newest snapshot of the stream, whatever its state format."""
 
     @abstractmethod
-    def save_snapshot(self, stream_id: str, version: int, state: JsonObject) -> None:
-        """Store a snapshot taken outside an append (e.g. after a full fold)."""
+    def save_snapshot(
+        self, stream_id: str, version: int, state: JsonObject, *, state_version: int
+    ) -> None:
+        """Store a snapshot (in format `state_version`) taken outside an append."""
 
     @abstractmethod
     def sessions(self, *, learner: str | None = None) -> list[SessionSummary]:

@@ -128,9 +128,12 @@ class SqlAlchemyEventStore(EventStore):
                 self._project(conn, stream_id, placed)
         return positions
 
-    def save_snapshot(self, stream_id: str, version: int, state: JsonObject) -> None:
+    def save_snapshot(
+        self, stream_id: str, version: int, state: JsonObject, *, state_version: int
+    ) -> None:
         with self._writer() as conn:
-            self._put_snapshot(conn, stream_id, version, state)
+            source = StateSource(state_version, lambda: state)
+            self._hot.snapshot(conn, stream_id, self._pending(version, source))
 
     def _check_version(self, conn: Connection, stream_id: str, expected: int) -> None:
         actual = self._hot.stream_version(conn, stream_id)
@@ -165,14 +168,10 @@ class SqlAlchemyEventStore(EventStore):
             else:
                 conn.execute(insert(t.sessions).values(values))
 
-    def _put_snapshot(
-        self, conn: Connection, stream_id: str, version: int, state: JsonObject
-    ) -> None:
-        self._hot.snapshot(conn, stream_id, self._pending(version, lambda: state))
-
     def _pending(self, version: int, state: StateSource) -> PendingSnapshot:
-        keep, state_version = self.policy.keep, self.policy.state_version
-        return PendingSnapshot(version, state_version, keep, state, self._clock)
+        return PendingSnapshot(
+            version, state.state_version, self.policy.keep, state.dump, self._clock
+        )
 
     # -- reading ---------------------------------------------------------------------
 

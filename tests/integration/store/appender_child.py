@@ -12,7 +12,7 @@ import sys
 from synthetic import exchange, fold_beliefs, initial_beliefs
 from synthetic import session_started as started
 
-from showme.service.store import SnapshotPolicy, open_store
+from showme.service.store import SnapshotPolicy, StateSource, open_store
 
 STREAM = "learner/killed/connect4"
 
@@ -31,7 +31,8 @@ def main(url: str) -> None:
         batch = exchange(session, turn, rng)
         for event in batch:
             state = fold_beliefs(state, event)
-        store.append(STREAM, version, batch, state=lambda s=state: s)  # type: ignore[misc]
+        source = StateSource(1, lambda s=state: s)  # type: ignore[misc]
+        store.append(STREAM, version, batch, state=source)
         version, turn = version + len(batch), turn + 1
         print(version, flush=True)
 

@@ -34,6 +34,7 @@ from showme.service.store import (
     NewerSchemaVersionError,
     SnapshotPolicy,
     SqlAlchemyEventStore,
+    StateSource,
     UnknownEventTypeError,
     open_store,
     resume,
@@ -189,11 +190,13 @@ class StoreContract:
             for e in batch:
                 state = fold_beliefs(state, e)
             snapshot_of = dict(state)
-            store.append(LEARNER, version, batch, state=lambda s=snapshot_of: s)
+            source = StateSource(3, lambda s=snapshot_of: s)  # type: ignore[misc]
+            store.append(LEARNER, version, batch, state=source)
             version += len(batch)
         snapshot = store.latest_snapshot(LEARNER)
-        assert snapshot is not None and snapshot.version == 30 and snapshot.state_version == 1
+        assert snapshot is not None and snapshot.version == 30 and snapshot.state_version == 3
         fold = {"initial": initial_beliefs(), "evolve": fold_beliefs, "load_state": dict}
+        fold |= {"state_version": 3}  # the format the writer named
         fast = resume(store, LEARNER, **fold)  # type: ignore[arg-type]
         slow = resume(store, LEARNER, use_snapshot=False, **fold)  # type: ignore[arg-type]
         assert fast.snapshot_version == 30 and fast.events_folded == 5
@@ -204,7 +207,7 @@ class StoreContract:
         self, store: SqlAlchemyEventStore
     ) -> None:
         store.append(LEARNER, 0, exchange("s1", 1, random.Random(0)))
-        store.save_snapshot(LEARNER, 5, {"format": "old"})
+        store.save_snapshot(LEARNER, 5, {"format": "old"}, state_version=1)
         resumed = resume(
             store,
             LEARNER,
@@ -218,7 +221,7 @@ class StoreContract:
     def test_only_the_newest_snapshots_are_kept(self, store: SqlAlchemyEventStore) -> None:
         store.append(LEARNER, 0, exchange("s1", 1, random.Random(0)))
         for version in (1, 2, 3, 4):
-            store.save_snapshot(LEARNER, version, {"v": version})
+            store.save_snapshot(LEARNER, version, {"v": version}, state_version=1)
         latest = store.latest_snapshot(LEARNER)
         assert latest is not None and latest.state == {"v": 4}
 

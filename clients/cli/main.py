@@ -23,6 +23,7 @@ from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import DemonstrationError
+from showme.clients.simulated.workers import machine_cores
 from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.schema.game_file import GameFileError
 from showme.schema.jsonschema import json_schemas
@@ -112,6 +113,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
                     progress=partial(progress.advance, task),
                     play=args.play,
                     play_depth=args.depth,
+                    workers=args.workers,
                 )
             )
     if args.json:
@@ -177,6 +179,17 @@ def _choice(choices: Sequence[str], kind: str) -> Any:
         return value
 
     return check
+
+
+def worker_count(value: str) -> int:
+    """A number of worker processes: 1 or more."""
+    try:
+        count = int(value)
+    except ValueError:
+        count = 0
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"{value!r} is not a number of workers (1 or more)")
+    return count
 
 
 def game_choice(value: str) -> str:
@@ -290,6 +303,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="also play N games against the reference (colours alternating): play_score",
     )
     ev.add_argument("--depth", type=int, default=4, help="--play: plies both players search")
+    ev.add_argument(
+        "--workers",
+        type=worker_count,
+        default=machine_cores(),
+        help="processes running sessions side by side, each with sessions of its own; the "
+        f"figures are the same for any number, seed for seed (default: the cores, here "
+        f"{machine_cores()})",
+    )
     ev.set_defaults(run=cmd_eval)
     games = sub.add_parser("games", help="the games showme ships, and what each one is")
     games.add_argument("--json", action="store_true", help="print a JSON list")

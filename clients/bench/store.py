@@ -10,11 +10,12 @@ a long time by someone it does not trust). The fold is the real `evolve`; snapsh
 from __future__ import annotations
 
 import random
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from showme.clients.bench.resume import dialogd_resume_ms
-from showme.clients.bench.store_figures import LearnerFold, run_store_bench
+from showme.clients.bench.store_figures import run_store_bench
+from showme.clients.bench.store_logs import LearnerFold
 from showme.clients.simulated.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, SessionStarted
@@ -57,13 +58,17 @@ def start_command(learner: str) -> StartSession:
 
 
 class RealExchanges:
-    """Hands out the batches of one long real session, restarting it at turn 1: the
-    session engine runs it on a memory store, and each commit is one batch."""
+    """Hands out the batches of one long real session, from turn 1 for each session id:
+    the session engine runs it once on a memory store, each commit one batch, and every
+    later session gets the same batches under its own id (the dialog does not depend on
+    the session's name, and deciding it is the bench's slowest part)."""
 
     def __init__(self) -> None:
-        self._batches: Iterator[list[Event]] = iter(())
+        self._batches: list[list[Event]] = []
+        self._session = self._teach(GENERATOR)
 
-    def _session(self, session_id: str) -> Iterator[list[Event]]:
+    @staticmethod
+    def _teach(session_id: str) -> Iterator[list[Event]]:
         engine = local_engine(ids=CountingSessionIds(prefix=session_id))
         opening = start_command(session_id).model_copy(update={"session_id": session_id})
         open_locally(engine, opening)
@@ -82,13 +87,20 @@ class RealExchanges:
             yield batch
 
     def __call__(self, session_id: str, turn: int, rng: random.Random) -> list[Event]:
-        if turn == 1:
-            self._batches = self._session(session_id)
-        return next(self._batches)
+        while len(self._batches) < turn:
+            self._batches.append(next(self._session))
+        rename = {"session_id": session_id}
+        return [event.model_copy(update=rename) for event in self._batches[turn - 1]]
+
+
+GENERATOR = "bench-exchanges"
+"""The session id the batches are decided under."""
 
 
 def run(
-    lengths: tuple[int, ...] = (1000, 10000, 100000), append_exchanges: int = 2000
+    lengths: tuple[int, ...] = (1000, 10000),
+    append_exchanges: int = 1000,
+    step: Callable[[str], None] = lambda _: None,
 ) -> dict[str, Any]:
     command = start_command("bench")
     return run_store_bench(
@@ -98,4 +110,5 @@ def run(
         lengths=lengths,
         append_exchanges=append_exchanges,
         on_logs=lambda url, streams: dialogd_resume_ms(url, streams, command),
+        step=step,
     )

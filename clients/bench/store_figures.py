@@ -2,9 +2,7 @@
 
 `showme bench store` runs it with the real learner (`clients/bench/store.py`); the learner
 is a parameter (`LearnerFold`), so the suite runs it quickly with the stand-ins of
-`tools/synthetic.py`. Resume is measured at its worst: the last snapshot sits
-as far behind the head as the snapshot policy allows, so its events must be read,
-decoded and folded too.
+`tools/synthetic.py`. The long logs, resume and replay are `store_logs.py`'s.
 
 Append is measured side by side with plain `sqlite3` writing the same rows from the same
 events (`raw_sqlite3_...`), and with plain `sqlite3` given those rows already encoded
@@ -28,28 +26,17 @@ from dataclasses import dataclass
 from functools import partial
 from itertools import accumulate
 from pathlib import Path
-from typing import Any, Generic, TypeVar
+from typing import Any
 
 from showme.clients.bench.plain_writer import PlainWriter
+from showme.clients.bench.store_logs import (
+    ExchangeMaker,
+    LearnerFold,
+    StartMaker,
+    resume_and_replay,
+)
 from showme.schema.events import Event
-from showme.service.store import SnapshotPolicy, StateSource, Synchronous, open_store, resume
-from showme.service.store.port import JsonObject
-
-S = TypeVar("S")
-ExchangeMaker = Callable[[str, int, random.Random], list[Event]]
-StartMaker = Callable[[str], Event]
-
-
-@dataclass(frozen=True)
-class LearnerFold(Generic[S]):
-    """What the bench needs of a learner: its fold and how its state goes to JSON."""
-
-    name: str
-    initial: S
-    evolve: Callable[[S, Event], S]
-    dump: Callable[[S], JsonObject]
-    load: Callable[[JsonObject], S]
-    state_version: int = 1
+from showme.service.store import StateSource, Synchronous, open_store
 
 
 def run_store_bench(
@@ -57,34 +44,47 @@ def run_store_bench(
     learner: LearnerFold[Any],
     make_exchange: ExchangeMaker,
     make_start: StartMaker,
-    lengths: Sequence[int] = (1000, 10000, 100000),
+    lengths: Sequence[int] = (1000, 10000),
     append_exchanges: int = 2000,
     snapshot_every: int = 250,
     workdir: Path | None = None,
     on_logs: Callable[[str, dict[int, str]], dict[str, Any]] | None = None,
+    step: Callable[[str], None] = lambda _: None,
 ) -> dict[str, Any]:
     """Measure the store on SQLite files in `workdir` (a temporary folder by default).
-    `on_logs(url, streams by length)` measures more on the long logs once they are built."""
+    `on_logs(url, streams by length)` measures more on the long logs once they are built;
+    `step(what)` is told each of the `steps_of(...)` steps as it begins."""
     with tempfile.TemporaryDirectory(prefix="showme-bench-") as scratch:
         folder = workdir or Path(scratch)
+        step("the exchanges to append")
         per_exchange = _events_per_exchange(make_exchange)
         result: dict[str, Any] = {"backend": "sqlite", "fold": learner.name}
         result["events_per_exchange"] = per_exchange
         work = _append_work(learner, make_start, make_exchange, append_exchanges)
         for sync in ("FULL", "NORMAL"):
+            step(f"appending, synchronous={sync}")
             rates, key = _append_side_by_side(folder, sync, learner, work), sync.lower()
             result[f"exchanges_per_s_{key}"] = round(rates["store"], 1)
             result[f"events_per_s_{key}"] = round(rates["store"] * per_exchange, 1)
             result[f"raw_sqlite3_exchanges_per_s_{key}"] = round(rates["plain"], 1)
             result[f"store_over_raw_{key}"] = round(rates["store"] / rates["plain"], 3)
             result[f"raw_sqlite3_preencoded_exchanges_per_s_{key}"] = round(rates["floor"], 1)
+        del work  # its states are the bench's largest object: gone before the long logs
         result.update(
-            _resume_and_replay(folder, learner, make_start, make_exchange, lengths, snapshot_every)
+            resume_and_replay(
+                folder, learner, make_start, make_exchange, tuple(lengths), snapshot_every, step
+            )
         )
         if on_logs is not None:
+            step("dialogd resuming the logs")
             streams = {length: f"bench-{length}" for length in lengths}
             result.update(on_logs(f"sqlite:///{folder / 'resume.db'}", streams))
     return result
+
+
+def steps_of(lengths: Sequence[int], on_logs: bool) -> int:
+    """How many steps `run_store_bench` tells of, for a progress bar."""
+    return 3 + len(lengths) + 1 + int(on_logs)
 
 
 def _events_per_exchange(make: ExchangeMaker, sample: int = 200) -> float:
@@ -151,91 +151,6 @@ def _append_side_by_side(
     return {name: max(found) for name, found in rates.items()}
 
 
-def _build_log(
-    url: str,
-    stream: str,
-    length: int,
-    tail: int,
-    learner: LearnerFold[Any],
-    start: StartMaker,
-    make: ExchangeMaker,
-) -> int:
-    """A stream of at least `length` events, with a snapshot `tail` events behind its head."""
-    store = open_store(url, synchronous="NORMAL", policy=SnapshotPolicy(every=0))
-    rng, state, turn = random.Random(length), learner.initial, 0
-    session = stream.replace("/", "-")  # a session id is a plain name; a stream may nest
-    log: list[Event] = [start(session)]
-    while len(log) < length:
-        turn += 1
-        log += make(session, turn, rng)
-    snap_at = max(1, len(log) - tail)
-    for event in log[:snap_at]:
-        state = learner.evolve(state, event)
-    for offset in range(0, len(log), 2000):
-        store.append(stream, offset, log[offset : offset + 2000])
-    store.save_snapshot(stream, snap_at, learner.dump(state), state_version=learner.state_version)
-    store.close()
-    return len(log)
-
-
-def _resume_ms(url: str, stream: str, learner: LearnerFold[Any], snapshot: bool) -> float:
-    """The median ms to resume `stream`; with `snapshot`, refusing a figure that did not
-    come through the snapshot (a resume that folded everything is no resume figure)."""
-    store = open_store(url)
-    times = []
-    for _ in range(5 if snapshot else 1):
-        started = time.perf_counter()
-        resumed = resume(
-            store,
-            stream,
-            initial=learner.initial,
-            evolve=learner.evolve,
-            load_state=learner.load,
-            state_version=learner.state_version,
-            use_snapshot=snapshot,
-        )
-        times.append((time.perf_counter() - started) * 1000)
-        if snapshot and resumed.snapshot_version is None:
-            raise RuntimeError(f"resuming {stream} used no snapshot: it folded every event")
-    store.close()
-    return round(statistics.median(times), 2)
-
-
-def _resume_and_replay(
-    folder: Path,
-    learner: LearnerFold[Any],
-    start: StartMaker,
-    make: ExchangeMaker,
-    lengths: Sequence[int],
-    every: int,
-) -> dict[str, Any]:
-    url = f"sqlite:///{folder / 'resume.db'}"
-    tail = every - 5  # the most a snapshot can lag: just under one snapshot interval
-    with_snapshot: dict[str, float] = {}
-    without: dict[str, float] = {}
-    for length in lengths:
-        _build_log(url, f"bench-{length}", length, tail, learner, start, make)
-        with_snapshot[str(length)] = _resume_ms(url, f"bench-{length}", learner, True)
-        without[str(length)] = _resume_ms(url, f"bench-{length}", learner, False)
-    store = open_store(url)
-    started = time.perf_counter()
-    events = [r.event for r in store.read(f"bench-{max(lengths)}")]
-    read_s = time.perf_counter() - started
-    store.close()
-    started, state = time.perf_counter(), learner.initial
-    for event in events:
-        state = learner.evolve(state, event)
-    fold_s = time.perf_counter() - started
-    return {
-        "resume_ms": with_snapshot,
-        "resume_ms_no_snapshot": without,
-        "resume_tail_events": tail,
-        "snapshot_every": every,
-        "replay_events_per_s": round(len(events) / fold_s),
-        "read_decode_events_per_s": round(len(events) / read_s),
-    }
-
-
 def print_table(result: dict[str, Any]) -> None:
     print(f"event store bench ({result['backend']}, fold: {result['fold']})")
     print(f"  events per exchange      {result['events_per_exchange']}")
@@ -255,7 +170,15 @@ def print_table(result: dict[str, Any]) -> None:
             f"(tail {result['resume_tail_events']}), "
             f"{result['resume_ms_no_snapshot'][length]:>9} ms without"
         )
+        print(
+            f"    plain sqlite3, same rows {result['raw_sqlite3_resume_ms'][length]:>9} ms"
+            f"  the store takes {result['resume_times_raw'][length]}x raw's time"
+        )
     print(f"  replay (fold)            {result['replay_events_per_s']:>9} events/s")
-    print(f"  read + decode            {result['read_decode_events_per_s']:>9} events/s")
+    print(
+        f"  read + decode            {result['read_decode_events_per_s']:>9} events/s"
+        f"  plain sqlite3 {result['raw_sqlite3_read_events_per_s']} events/s,"
+        f" store/raw {result['read_store_over_raw']}"
+    )
     for length, ms in result.get("dialogd_resume_ms", {}).items():
         print(f"  dialogd resume {length:>7} events: start to next question {ms:>8} ms")

@@ -171,11 +171,29 @@ def cmd_db_upgrade(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_bench_store(args: argparse.Namespace) -> int:
-    from showme.clients.bench.store import run
-    from showme.clients.bench.store_figures import print_table
+LONG_LOG = 100_000
+"""The long log of `showme bench store --long`."""
 
-    result = run(tuple(args.lengths), args.exchanges)
+
+def cmd_bench_store(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import Progress
+
+    from showme.clients.bench.store import run
+    from showme.clients.bench.store_figures import print_table, steps_of
+
+    lengths = tuple(sorted({*args.lengths, *((LONG_LOG,) if args.long else ())}))
+    if min(lengths) < 1 or args.exchanges < 1:
+        raise SystemExit("showme bench store: --lengths and --exchanges must be 1 or more")
+    with Progress(console=Console(stderr=True), transient=True) as progress:
+        task = progress.add_task("bench store", total=steps_of(lengths, on_logs=True))
+        begun: list[str] = []
+
+        def step(what: str) -> None:
+            progress.update(task, description=what, completed=len(begun))
+            begun.append(what)
+
+        result = run(lengths, args.exchanges, step)
     if args.json:
         print(json.dumps(result))
     else:
@@ -233,10 +251,19 @@ def register_bench(bench_sub: Any) -> None:
         "--lengths",
         type=int,
         nargs="+",
-        default=[1000, 10000, 100000],
-        help="log lengths (events) for the resume figures",
+        default=[1000, 10000],
+        help="log lengths (events) for the resume figures (default 1000 10000)",
     )
     p.add_argument(
-        "--exchanges", type=int, default=2000, help="exchanges appended per durability mode"
+        "--long",
+        action="store_true",
+        help=f"also a log of {LONG_LOG:,} events (a few minutes more, and more memory: "
+        "resuming it without a snapshot reads it whole)",
+    )
+    p.add_argument(
+        "--exchanges",
+        type=int,
+        default=1000,
+        help="exchanges appended per durability mode (default 1000)",
     )
     p.set_defaults(run=cmd_bench_store)

@@ -9,8 +9,8 @@ older versions through the upcasters in `upcasters.py`.
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping
-from functools import cache
+from collections.abc import Callable, Mapping
+from functools import cache, lru_cache
 from typing import Any, get_args
 
 from pydantic import BaseModel, ValidationError
@@ -105,37 +105,46 @@ def decode(
     return event
 
 
+@cache
+def _type_envelope(event_type: str) -> str:
+    """The JSON text of an event's envelope up to its session id, per type."""
+    return f'"type":{json.dumps(event_type)},"schema_version":{current_versions()[event_type]},'
+
+
+@lru_cache(maxsize=1024)
+def _session_envelope(session_id: str) -> str:
+    return f'"session_id":{json.dumps(session_id)}}}'
+
+
 def decode_json(
     event_type: str,
     version: int,
     session_id: str,
     payload_json: str,
     *,
-    where: str,
+    where: Callable[[], str],
     upcasters: Mapping[tuple[str, int], Upcaster] = UPCASTERS,
 ) -> Event:
-    """`decode` of a payload still in JSON text: the hot path of every replay.
+    """`decode` of a payload still in JSON text: the hot path of every replay; `where()`
+    names the row, and is only asked when the row cannot be decoded.
 
     An event at the current version goes straight to pydantic's JSON parser, its envelope
     spliced in last (so it wins over any stray key of the payload); that halves the cost
     of a read. Older versions need the dict for their upcasters and take `decode`.
     """
     current = current_versions().get(event_type)
-    body = payload_json.strip()
+    body = payload_json if payload_json.endswith("}") else payload_json.strip()
     if current is None or version != current or not body.endswith("}"):
         return decode(
             event_type,
             version,
             session_id,
             json.loads(payload_json),
-            where=where,
+            where=where(),
             upcasters=upcasters,
         )
-    envelope = (
-        f'"type":{json.dumps(event_type)},"schema_version":{current},'
-        f'"session_id":{json.dumps(session_id)}}}'
-    )
     head = body[:-1].rstrip()
+    envelope = _type_envelope(event_type) + _session_envelope(session_id)
     text = head + ("" if head.endswith("{") else ",") + envelope
     try:
         event: Event = event_classes()[event_type].model_validate_json(text)  # type: ignore[assignment]
@@ -143,6 +152,6 @@ def decode_json(
         first = exc.errors()[0]
         at = ".".join(str(p) for p in first["loc"])
         raise InvalidEventError(
-            f"{where}: {event_type} v{version} invalid at {at}: {first['msg']}"
+            f"{where()}: {event_type} v{version} invalid at {at}: {first['msg']}"
         ) from exc
     return event

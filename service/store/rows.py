@@ -33,9 +33,12 @@ def utc(moment: datetime) -> datetime:
 
 
 def decode_row(row: Row[Any]) -> RecordedEvent:
-    where = f"stream {row.stream_id!r} version {row.stream_version}"
     event = mapper.decode_json(
-        row.type, row.schema_version, row.session_id, row.payload_text, where=where
+        row.type,
+        row.schema_version,
+        row.session_id,
+        row.payload_text,
+        where=lambda: f"stream {row.stream_id!r} version {row.stream_version}",
     )
     return RecordedEvent(
         row.position, row.stream_id, row.stream_version, utc(row.recorded_at), event

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 from typing import Any
@@ -9,7 +10,8 @@ from typing import Any
 import pytest
 from synthetic import exchange, fold_beliefs, initial_beliefs, session_started
 
-from showme.clients.bench.store_figures import LearnerFold, run_store_bench
+from showme.clients.bench.store_figures import run_store_bench
+from showme.clients.bench.store_logs import LearnerFold, build_log, resume_ms
 from showme.clients.cli import main
 
 SYNTHETIC: LearnerFold[Any] = LearnerFold("synthetic", initial_beliefs(), fold_beliefs, dict, dict)
@@ -31,6 +33,20 @@ def test_the_bench_reports_every_figure(tmp_path: Path) -> None:
         assert result[f"store_over_raw_{sync}"] > 0
     assert result["events_per_exchange"] == 5
     assert set(result["resume_ms"]) == set(result["resume_ms_no_snapshot"]) == {"300", "600"}
+    assert set(result["raw_sqlite3_resume_ms"]) == set(result["resume_times_raw"]) == {"300", "600"}
+    assert result["raw_sqlite3_read_events_per_s"] > 0 and result["read_store_over_raw"] > 0
+
+
+def test_a_resume_that_skips_the_snapshot_is_no_figure(tmp_path: Path) -> None:
+    """A learner whose reader expects another state format than its writer stamped (the
+    snapshot is then ignored, and everything folded) makes the bench fail, not report."""
+    skewed = LearnerFold("skewed", initial_beliefs(), fold_beliefs, dict, dict, state_version=2)
+    reader = dataclasses.replace(skewed, state_version=3)
+    url = f"sqlite:///{tmp_path / 'log.db'}"
+    build_log(url, "bench-600", 600, 100, skewed, session_started, exchange)
+    assert resume_ms(url, "bench-600", skewed, snapshot=True) > 0
+    with pytest.raises(RuntimeError, match="used no snapshot"):
+        resume_ms(url, "bench-600", reader, snapshot=True)
 
 
 def test_the_bench_prints_one_json_object(capsys: pytest.CaptureFixture[str]) -> None:

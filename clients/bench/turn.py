@@ -13,7 +13,11 @@ import statistics
 import subprocess
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
+
+from rich.console import Console
+from rich.progress import Progress
 
 from showme.bus import Bus, wait_alive, zenoh_config
 from showme.clients.cli.stack import running_stack, showme_cmd
@@ -24,7 +28,7 @@ from showme.schema.wire import Observe, Observed, StartSession
 
 
 def _round_trips(
-    bus: Bus, policy: str, sessions: int, visual: bool
+    bus: Bus, policy: str, sessions: int, visual: bool, advance: Callable[[], None]
 ) -> list[tuple[float, bool, bool]]:
     samples: list[tuple[float, bool, bool]] = []
     for index in range(sessions):
@@ -36,6 +40,7 @@ def _round_trips(
         link.attach()
         outcome = link.run()
         samples += [trip for trip in outcome.round_trips if trip[1] == visual]
+        advance()
     return samples
 
 
@@ -62,25 +67,38 @@ def bench_turn(as_json: bool, sessions: int, symbolic: bool, policy: str = "best
     scratch = tempfile.TemporaryDirectory(prefix="bench-turn-")
     profile = Path(scratch.name) / "turns.json"
     dialogd_args = ["--db", "memory:", "--turn-profile", str(profile)]
-    with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
-        bus = Bus.open(zenoh_config(connect=[stack.endpoint]))
-        try:
-            if not (
-                wait_alive(bus, bus.keys.alive("dialogd"), 60)
-                and wait_alive(bus, bus.keys.alive("robotd"), 120)
-            ):
-                raise SystemExit("showme bench: the daemons did not come up")
-            robot = bus.expect(bus.keys.robot("observe"), Observe(), Observed).source
-            _round_trips(bus, policy, 1, False)  # warm up: first connections, imports
-            plain = _round_trips(bus, policy, sessions, False)
-            visual = _round_trips(bus, "visual", max(1, sessions // 2), True)
-        finally:
-            bus.close()
-    breakdown = _breakdown(profile) if profile.exists() else {}
-    scratch.cleanup()
-    started = time.perf_counter()
-    demo = showme_cmd("demo", "--json", *(["--symbolic"] if symbolic else []))
-    subprocess.run(demo, check=True, stdout=subprocess.DEVNULL)
+    visual_sessions = max(1, sessions // 2)
+    steps = 2 + 1 + sessions + visual_sessions + 1  # daemons, warm-up, sessions, the demo
+    with Progress(console=Console(stderr=True), transient=True) as progress:
+        task = progress.add_task("starting dialogd and robotd", total=steps)
+
+        def advance(what: str | None = None) -> None:
+            progress.update(task, advance=1, **({"description": what} if what else {}))
+
+        with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
+            bus = Bus.open(zenoh_config(connect=[stack.endpoint]))
+            try:
+                if not (
+                    wait_alive(bus, bus.keys.alive("dialogd"), 60)
+                    and wait_alive(bus, bus.keys.alive("robotd"), 120)
+                ):
+                    raise SystemExit("showme bench: the daemons did not come up")
+                robot = bus.expect(bus.keys.robot("observe"), Observe(), Observed).source
+                advance("a first session (warming up)")
+                _round_trips(bus, policy, 1, False, advance)  # first connections, imports
+                advance(f"{sessions} sessions of {policy}")
+                plain = _round_trips(bus, policy, sessions, False, advance)
+                progress.update(task, description=f"{visual_sessions} visual sessions")
+                visual = _round_trips(bus, "visual", visual_sessions, True, advance)
+            finally:
+                bus.close()
+        breakdown = _breakdown(profile) if profile.exists() else {}
+        scratch.cleanup()
+        progress.update(task, description="showme demo, as a user runs it")
+        started = time.perf_counter()
+        demo = showme_cmd("demo", "--json", *(["--symbolic"] if symbolic else []))
+        subprocess.run(demo, check=True, stdout=subprocess.DEVNULL)
+        advance()
     every = [ms for ms, _, _ in plain]
     no_robot = [ms for ms, _, worked in plain if not worked]
     figures = {

@@ -12,7 +12,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from sqlalchemy import create_engine, text
+from sqlalchemy import create_engine, make_url, text
 
 PG_ENV = "SHOWME_TEST_PG_URL"
 
@@ -20,10 +20,28 @@ PG_ENV = "SHOWME_TEST_PG_URL"
 def postgres_url_or_skip() -> str:
     url = os.environ.get(PG_ENV)
     if url:
-        return url
+        return worker_database(url)
     if os.environ.get("CI", "").lower() == "true":
         pytest.fail(f"CI=true but {PG_ENV} is not set: .ci/run must start PostgreSQL")
     pytest.skip(f"{PG_ENV} not set (run .ci/run, or point it at a scratch PostgreSQL database)")
+
+
+def worker_database(url: str) -> str:
+    """`url` itself, or under pytest-xdist a database of this worker's own beside it
+    (`showme_test_gw0`, ...), made when missing: every test wipes its database, so two
+    workers must never share one."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if not worker:
+        return url
+    base = make_url(url)
+    name = f"{base.database}_{worker}"
+    engine = create_engine(base, isolation_level="AUTOCOMMIT")
+    with engine.connect() as conn:
+        found = conn.execute(text("SELECT 1 FROM pg_database WHERE datname = :n"), {"n": name})
+        if found.first() is None:
+            conn.execute(text(f'CREATE DATABASE "{name}"'))
+    engine.dispose()
+    return base.set(database=name).render_as_string(hide_password=False)
 
 
 def reset_postgres(url: str) -> None:

@@ -23,7 +23,7 @@ from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import DemonstrationError
-from showme.clients.simulated.workers import machine_cores
+from showme.clients.simulated.workers import machine_cores, worker_count
 from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.schema.game_file import GameFileError
 from showme.schema.jsonschema import json_schemas
@@ -179,17 +179,6 @@ def _choice(choices: Sequence[str], kind: str) -> Any:
         return value
 
     return check
-
-
-def worker_count(value: str) -> int:
-    """A number of worker processes: 1 or more."""
-    try:
-        count = int(value)
-    except ValueError:
-        count = 0
-    if count < 1:
-        raise argparse.ArgumentTypeError(f"{value!r} is not a number of workers (1 or more)")
-    return count
 
 
 def game_choice(value: str) -> str:

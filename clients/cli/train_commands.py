@@ -8,6 +8,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from showme.clients.simulated.workers import machine_cores, worker_count
+
 DEFAULT_EPISODES = 200
 DEFAULT_ROUNDS = 10
 DEFAULT_POPULATION = 14
@@ -41,6 +43,7 @@ def cmd_train_policy(args: argparse.Namespace) -> int:
             loss_weight=args.loss_weight,
             progress=lambda n: progress.advance(task, n),
             refine=args.refine,
+            workers=args.workers,
         )
     seconds = time.perf_counter() - started
     args.output.parent.mkdir(parents=True, exist_ok=True)
@@ -141,6 +144,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help=f"how many times a loss against best on an episode weighs a gain of the same "
         f"size in the search's score (default {DEFAULT_LOSS_WEIGHT:g}; 1: the plain mean "
         "difference)",
+    )
+    p.add_argument(
+        "--workers",
+        type=worker_count,
+        default=machine_cores(),
+        help="processes playing the episodes side by side; the file written is the same for "
+        f"any number (default: the cores, here {machine_cores()})",
     )
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     p.set_defaults(run=cmd_train_policy)

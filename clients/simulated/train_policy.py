@@ -51,13 +51,21 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Callable, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from functools import partial
 from statistics import mean, stdev
 from typing import Any
 
 import numpy as np
 
-from showme.clients.simulated.dialog_env import HELD_OUT, TRAINING_GAMES, TURN_PENALTY, DialogEnv
+from showme.clients.simulated.dialog_env import (
+    HELD_OUT,
+    TRAINING_GAMES,
+    TURN_PENALTY,
+    DialogEnv,
+    TeacherDraw,
+)
+from showme.clients.simulated.workers import run_all
 from showme.service.dialog.learned_policy import (
     BEST,
     PARAM_NAMES,
@@ -113,8 +121,63 @@ def episode_return(env: DialogEnv, params: Params, seed: int) -> float:
     return env.run(lambda state: decide(state, params))
 
 
-def batch_return(env: DialogEnv, params: Params, seeds: Sequence[int]) -> list[float]:
-    return [episode_return(env, params, s) for s in seeds]
+@dataclass(frozen=True)
+class Episodes:
+    """Episodes for a worker (`workers.run_all`): the environment as data, since a
+    worker builds its own, and an episode is a function of it, the parameters and the
+    seed. `limits`: play the episode at each grouping limit (`refine_grouping`)."""
+
+    games: tuple[tuple[str, float], ...]
+    teacher: TeacherDraw | None
+    turn_penalty: float
+    max_turns: int
+    params: Params
+    seed: int
+    limits: tuple[float, ...] = ()
+
+    @classmethod
+    def of(cls, env: DialogEnv, params: Params, seed: int, **more: Any) -> Episodes:
+        setting = (env.games, env.fixed_teacher, env.turn_penalty, env.max_turns)
+        return cls(*setting, params, seed, **more)
+
+
+_ENVIRONMENTS: dict[tuple[Any, ...], DialogEnv] = {}
+
+
+def play_episodes(task: Episodes) -> list[float]:
+    """The task's episode's return, or its returns at each of its grouping limits."""
+    setting = (task.games, task.teacher, task.turn_penalty, task.max_turns)
+    env = _ENVIRONMENTS.get(setting) or _ENVIRONMENTS.setdefault(setting, DialogEnv(*setting))
+    if not task.limits:
+        return [episode_return(env, task.params, task.seed)]
+    return grid_returns(env, task.params, task.limits, task.seed)
+
+
+def _each(progress: Callable[[int], None] | None) -> Callable[[], None] | None:
+    """`progress` told of one step at a time."""
+    return None if progress is None else partial(progress, 1)
+
+
+def batch_returns(
+    env: DialogEnv,
+    batches: Sequence[tuple[Params, Sequence[int]]],
+    workers: int = 1,
+    progress: Callable[[int], None] | None = None,
+) -> list[list[float]]:
+    """The returns of each `(params, seeds)` batch, its episodes on `workers` processes."""
+    tasks = [Episodes.of(env, params, seed) for params, seeds in batches for seed in seeds]
+    done = run_all(play_episodes, tasks, workers, _each(progress))
+    returns, at = [], 0
+    for _, seeds in batches:
+        returns.append([r for (r,) in done[at : at + len(seeds)]])
+        at += len(seeds)
+    return returns
+
+
+def batch_return(
+    env: DialogEnv, params: Params, seeds: Sequence[int], workers: int = 1
+) -> list[float]:
+    return batch_returns(env, [(params, seeds)], workers)[0]
 
 
 def paired_score(
@@ -138,6 +201,7 @@ def refine_grouping(
     baseline: Sequence[float],
     loss_weight: float = LOSS_WEIGHT,
     progress: Callable[[int], None] | None = None,
+    workers: int = 1,
 ) -> tuple[Params, dict[str, float]]:
     """`params` with the grouping limit of `GROUP_GRID` (or its own) that scores best
     against `best` on `seeds` (`paired_score`; a tie goes to the lower limit, which
@@ -150,20 +214,22 @@ def refine_grouping(
     each state a lower limit groups less. So an episode the highest limit plays without
     a grouped picture is the same episode for every limit, and is played once."""
     limits = sorted({*GROUP_GRID, params.group_below})
-    top = limits[-1]
-    returns: dict[float, list[float]] = {g: [] for g in limits}
-    for seed in seeds:
-        highest = episode_return(env, replace(params, group_below=top), seed)
-        grouped = grouped_any(env)  # read before the next episode replaces the state
-        for g in limits[:-1]:
-            lower = replace(params, group_below=g)
-            returns[g].append(episode_return(env, lower, seed) if grouped else highest)
-        returns[top].append(highest)
-        if progress:
-            progress(1)
+    tasks = [Episodes.of(env, params, seed, limits=tuple(limits)) for seed in seeds]
+    grids = run_all(play_episodes, tasks, workers, _each(progress))
+    returns = {g: [grid[i] for grid in grids] for i, g in enumerate(limits)}
     scores = {g: paired_score(returns[g], baseline, loss_weight) for g in limits}
     chosen = max(limits, key=lambda g: (round(scores[g], 9), -g))
     return replace(params, group_below=chosen), {str(g): round(s, 5) for g, s in scores.items()}
+
+
+def grid_returns(env: DialogEnv, params: Params, limits: Sequence[float], seed: int) -> list[float]:
+    """One episode's return at each of `limits` (ascending), played once where the
+    highest limit shows no grouped picture (`refine_grouping`)."""
+    highest = episode_return(env, replace(params, group_below=limits[-1]), seed)
+    if not grouped_any(env):  # read before the next episode replaces the state
+        return [highest] * len(limits)
+    lower = [episode_return(env, replace(params, group_below=g), seed) for g in limits[:-1]]
+    return [*lower, highest]
 
 
 def condition(env: DialogEnv, seed: int) -> str:
@@ -205,10 +271,11 @@ def train(
     loss_weight: float = LOSS_WEIGHT,
     progress: Callable[[int], None] | None = None,
     refine: int = REFINE,
+    workers: int = 1,
 ) -> dict[str, Any]:
     """Search; the policy file's content (parameters, provenance, the training curve),
-    the same for the same arguments (no clock in it). `episodes`: the batch every
-    candidate of a round plays."""
+    the same for the same arguments (no clock in it) whatever the number of `workers`
+    playing the episodes. `episodes`: the batch every candidate of a round plays."""
     rng = random.Random(f"train:{seed}")
     draws = np.random.default_rng(rng.randrange(1 << 30))
     env = DialogEnv(turn_penalty=turn_penalty)
@@ -221,14 +288,8 @@ def train(
     for index in range(rounds):
         seeds = [rng.randrange(1 << 30) for _ in range(episodes)]
         zs = [mu.copy()] + [mu + sigma * draws.standard_normal(len(mu)) for _ in range(population)]
-        baseline = batch_return(env, BEST, seeds)
-        if progress:
-            progress(episodes)
-        returns = []
-        for z in zs:
-            returns.append(batch_return(env, to_params(z), seeds))
-            if progress:
-                progress(episodes)
+        batches = [(BEST, seeds)] + [(to_params(z), seeds) for z in zs]
+        baseline, *returns = batch_returns(env, batches, workers, progress)
         # The mean's episodes are the curve: the policy the search stands at, round by round.
         curve += returns[0]
         scored = [(paired_score(r, baseline, loss_weight), i) for i, r in enumerate(returns)]
@@ -248,16 +309,12 @@ def train(
         mu = top.mean(axis=0)
         sigma = np.maximum(top.std(axis=0), FLOOR * np.maximum(np.abs(START), SPREAD))
     searched = to_params(mu)
-    refine_baseline = batch_return(env, BEST, refine_seeds)
-    if progress:
-        progress(refine)
+    (refine_baseline,) = batch_returns(env, [(BEST, refine_seeds)], workers, progress)
     found, grid = refine_grouping(
-        env, searched, refine_seeds, refine_baseline, loss_weight, progress
+        env, searched, refine_seeds, refine_baseline, loss_weight, progress, workers
     )
-    found_returns = batch_return(env, found, validation_seeds)
-    best_returns = batch_return(env, BEST, validation_seeds)
-    if progress:
-        progress(2 * validation)
+    batches = [(found, validation_seeds), (BEST, validation_seeds)]
+    found_returns, best_returns = batch_returns(env, batches, workers, progress)
     found_score, best_score = mean(found_returns), mean(best_returns)
     score = paired_score(found_returns, best_returns, loss_weight)
     conditions = [condition(env, s) for s in validation_seeds]

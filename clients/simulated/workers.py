@@ -13,6 +13,7 @@ this process's threads (the progress bar's among them).
 
 from __future__ import annotations
 
+import argparse
 import multiprocessing
 import os
 from collections.abc import Callable, Iterable, Sequence
@@ -22,7 +23,7 @@ from typing import TypeVar
 A = TypeVar("A")
 R = TypeVar("R")
 
-PRELOAD = ["showme.clients.simulated.sessions", "showme.clients.simulated.measure"]
+PRELOAD = ["showme.clients.simulated.evaluate", "showme.clients.simulated.train_policy"]
 """What the fork server imports before it forks a worker (the heavy part of a worker)."""
 
 
@@ -32,6 +33,17 @@ def machine_cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
         return os.cpu_count() or 1
+
+
+def worker_count(value: str) -> int:
+    """A number of workers from the command line: 1 or more (an argparse type)."""
+    try:
+        count = int(value)
+    except ValueError:
+        count = 0
+    if count < 1:
+        raise argparse.ArgumentTypeError(f"{value!r} is not a number of workers (1 or more)")
+    return count
 
 
 def run_all(

@@ -139,6 +139,12 @@ def test_training_is_reproducible_from_the_seed(tmp_path: Path) -> None:
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_training_on_two_workers_writes_what_one_writes() -> None:
+    """The episodes go to worker processes; the result is the same, seed for seed."""
+    settings = {"rounds": 2, "validation": 3, "population": 2, "refine": 4}
+    assert train(3, 8, workers=2, **settings) == train(3, 8, workers=1, **settings)
+
+
 def test_the_grouping_grid_plays_once_what_every_limit_would_play() -> None:
     """`refine_grouping` plays an episode once when the highest limit shows no grouped
     picture there: its scores must be those of playing every limit on every episode."""

@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench-learn clean
+.PHONY: demo check test lint bench-learn clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -15,8 +15,13 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(BIN)/showme demo
 
+# The fast tier, for the edit-test loop: every test not marked slow (docs/performance.md).
+check: $(STAMP)
+	$(BIN)/python -m pytest -q -n 2 -m "not slow"
+
+# The whole suite on every core; tests of one xdist_group share a worker (loadgroup).
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup
 
 # mypy cannot follow setuptools' editable mapping, so it reads a tree of links that
 # mirrors the installed layout (showme/schema -> ../schema, ...).

@@ -10,6 +10,7 @@ import pytest
 from showme.clients.cli import main
 
 
+@pytest.mark.slow
 def test_a_stored_learner_plays_and_a_missing_one_is_named(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -34,6 +34,7 @@ def _only_session(db: str) -> str:
     return str(row["session_id"])
 
 
+@pytest.mark.slow
 def test_tree_svg_names_every_line_of_four_for_both_players(
     taught: tuple[str, str], tmp_path: Path
 ) -> None:
@@ -46,6 +47,7 @@ def test_tree_svg_names_every_line_of_four_for_both_players(
     assert "yellow to move" in text
 
 
+@pytest.mark.slow
 def test_tree_and_beliefs_png_are_pictures_with_their_colours(
     taught: tuple[str, str], tmp_path: Path
 ) -> None:
@@ -87,6 +89,7 @@ def test_learning_curve_starts_at_nothing_and_ends_where_eval_scores() -> None:
     assert len(best.coverage) == 1 + scored["turns_max"]  # before any question, then each
 
 
+@pytest.mark.slow
 def test_learning_plot_writes_a_png(tmp_path: Path) -> None:
     out = tmp_path / "curves.png"
     assert main(["plot", "learning", "--game", "tictactoe", "--episodes", "2", "-o", str(out)]) == 0

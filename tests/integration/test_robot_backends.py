@@ -38,6 +38,7 @@ def robot(request: pytest.FixtureRequest) -> Robot:
     return SymbolicBackend() if request.param == "symbolic" else PyBulletBackend.load()
 
 
+@pytest.mark.slow
 def test_placed_discs_are_observed_where_they_fell(robot: Robot) -> None:
     robot.reset()
     rows = [robot.place(col, piece) for col, piece in [(1, "Y"), (2, "Y"), (1, "R")]]
@@ -45,6 +46,7 @@ def test_placed_discs_are_observed_where_they_fell(robot: Robot) -> None:
     assert robot.observe().tops() == {1: "Y", 2: "Y", 8: "R"}
 
 
+@pytest.mark.slow
 def test_render_leaves_the_real_board_as_it_stood(robot: Robot) -> None:
     robot.reset()
     robot.place(3, "Y")

@@ -13,6 +13,7 @@ FALSE_GENERALISATION = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("game", sorted(FALSE_GENERALISATION))
 def test_the_yes_sayer_falls_short_where_sim_does_not(game: str) -> None:
     yes = evaluate(game, "best", 1, seed=1, teacher="yes", max_turns=60)

@@ -1,5 +1,7 @@
 import random
 
+import pytest
+
 from showme.schema.game import CONNECT4, TICTACTOE
 from showme.service.knowledge.extension import Moves, _fixpoint, closure
 from showme.service.knowledge.geometry import (
@@ -56,6 +58,7 @@ def test_closure_of_a_line_under_both_moves_is_every_line() -> None:
     assert len({m.cells for m in tic}) == 8 == TICTACTOE.rows + TICTACTOE.cols + 2
 
 
+@pytest.mark.slow
 def test_a_closure_under_translate_all_is_its_shapes_whatever_the_place() -> None:
     """`closure` works a Translate(All) closure out once per shape; it must be the very
     fixpoint of the base wherever the base stands, on every board size."""
@@ -75,6 +78,7 @@ def test_a_closure_under_translate_all_is_its_shapes_whatever_the_place() -> Non
                     assert closure(base, moves, rows, cols) == _fixpoint(base, moves, rows, cols)
 
 
+@pytest.mark.slow
 def test_the_turned_only_closure_is_the_fixpoint_of_its_turns() -> None:
     """`closure` under Rotate(All) alone (angles besides) stops after one round of turns;
     on random patterns of every game's board, pivots on and off their lowest cell, that is

@@ -81,6 +81,7 @@ def test_the_held_out_variant_is_never_drawn_in_training() -> None:
     assert HELD_OUT not in drawn and len(drawn) >= 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("game", "noise"), [("connect4-straight", 0.2), ("quarto", 0.1)])
 def test_a_whole_episode_run_pays_what_its_steps_would(game: str, noise: float) -> None:
     """`run` (the learned policy's way through the environment) and `step` (a slot at a
@@ -113,6 +114,7 @@ def test_the_shipped_file_loads_and_an_old_one_is_refused(tmp_path: Path) -> Non
         read_params(negative)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("game", sorted(builtin_games()))
 def test_learned_runs_every_game(game: str) -> None:
     result = run_session(game, "learned", 1)
@@ -121,6 +123,7 @@ def test_learned_runs_every_game(game: str) -> None:
     assert report["coverage"] > 0.0
 
 
+@pytest.mark.slow
 def test_training_is_reproducible_from_the_seed(tmp_path: Path) -> None:
     one, two = tmp_path / "one.json", tmp_path / "two.json"
     for path in (one, two):
@@ -145,6 +148,7 @@ def test_training_on_two_workers_writes_what_one_writes() -> None:
     assert train(3, 8, workers=2, **settings) == train(3, 8, workers=1, **settings)
 
 
+@pytest.mark.slow
 def test_the_grouping_grid_plays_once_what_every_limit_would_play() -> None:
     """`refine_grouping` plays an episode once when the highest limit shows no grouped
     picture there: its scores must be those of playing every limit on every episode."""
@@ -179,6 +183,7 @@ def _asked_again(game: str, noise: float, seeds: range) -> float:
     return again / len(seeds)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("game", ["connect4", "tictactoe"])
 def test_a_teacher_who_contradicts_themselves_is_asked_again_and_a_reliable_one_is_not(
     game: str,
@@ -219,6 +224,7 @@ def test_best_is_a_member_of_the_learned_family_and_its_pick_is_in_the_observati
         assert asked == spoken
 
 
+@pytest.mark.slow
 def test_the_error_estimate_falls_with_clean_answers_and_rises_with_contradictions() -> None:
     """The adaptation itself, on real dialogs: against the oracle every answer heard is
     evidence of reliability; a contradiction is evidence of an error."""
@@ -238,6 +244,7 @@ def test_the_error_estimate_falls_with_clean_answers_and_rises_with_contradictio
     assert BEST.error(seen[0]) == BEST.error(LearnerState()) == pytest.approx(0.1)
 
 
+@pytest.mark.slow
 def test_the_estimate_of_a_teacher_wrong_one_time_in_five_is_not_below_bests() -> None:
     """The fourth round's estimate counted contradictions, and a teacher who errs where
     nothing is asked twice contradicts nobody: it put quarto-squares at noise 0.2, seed 7,
@@ -306,6 +313,7 @@ def _played(game: str, noise: float, seed: int, params: Params) -> tuple[float, 
     return paid, env.state.turn, sorted(env.state.asked)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("game", "noise"), [("connect4-straight", 0.0), ("connect4", 0.1)])
 def test_the_floor_keeps_bests_checks_under_a_trusting_estimate(game: str, noise: float) -> None:
     """A policy that takes its teacher for almost infallible shows none of `best`'s
@@ -348,6 +356,7 @@ def test_a_file_written_for_the_counted_estimate_is_refused_in_one_line(tmp_path
         read_params(old)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("noise", [0.1, 0.2])
 def test_the_shipped_policy_keeps_bests_knowledge_on_the_held_out_variant_in_fewer_turns(
     noise: float,
@@ -366,6 +375,7 @@ def test_the_shipped_policy_keeps_bests_knowledge_on_the_held_out_variant_in_few
     assert mine_turns < theirs_turns
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("game", "noise"),
     [("connect4-straight", 0.1), ("gomoku", 0.2), ("quarto-squares", 0.2), ("tictactoe", 0.2)],

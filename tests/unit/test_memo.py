@@ -26,6 +26,7 @@ def _states_before_each_question(game: str, seed: int, noise: float) -> list[Lea
     return states
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("game", "noise"), [("connect4", 0.0), ("connect4", 0.2), ("tictactoe", 0.0), ("quarto", 0.0)]
 )
@@ -131,6 +132,7 @@ def test_kept_verdicts_and_words_are_the_ones_worked_out_now(game: str) -> None:
     assert judged > 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("game", "noise"), [("connect4", 0.0), ("connect4", 0.3), ("quarto", 0.0)])
 def test_what_a_rule_keeps_is_what_a_rule_built_anew_derives(game: str, noise: float) -> None:
     """A rule keeps what it derives from its beliefs and hands it on to the rule one belief

@@ -12,6 +12,7 @@ import pytest
 from showme.clients.simulated.sessions import run_session
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("game", "policy"), [("connect4", "best"), ("gobblet", "semi-random")])
 def test_a_session_leaves_no_garbage_in_cycles(game: str, policy: str) -> None:
     run_session(game, policy, 101)  # what is kept for good (caches) is kept by now

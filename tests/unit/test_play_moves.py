@@ -21,6 +21,7 @@ def _board(rules: MoveRules, stacks: tuple[tuple[int, ...], ...]) -> Board:
     return Board(rows=spec.rows, cols=spec.cols, cells=cells)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("game", builtin_games())
 def test_generated_placements_are_exactly_the_legal_ones(game: str) -> None:
     spec = game_spec(game)
@@ -55,6 +56,7 @@ def test_generated_placements_are_exactly_the_legal_ones(game: str) -> None:
     assert checked > 30
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("game", builtin_games())
 def test_every_move_of_a_searched_game_is_legal(game: str) -> None:
     spec = game_spec(game)

@@ -52,6 +52,7 @@ def _replayed_result(game: str, record: dict[str, object]) -> str:
     return "draw"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("game", "policy", "opponent"),
     [
@@ -123,6 +124,7 @@ def test_full_knowledge_is_the_true_rules_at_the_board() -> None:
         assert not learned.ordered
 
 
+@pytest.mark.slow
 def test_eval_judges_learning_by_play(capsys: pytest.CaptureFixture[str]) -> None:
     argv = ["eval", "--game", "connect4", "--episodes", "2", "--seed", "1"]
     assert main([*argv, "--play", "20", "--depth", "2", "--json"]) == 0

@@ -6,6 +6,7 @@ from showme.clients.simulated.sessions import run_session
 from showme.service.knowledge.report import belief_report
 
 
+@pytest.mark.slow
 def test_best_learns_connect_four_fully_in_eight_exchanges() -> None:
     """Six verbal exchanges, then two pictures that check what one answer settled (the
     line turned and moved; the line made longer with the other player's piece elsewhere,
@@ -15,12 +16,14 @@ def test_best_learns_connect_four_fully_in_eight_exchanges() -> None:
     assert row["turns_mean"] <= 8
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("game", "episodes"), [("tictactoe", 20), ("gobblet", 20), ("quarto", 3)])
 def test_best_learns_every_game_fully(game: str, episodes: int) -> None:
     row = evaluate(game, "best", episodes, seed=7)
     assert row["full_knowledge_rate"] == 1.0
 
 
+@pytest.mark.slow
 def test_baselines_are_worse_than_best() -> None:
     best = evaluate("connect4", "best", 20, seed=3)
     semi = evaluate("connect4", "semi-random", 20, seed=3)
@@ -30,6 +33,7 @@ def test_baselines_are_worse_than_best() -> None:
     assert visual["coverage_mean"] < 1.0
 
 
+@pytest.mark.slow
 def test_same_seed_same_session() -> None:
     one = run_session("connect4", "semi-random", 11)
     two = run_session("connect4", "semi-random", 11)
@@ -40,6 +44,7 @@ def test_same_seed_same_session() -> None:
     assert strip(one) == strip(two)
 
 
+@pytest.mark.slow
 def test_a_teacher_who_contradicts_themselves_shows_as_a_conflict() -> None:
     """With P_u = 0.4 one answer does not settle a belief, so the robot asks again; a noisy
     teacher then says the opposite, and the beliefs record both answers."""

@@ -72,6 +72,7 @@ def test_every_board_the_robot_shows_has_alternating_move_counts(name: str) -> N
     assert shown > 50
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "name", [g for g in builtin_games() if game_spec(g).owner_feature is not None]
 )

@@ -1,6 +1,7 @@
 """Property-based: with a perfect teacher precision never drops below 1, and every board
 the robot ever shows is physically valid for its game."""
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -16,6 +17,7 @@ GAMES = st.sampled_from(["connect4", "tictactoe", "gobblet", "quarto"])
 POLICIES = st.sampled_from(["best", "semi-random", "visual"])
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(game=GAMES, policy=POLICIES, seed=st.integers(0, 10_000))
 def test_perfect_teacher_keeps_precision_one_and_boards_valid(

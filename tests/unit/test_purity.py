@@ -3,6 +3,8 @@
 import ast
 from pathlib import Path
 
+import pytest
+
 FORBIDDEN = {
     "sqlalchemy",
     "zenoh",
@@ -53,6 +55,7 @@ def _showme_imports(path: Path) -> set[str]:
     return names
 
 
+@pytest.mark.slow
 def test_service_never_imports_robotd_or_clients() -> None:
     """The true rules live only with the simulated teacher, and the robot only behind its
     port: nothing in service/ may reach either, not even inside a function."""

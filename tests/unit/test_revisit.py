@@ -7,6 +7,8 @@ noise 0.1 ran 113 and 150 exchanges so). Judged by the true rules."""
 
 from __future__ import annotations
 
+import pytest
+
 from showme.clients.simulated.measure import knowledge_report
 from showme.clients.simulated.rules import coverage_counts
 from showme.clients.simulated.sessions import run_session
@@ -45,6 +47,7 @@ class SaysNoOtherFeature(SimulatedTeacher):
         return truth
 
 
+@pytest.mark.slow
 def test_pictures_answered_wrongly_every_time_turn_no_belief() -> None:
     for game in ("connect4", "quarto"):
         for seed in (1, 2):
@@ -53,6 +56,7 @@ def test_pictures_answered_wrongly_every_time_turn_no_belief() -> None:
             assert (report["coverage"], report["precision"]) == (1.0, 1.0), (game, seed)
 
 
+@pytest.mark.slow
 def test_a_square_shown_again_in_another_feature_revisits_the_first_rule() -> None:
     game = "quarto-squares"
     for seed in (1, 2, 3):

@@ -53,6 +53,7 @@ def _legal_moves(spec: GameSpec, board: Board, player: int) -> list[tuple[int, s
     return moves
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [g for g in builtin_games() if g != "gomoku"] + ["gomoku"])
 def test_random_play_ends_in_a_win_the_patterns_agree_on(name: str) -> None:
     """Play random legal moves until someone wins or nobody can move. The evaluator
@@ -184,6 +185,7 @@ def _random_moves(spec: GameSpec, rng: random.Random, repeats: bool) -> list[tup
     return [(cell, rng.choice(codes)) for cell in cells]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", builtin_games())
 def test_the_judge_agrees_with_the_rules_read_with_sets(name: str) -> None:
     """Random boards, dense and stacked ones among them (illegal ones too: the judge
@@ -200,6 +202,7 @@ def test_the_judge_agrees_with_the_rules_read_with_sets(name: str) -> None:
     assert wins > 20  # the boards are not all without a win
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", builtin_games())
 def test_a_game_move_by_move_is_judged_as_its_every_board(name: str) -> None:
     """`sequence_holds` looks only where a win can have appeared (enough pieces, the
@@ -228,6 +231,7 @@ def test_a_game_move_by_move_is_judged_as_its_every_board(name: str) -> None:
     assert held > 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "name", [g for g in builtin_games() if game_spec(g).owner_feature is not None]
 )

@@ -59,6 +59,7 @@ CASES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("game", sorted(CASES))
 def test_one_wrong_yes_agreeing_with_the_prior_is_caught(game: str) -> None:
     caught = 0

@@ -15,6 +15,7 @@ from showme.clients.cli import main
 from showme.clients.simulated.evaluate import evaluate
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("game", "episodes"), [("connect4", 6), ("quarto", 3)])
 def test_two_workers_give_the_one_worker_records(game: str, episodes: int) -> None:
     alone = evaluate(game, "best", episodes, seed=11, noise=0.1, workers=1)

@@ -16,6 +16,7 @@ from showme.service.sessions.learners import load_learner
 from showme.service.store import open_store
 
 
+@pytest.mark.slow
 def test_a_second_session_starts_from_everything_learned_before(tmp_path: Path) -> None:
     db = f"sqlite:///{tmp_path / 'ada.db'}"
     first = teach_learner("ada", "connect4", "semi-random", 3, db=db, max_turns=3)
@@ -29,6 +30,7 @@ def test_a_second_session_starts_from_everything_learned_before(tmp_path: Path) 
     assert second.question_turns < fresh.question_turns  # it did not start over
 
 
+@pytest.mark.slow
 def test_snapshot_and_full_fold_agree_on_a_real_learner(tmp_path: Path) -> None:
     db = f"sqlite:///{tmp_path / 'long.db'}"
     teach_learner("bo", "connect4", "semi-random", 1, db=db, p_u=0.01, max_turns=400)
@@ -40,6 +42,7 @@ def test_snapshot_and_full_fold_agree_on_a_real_learner(tmp_path: Path) -> None:
     store.close()
 
 
+@pytest.mark.slow
 def test_export_import_replay_and_show_commands(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -79,6 +82,7 @@ def test_export_import_replay_and_show_commands(
     assert "no session 'no-such-session'" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_a_corrupt_log_is_refused_by_line_and_nothing_imported(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -97,6 +101,7 @@ def test_a_corrupt_log_is_refused_by_line_and_nothing_imported(
     store.close()
 
 
+@pytest.mark.slow
 def test_sessions_says_whose_each_learner_is(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -48,6 +48,7 @@ STORES: dict[str, Callable[[Path], EventStore]] = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", sorted(STORES))
 def test_a_long_learner_resumes_from_its_snapshot(kind: str, tmp_path: Path) -> None:
     store = STORES[kind](tmp_path)

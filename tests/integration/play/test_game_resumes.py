@@ -37,6 +37,7 @@ def _events(db: Path, kind: type) -> list:  # type: ignore[type-arg]
 PLAY = ["play", "--learner", "bo", "--opponent", "reference", "--games", "1", "--depth", "6"]
 
 
+@pytest.mark.slow
 def test_a_killed_game_resumes_at_its_last_committed_move(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, local_engine, run_session
 from showme.schema.events import GameEnded, MovePlayed
 from showme.schema.game import CONNECT4
@@ -28,6 +30,7 @@ def _moves(store: EventStore, learner: str) -> list[MovePlayed]:
     return [r.event for r in store.read(learner) if isinstance(r.event, MovePlayed)]
 
 
+@pytest.mark.slow
 def test_a_denied_claim_is_recorded_and_the_game_goes_on(tmp_path: Path) -> None:
     store = _store(tmp_path)
     try:

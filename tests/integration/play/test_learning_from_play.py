@@ -49,6 +49,7 @@ def _events_after(store: EventStore, learner: str, kind: type) -> list:  # type:
     return [r.event for r in store.read(learner) if isinstance(r.event, kind)]
 
 
+@pytest.mark.slow
 def test_a_denied_claim_is_asked_about_and_the_answer_mends_the_belief(tmp_path: Path) -> None:
     store = _store(tmp_path)
     try:
@@ -81,6 +82,7 @@ def test_a_denied_claim_is_asked_about_and_the_answer_mends_the_belief(tmp_path:
         store.close()
 
 
+@pytest.mark.slow
 def test_an_unseen_loss_is_shown_again_and_then_seen(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

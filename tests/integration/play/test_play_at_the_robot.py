@@ -5,6 +5,8 @@ counts is where the disc landed, not where it was meant to go."""
 
 from __future__ import annotations
 
+import pytest
+
 from showme.bus import Bus, wait_alive, zenoh_config
 from showme.clients.cli.stack import running_stack
 from showme.clients.simulated.games import RecordedPlay
@@ -36,6 +38,7 @@ def _recorded(robot_table: RobotTable) -> RecordedPlay:
     return play
 
 
+@pytest.mark.slow
 def test_baxter_plays_a_game_that_the_camera_reads_move_by_move() -> None:
     with running_stack(dialogd_args=["--db", "memory:"]) as stack:
         bus = Bus.open(zenoh_config(connect=[stack.endpoint]))

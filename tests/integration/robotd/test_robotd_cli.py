@@ -14,6 +14,7 @@ from showme.robotd.synthesis import encode_png
 BOARD = "YRY..../R....../......./......./......./......."
 
 
+@pytest.mark.slow
 def test_render_then_perceive(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     image = tmp_path / "q.png"
     assert main(["render", "--board", BOARD, "-o", str(image), "--diagram"]) == 0

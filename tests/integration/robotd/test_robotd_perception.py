@@ -19,6 +19,7 @@ from showme.schema.notation import format_board, parse_board
 BOARDS = 24
 
 
+@pytest.mark.slow
 def test_perceive_of_render_is_the_board_under_jitter(scene: Scene) -> None:
     rng = np.random.default_rng(7)
     home = head_camera_pose(scene)

@@ -18,6 +18,7 @@ from showme.schema.game import CONNECT4
 from showme.schema.notation import parse_board
 
 
+@pytest.mark.slow
 def test_42_arm_placements_fill_the_board_as_asked(scene: Scene) -> None:
     placements, expected = bench_placements(scene, seed=5)
     assert len(placements) == 42
@@ -52,6 +53,7 @@ def test_the_teachers_hand_drops_a_disc_and_reset_empties_the_board(scene: Scene
     assert not np.any([d.piece for d in scene.discs])
 
 
+@pytest.mark.slow
 def test_a_hypothetical_render_leaves_the_game_on_the_table(scene: Scene) -> None:
     robot = PyBulletBackend(scene)
     robot.reset()

@@ -17,6 +17,7 @@ from showme.clients.cli import main
 SYNTHETIC: LearnerFold[Any] = LearnerFold("synthetic", initial_beliefs(), fold_beliefs, dict, dict)
 
 
+@pytest.mark.slow
 def test_the_bench_reports_every_figure(tmp_path: Path) -> None:
     result = run_store_bench(
         learner=SYNTHETIC,
@@ -49,6 +50,7 @@ def test_a_resume_that_skips_the_snapshot_is_no_figure(tmp_path: Path) -> None:
         resume_ms(url, "bench-600", reader, snapshot=True)
 
 
+@pytest.mark.slow
 def test_the_bench_prints_one_json_object(capsys: pytest.CaptureFixture[str]) -> None:
     """The real learner, and dialogd's resume through the daemon's code path."""
     assert main(["bench", "store", "--json", "--lengths", "300", "--exchanges", "30"]) == 0

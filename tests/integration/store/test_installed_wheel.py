@@ -11,6 +11,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).parents[3]
 PROBE = """
 import sys
@@ -25,6 +27,7 @@ for _ in range(2):
 """
 
 
+@pytest.mark.slow
 def test_a_wheel_install_migrates_a_fresh_database(tmp_path: Path) -> None:
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
     wheels, target = tmp_path / "wheels", tmp_path / "site"

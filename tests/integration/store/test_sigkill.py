@@ -78,6 +78,7 @@ def _check_whole_exchanges(recorded: list[RecordedEvent]) -> None:
         i += 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", ["sqlite_url", "postgres_url"])
 def test_sigkill_at_random_points_loses_nothing_acknowledged(
     backend: str, request: pytest.FixtureRequest

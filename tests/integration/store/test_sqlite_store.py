@@ -35,6 +35,7 @@ class TestSqliteStore(StoreContract, IoContract):
     def url(self, sqlite_url: str) -> str:
         return sqlite_url
 
+    @pytest.mark.slow
     def test_the_raw_sqlite3_path_writes_the_rows_the_core_path_writes(
         self, tmp_path: Path
     ) -> None:

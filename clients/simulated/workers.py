@@ -6,9 +6,10 @@ processes, each with its own sessions, and gives the results back in the order o
 arguments, so a run with N workers returns what one worker returns, seed for seed. One
 worker runs everything in this process, with no pool at all.
 
-The pool starts its workers from a fork server that has imported the simulated clients
-once: a worker costs a fork, not an import of the whole package, and no worker inherits
-this process's threads (the progress bar's among them).
+Workers are forked where the system can: a worker then starts at once with what this
+process has imported and cached (a fork server or a fresh interpreter costs seconds of
+imports per pool, more than a short evaluation takes). Of this process's threads (a
+progress bar's) a child has none running, and it touches none of their locks.
 """
 
 from __future__ import annotations
@@ -17,14 +18,10 @@ import argparse
 import multiprocessing
 import os
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import TypeVar
 
 A = TypeVar("A")
 R = TypeVar("R")
-
-PRELOAD = ["showme.clients.simulated.evaluate", "showme.clients.simulated.train_policy"]
-"""What the fork server imports before it forks a worker (the heavy part of a worker)."""
 
 
 def machine_cores() -> int:
@@ -57,24 +54,18 @@ def run_all(
     todo: Sequence[A] = list(arguments)
     if workers < 1:
         raise ValueError(f"workers must be 1 or more, not {workers}")
+    results: list[R] = []
     if workers == 1 or len(todo) <= 1:
-        results = []
         for argument in todo:
             results.append(run(argument))
             if progress:
                 progress()
         return results
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(PRELOAD)
-    found: dict[int, R] = {}
-    with ProcessPoolExecutor(min(workers, len(todo)), mp_context=context) as pool:
-        futures = {pool.submit(run, argument): index for index, argument in enumerate(todo)}
-        try:
-            for future in as_completed(futures):
-                found[futures[future]] = future.result()
-                if progress:
-                    progress()
-        except BaseException:  # a run failed, or Ctrl-C: the rest are not worth waiting for
-            pool.shutdown(wait=False, cancel_futures=True)
-            raise
-    return [found[index] for index in range(len(todo))]
+    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    chunk = max(1, len(todo) // (workers * 16))  # fewer messages, and progress still moves
+    with multiprocessing.get_context(method).Pool(min(workers, len(todo))) as pool:
+        for result in pool.imap(run, todo, chunksize=chunk):
+            results.append(result)
+            if progress:
+                progress()
+    return results

@@ -73,7 +73,7 @@ def bench_turn(as_json: bool, sessions: int, symbolic: bool, policy: str = "best
         task = progress.add_task("starting dialogd and robotd", total=steps)
 
         def advance(what: str | None = None) -> None:
-            progress.update(task, advance=1, **({"description": what} if what else {}))
+            progress.update(task, advance=1, description=what)
 
         with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
             bus = Bus.open(zenoh_config(connect=[stack.endpoint]))

@@ -24,6 +24,12 @@ A = TypeVar("A")
 R = TypeVar("R")
 
 
+WARM_SHARE = 8
+"""One run in this many goes in this process before the pool forks: runs share caches
+(sessions of one game ask the same questions in the same states, `dialog/memo.py`), and
+forked workers then start with them warm instead of each filling its own."""
+
+
 def machine_cores() -> int:
     """The cores this process may run on (the default number of workers)."""
     try:
@@ -55,16 +61,18 @@ def run_all(
     if workers < 1:
         raise ValueError(f"workers must be 1 or more, not {workers}")
     results: list[R] = []
-    if workers == 1 or len(todo) <= 1:
-        for argument in todo:
-            results.append(run(argument))
-            if progress:
-                progress()
+    here = len(todo) if workers == 1 else len(todo) // WARM_SHARE
+    for argument in todo[:here]:
+        results.append(run(argument))
+        if progress:
+            progress()
+    rest = todo[here:]
+    if not rest:
         return results
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
-    chunk = max(1, len(todo) // (workers * 16))  # fewer messages, and progress still moves
-    with multiprocessing.get_context(method).Pool(min(workers, len(todo))) as pool:
-        for result in pool.imap(run, todo, chunksize=chunk):
+    chunk = max(1, len(rest) // (workers * 16))  # fewer messages, and progress still moves
+    with multiprocessing.get_context(method).Pool(min(workers, len(rest))) as pool:
+        for result in pool.imap(run, rest, chunksize=chunk):
             results.append(result)
             if progress:
                 progress()

@@ -12,7 +12,7 @@ LOCK := requirements.lock
 # the install differ from a fresh machine's. PIP_INDEX_URL still points pip at a mirror.
 PIP := PIP_CONFIG_FILE=/dev/null $(BIN)/python -m pip --disable-pip-version-check
 
-.PHONY: demo test lint lock upgrade lock-check bench-learn clean
+.PHONY: demo check test lint lock upgrade lock-check bench-learn clean
 
 # The lock holds setuptools and wheel too, so the project is built without fetching
 # anything unpinned; `pip check` fails here when pyproject.toml needs a package the lock
@@ -54,8 +54,13 @@ lock-check: $(UV)
 demo: $(STAMP)
 	$(BIN)/showme demo
 
+# The fast tier, for the edit-test loop: every test not marked slow (docs/performance.md).
+check: $(STAMP)
+	$(BIN)/python -m pytest -q -n 2 -m "not slow"
+
+# The whole suite on every core; tests of one xdist_group share a worker (loadgroup).
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup
 
 # mypy cannot follow setuptools' editable mapping, so it reads a tree of links that
 # mirrors the installed layout (showme/schema -> ../schema, ...).

@@ -131,12 +131,14 @@ class PageTeacher:
             self.demonstrate(act.demonstration.board.tops(), act.demonstration.pattern)
             self.shoot("demonstration")
             page.click("[data-testid=done]")
-        elif isinstance(act, Affirm) or (isinstance(act, Inform) and act.value):
-            page.click("[data-testid=yes]")
+            confirm = page.locator("[data-testid=confirm-send]")
+            if confirm.count() and confirm.is_visible():
+                confirm.click()  # the oracle's board has pieces under its line: meant so
         elif isinstance(act, Negate) and page.locator("[data-testid=none]").count():
             page.click("[data-testid=none]")
-        else:
-            page.click("[data-testid=no]")
+        else:  # the answer that affirms the claim, or the one that does not, as worded
+            affirms = isinstance(act, Affirm) or (isinstance(act, Inform) and bool(act.value))
+            page.click(f".answers [data-affirms={str(affirms).lower()}]")
 
     def demonstrate(self, pieces: dict[int, str], pattern: tuple[int, ...]) -> None:
         """Place the pieces bottom row first (columns drop, cells are clicked), then mark."""

@@ -23,7 +23,7 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from showme.clients.web.answering import Refused
-from showme.clients.web.bridge import WebBridge
+from showme.clients.web.bridge import WebBridge, whole
 from showme.clients.web.watched import Listener
 from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
@@ -53,7 +53,7 @@ def run_command(bridge: WebBridge, command: dict[str, Any], listener: Listener) 
                 str(command.get("learner", "")),
                 str(command.get("game", "connect4")),
                 str(command.get("policy", "best")),
-                int(command.get("seed", 0)),
+                whole(command, "seed", 0),
             )
             bridge.watch(info.session_id, listener)
             return {"kind": "started", "session": info.session_id}
@@ -74,6 +74,10 @@ def run_command(bridge: WebBridge, command: dict[str, Any], listener: Listener) 
         raise Refused(f"the page sent an unknown command {op!r}")
     except (Refused, UnknownGameError, UnknownPolicyError, ValueError) as error:
         return {"kind": "refused", "op": op, "message": str(error)}
+    except Exception as error:  # a command nobody foresaw: refused, and the socket stays up
+        log.exception("command %r", command)
+        message = f"the web server could not do that: {error}"
+        return {"kind": "refused", "op": op, "message": message}
 
 
 async def _pump(websocket: WebSocket, outbox: asyncio.Queue[dict[str, Any]]) -> None:
@@ -105,6 +109,7 @@ def build_app(bridge: WebBridge) -> Starlette:
                     outbox.put_nowait({"kind": "refused", "message": "the page sent no JSON"})
                     continue
                 if not isinstance(command, dict):
+                    outbox.put_nowait({"kind": "refused", "message": "the page sent no command"})
                     continue
                 reply = await anyio.to_thread.run_sync(run_command, bridge, command, listener)
                 outbox.put_nowait(reply)

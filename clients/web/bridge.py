@@ -64,6 +64,18 @@ from showme.schema.wire import (
 
 log = logging.getLogger("web")
 M = TypeVar("M", bound=BaseModel)
+DIALOGD_AWAY = "dialogd is not running (start it with `showme dialogd` or use `showme teach`)"
+
+
+def whole(command: dict[str, Any], name: str, default: int) -> int:
+    """A whole number the page sent, or a refusal that names it (not a TypeError)."""
+    value = command.get(name, default)
+    if isinstance(value, bool) or not isinstance(value, int | str):
+        raise Refused(f"{name} must be a whole number, not {value!r}")
+    try:
+        return int(value)
+    except ValueError:
+        raise Refused(f"{name} must be a whole number, not {value!r}") from None
 
 
 class WebBridge:
@@ -171,20 +183,28 @@ class WebBridge:
     def game(self, op: str, command: dict[str, Any]) -> dict[str, Any]:
         """One game command of the page (`showme play --connect` sends the same)."""
         learner = str(command.get("learner", "")).strip()
-        ply = int(command.get("ply", 0))
+        problem = name_problem(learner)
+        if problem:
+            raise Refused(f"learner {problem}")
+        ply = whole(command, "ply", 0)
         message: BaseModel
         if op == "play":
             key = "game-start"
-            game = Path(self._game_of(learner) or "connect4").stem  # dialogd takes names
+            chosen = str(command.get("game") or "")
+            game = Path(chosen or self._game_of(learner) or "connect4").stem  # dialogd takes names
+            game_spec(game)
             message = StartGame(learner=learner, game=game,
-                                depth=int(command.get("depth", 4)), opponent="web")  # fmt: skip
+                                depth=whole(command, "depth", 4), opponent="web")  # fmt: skip
         elif op == "game":
             key, message = "game", GetGame(learner=learner)
         elif op == "game-move":
-            cells = tuple(int(c) for c in command.get("cells", ()))
+            raw = command.get("cells", [])
+            if not isinstance(raw, list):
+                raise Refused("the cells of the winning line come as a list of cell numbers")
+            cells = tuple(whole({"cell": c}, "cell", -1) for c in raw)
             key = "game-move"
-            message = PlayMove(learner=learner, ply=ply, cell=int(command.get("cell", -1)),
-                               won=bool(command.get("won")), cells=cells)  # fmt: skip
+            message = PlayMove(learner=learner, ply=ply, cell=whole(command, "cell", -1),
+                               won=command.get("won") is True, cells=cells)  # fmt: skip
         else:
             key = "game-judge"
             message = JudgeClaim(learner=learner, ply=ply, verdict=bool(command.get("verdict")))
@@ -199,8 +219,12 @@ class WebBridge:
             reply = error.reply
             if isinstance(reply, ErrorReply):
                 raise Refused(reply.message) from error
-            hint = identity_hint(self.bus) if identity_refused(self.bus, error) else ""
-            raise Refused(f"{error}{hint}") from error
+            if identity_refused(self.bus, error):
+                raise Refused(f"{error}{identity_hint(self.bus)}") from error
+            if not self.presence["dialogd"]:
+                raise Refused(DIALOGD_AWAY) from error
+            late = f"dialogd did not answer the page in time ({command}): try again"
+            raise Refused(late) from error
 
     # --- watching one session ---------------------------------------------------------
 

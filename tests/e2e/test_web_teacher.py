@@ -10,6 +10,7 @@ stream with the measure against the true rules, not from what the page says.
 from __future__ import annotations
 
 import os
+import re
 import signal
 import urllib.request
 from collections.abc import Iterator
@@ -193,6 +194,61 @@ def test_a_wrong_demonstration_is_refused_on_the_page(
     assert wait_for_question(page, demo.correlation_id) is not None  # the right one is taken
 
 
+def test_a_demonstration_made_by_keyboard_says_whose_win_and_asks_about_doubtful_marks(
+    procs: Processes, client: Bus, chromium: Any, tmp_path: Path
+) -> None:
+    """The editor says in one sentence what to do and for whom, names its pieces, asks
+    again when fewer pieces are marked than the winner placed or the marks have a gap, and
+    takes the other player's win when that player is chosen: all by keyboard."""
+    procs.dialogd("--no-robot")
+    page = open_page(chromium, start_web(procs))
+    start_session(page, "kb")
+    ask = wait_for_question(page)
+    assert ask is not None
+    page.get_by_role("button", name="Begin").press("Enter")
+    demo = wait_for_question(page, ask.correlation_id)
+    assert demo is not None and demo.question.act.type == "RequestNewWinCondition"
+    card = page.locator("#question .question")
+    assert "Show a win for yellow" in card.locator(".instructions").inner_text()
+    assert card.get_by_role("button", name=re.compile(r"^yellow disc 21 left$")).count() == 1
+
+    def key(name: str | re.Pattern[str]) -> None:
+        target = card.get_by_role("button", name=name)
+        target.focus()
+        target.press("Enter")
+
+    for col in (1, 2, 3, 4):
+        key(f"drop into column {col}")
+    key("2 · Mark the win")
+    for col in (1, 2, 3):
+        key(re.compile(f"^row 1 column {col}:"))
+    assert card.locator(".marked-list").inner_text().count(" in row ") == 3
+    key("Done")
+    doubt = card.get_by_role("alertdialog")
+    assert "You placed 4 yellow's pieces but marked 3" in doubt.inner_text()
+    key("No, let me change it")
+    key(re.compile("^row 1 column 3:"))  # unmarked: 1, 2 and 4 marked, a gap
+    key(re.compile("^row 1 column 4:"))
+    key("Done")
+    assert "there is a gap" in doubt.inner_text()
+    key("No, let me change it")
+    key("Clear")
+    card.get_by_label("red").check()
+    assert "Show a win for red" in card.locator(".instructions").inner_text()
+    key(re.compile("^red disc"))
+    for col in (1, 2, 3, 4):
+        key(f"drop into column {col}")
+    key("2 · Mark the win")
+    for col in (1, 2, 3, 4):
+        key(re.compile(f"^row 1 column {col}:"))
+    key("Done")
+    assert wait_for_question(page, demo.correlation_id) is not None  # taken, for red
+    stream = ReadStream(learner="kb")
+    events = reading(client).expect(client.keys.dialogd("stream"), stream, StreamEvents).events
+    shown = [e for e in events if e.type == "DemonstrationObserved"]
+    assert [(e.demonstration.player, e.demonstration.pattern) for e in shown] == [(2, (0, 1, 2, 3))]
+
+
 def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
     procs: Processes, client: Bus, chromium: Any, tmp_path: Path
 ) -> None:
@@ -243,7 +299,8 @@ def shown_games(page: Any) -> list[list[list[Any]]]:
     drawn there] for every numbered cell, as the page's SVG has them."""
     return list(
         page.evaluate(
-            """() => [...document.querySelectorAll('[data-testid=game]')].map((game) =>
+            """() => [...document.querySelectorAll('.order > .games > [data-testid=game]')]
+                .map((game) =>
                 [...game.querySelectorAll('.move-number')].map((n) => [Number(n.dataset.cell),
                     Number(n.dataset.move), n.parentNode.querySelector('.piece')?.dataset.piece])
                 .sort((a, b) => a[0] - b[0]))"""

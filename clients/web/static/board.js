@@ -81,19 +81,63 @@ export function drawPiece(parent, spec, code, cx, cy, r) {
   return g;
 }
 
+// Where a cell is, in a person's words: rows counted from the bottom, columns from the
+// left, both from 1 (cell = row * cols + col inside, from 0).
+export function cellName(spec, cell) {
+  return `row ${Math.floor(cell / spec.cols) + 1} column ${(cell % spec.cols) + 1}`;
+}
+
+// What a cell holds, in words: its top piece, and how many it covers in a stack.
+export function cellContents(spec, stack) {
+  if (!stack || !stack.length) return "empty";
+  const top = describePiece(spec, stack[stack.length - 1]);
+  return stack.length > 1 ? `${top} on top of ${stack.length - 1} more` : top;
+}
+
+// The board for a screen reader: every piece and its cell, the marked ones and the move
+// numbers said as such ("yellow disc in row 1 column 1, move 3, marked").
+export function describeBoard(spec, board, opts = {}) {
+  const marks = opts.marks ?? new Set();
+  const parts = [];
+  board.cells.forEach((stack, i) => {
+    if (!stack || !stack.length) return;
+    let text = `${cellContents(spec, stack)} in ${cellName(spec, i)}`;
+    if (opts.numbers?.has(i)) text += `, move ${opts.numbers.get(i)}`;
+    if (marks.has(i)) text += ", marked";
+    parts.push(text);
+  });
+  const count = parts.length ? `${parts.length} piece${parts.length === 1 ? "" : "s"}: ${parts.join("; ")}` : "empty";
+  return `${spec.title} board, ${count}.`;
+}
+
+function pressable(node, label, act) {
+  node.setAttribute("role", "button");
+  node.setAttribute("tabindex", "0");
+  node.setAttribute("aria-label", label);
+  node.addEventListener("click", act);
+  node.addEventListener("keydown", (event) => {
+    if (event.key === "Enter" || event.key === " ") { event.preventDefault(); act(); }
+  });
+}
+
 // The whole board. opts: cell (px), marks (Set of cells ringed as the win), highlight
 // (Set), numbers (Map cell -> move number, written on the piece), onCell(cell),
-// onColumn(col), labels (row/column numbers).
+// onColumn(col), labels (row/column numbers). A board one clicks is a group of buttons
+// (a cell, or a column under gravity) that the keyboard reaches too; any other is an
+// image whose name says every piece and its cell.
 export function drawBoard(spec, board, opts = {}) {
   const cell = opts.cell ?? 40;
   const pad = opts.labels ? 22 : 6;
   const width = spec.cols * cell + pad + 6;
   const height = spec.rows * cell + pad + 6;
+  const interactive = !!(opts.onCell || (opts.onColumn && spec.gravity));
+  const description = describeBoard(spec, board, opts);
   const svg = el("svg", {
     width, height, viewBox: `0 0 ${width} ${height}`,
-    class: `board ${spec.gravity ? "gravity" : "flat"}`, role: "img",
+    class: `board ${spec.gravity ? "gravity" : "flat"}`, role: interactive ? "group" : "img",
+    "aria-label": description,
   });
-  el("title", {}, svg).textContent = `${spec.title} board`;
+  if (!interactive) el("title", {}, svg).textContent = description;
   const x0 = opts.labels ? pad : 3, y0 = 3;
   el("rect", {
     x: x0, y: y0, width: spec.cols * cell, height: spec.rows * cell,
@@ -101,6 +145,7 @@ export function drawBoard(spec, board, opts = {}) {
   }, svg);
   const marks = opts.marks ?? new Set();
   const highlight = opts.highlight ?? new Set();
+  const numberSize = Math.max(12, cell * 0.5);
   for (let i = 0; i < spec.rows * spec.cols; i++) {
     const row = Math.floor(i / spec.cols), col = i % spec.cols;
     const cx = x0 + col * cell + cell / 2;
@@ -111,38 +156,46 @@ export function drawBoard(spec, board, opts = {}) {
       x: cx - cell / 2 + 1, y: cy - cell / 2 + 1, width: cell - 2, height: cell - 2, class: "square",
     }, g);
     const stack = board.cells[i] ?? [];
-    if (stack.length) drawPiece(g, spec, stack[stack.length - 1], cx, cy, cell * 0.42);
+    if (stack.length) {
+      const piece = drawPiece(g, spec, stack[stack.length - 1], cx, cy, cell * 0.42);
+      if (!interactive) piece.setAttribute("aria-hidden", "true");
+    }
     if (stack.length > 1) {
       el("text", { x: cx + cell * 0.3, y: cy - cell * 0.25, class: "stack", "font-size": cell * 0.26 }, g)
         .textContent = `${stack.length}`;
     }
     if (opts.numbers?.has(i)) {
       el("text", {
-        x: cx + cell * 0.34, y: cy + cell * 0.4, class: "move-number", "font-size": cell * 0.34,
+        x: cx, y: cy + numberSize * 0.36, class: "move-number", "font-size": numberSize,
         "text-anchor": "middle", "data-cell": i, "data-move": opts.numbers.get(i),
       }, g).textContent = `${opts.numbers.get(i)}`;
     }
     if (highlight.has(i)) el("circle", { cx, cy, r: cell * 0.46, class: "highlight" }, g);
     if (marks.has(i)) el("circle", { cx, cy, r: cell * 0.47, class: "marked" }, g);
-    if (opts.onCell) g.addEventListener("click", () => opts.onCell(i));
+    if (opts.onCell) {
+      const state = marks.has(i) ? ", marked" : "";
+      pressable(g, `${cellName(spec, i)}: ${cellContents(spec, stack)}${state}`, () => opts.onCell(i));
+      if (marks.has(i)) g.setAttribute("aria-pressed", "true");
+    }
   }
-  if (opts.onColumn && spec.gravity) {
+  if (opts.onColumn && spec.gravity && !opts.onCell) {
     for (let col = 0; col < spec.cols; col++) {
       const hit = el("rect", {
         x: x0 + col * cell, y: y0, width: cell, height: spec.rows * cell,
         class: "column", "data-column": col,
       }, svg);
-      el("title", {}, hit).textContent = `drop into column ${col}`;
-      hit.addEventListener("click", () => opts.onColumn(col));
+      pressable(hit, `drop into column ${col + 1}`, () => opts.onColumn(col));
     }
   }
   if (opts.labels) {
     for (let col = 0; col < spec.cols; col++) {
-      el("text", { x: x0 + col * cell + cell / 2, y: height - 4, class: "label" }, svg).textContent = col;
+      el("text", { x: x0 + col * cell + cell / 2, y: height - 4, class: "label", "aria-hidden": "true" }, svg)
+        .textContent = col + 1;
     }
     for (let row = 0; row < spec.rows; row++) {
-      el("text", { x: pad / 2, y: y0 + (spec.rows - 1 - row) * cell + cell / 2 + 4, class: "label" }, svg)
-        .textContent = row;
+      el("text", {
+        x: pad / 2, y: y0 + (spec.rows - 1 - row) * cell + cell / 2 + 4, class: "label", "aria-hidden": "true",
+      }, svg).textContent = row + 1;
     }
   }
   return svg;

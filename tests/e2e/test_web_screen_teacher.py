@@ -1,0 +1,59 @@
+"""The page taught by a teacher who reads only the screen (`screen_teacher.py`): Debian's
+Chromium under Playwright, real dialogd and `showme web` on loopback. The robot must end
+knowing the true rules, judged from dialogd's own stream, and with as many questions as
+the simulated teacher (who reads the formal claim) needs on the same seed."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import pytest
+from conftest import Processes
+from screen_teacher import ScreenTeacher
+from test_web_teacher import chromium, open_page, reading, start_web
+
+from showme.bus import Bus
+from showme.clients.bench.web_page import start_session
+from showme.clients.cli.stack import showme_cmd
+from showme.clients.simulated.measure import knowledge_report
+from showme.schema.wire import ReadStream, StreamEvents
+from showme.service.knowledge.learner import replay
+
+__all__ = ["chromium"]
+
+
+def simulated_questions(game: str, seed: int) -> int:
+    """How many questions `showme teach --teacher sim` answers on this game and seed."""
+    command = ["teach", "--teacher", "sim", "--in-process", "--json"]
+    run = subprocess.run(
+        showme_cmd(*command, "--game", game, "--seed", str(seed)),
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    )
+    return len(json.loads(run.stdout)["turns"])
+
+
+@pytest.mark.parametrize("game", ["connect4", "tictactoe"])
+def test_a_teacher_who_reads_only_the_screen_teaches_the_page_to_full_knowledge(
+    procs: Processes, client: Bus, chromium: Any, game: str, tmp_path: Path
+) -> None:
+    procs.dialogd("--no-robot")
+    page = open_page(chromium, start_web(procs))
+    learner = f"screen-{game}"
+    start_session(page, learner, game)
+    teacher = ScreenTeacher(page, game, shots=tmp_path / "stuck.png")
+    answered = teacher.teach()
+    stream = ReadStream(learner=learner)
+    events = reading(client).expect(client.keys.dialogd("stream"), stream, StreamEvents).events
+    report = knowledge_report(replay(events))
+    assert report["full_knowledge"], (report, teacher.log)
+    assert answered == sum(1 for e in events if e.type == "TurnExchanged")
+    simulated = simulated_questions(game, 0)
+    print(f"\n{game}: the screen teacher answered {answered} questions, the simulated teacher")
+    print(f"{simulated} (seed 0)\n" + "\n".join(teacher.log))
+    assert answered == simulated, teacher.log

@@ -16,6 +16,7 @@ threaded code; the ASGI app runs it off its event loop (`clients/web/app.py`).
 from __future__ import annotations
 
 import logging
+import re
 import threading
 from functools import partial
 from pathlib import Path
@@ -64,6 +65,7 @@ from showme.schema.wire import (
 
 log = logging.getLogger("web")
 M = TypeVar("M", bound=BaseModel)
+GAME_ID = re.compile(r"\.game-\d+$")
 DIALOGD_AWAY = "dialogd is not running (start it with `showme dialogd` or use `showme teach`)"
 
 
@@ -153,7 +155,24 @@ class WebBridge:
             row = info.model_dump()
             row["game"] = info.game or self._game_of(info.learner)
             rows.append(row)
+        self._game_status(rows)
         return rows
+
+    def _game_status(self, rows: list[dict[str, Any]]) -> None:
+        """A game is listed as a session of its own, whose row says nothing of its end:
+        every game but a learner's latest is over, and dialogd says whether that one is."""
+        latest: dict[str, dict[str, Any]] = {}
+        for row in rows:
+            if GAME_ID.search(row["session_id"]):
+                row["status"] = "finished"
+                latest[row["learner"]] = row
+        for learner, row in latest.items():
+            try:
+                view = self._expect("game", GetGame(learner=learner), GameView)
+            except Refused:
+                continue
+            if view.game_id == row["session_id"] and view.waiting != "over":
+                row["status"] = "running"
 
     def _game_of(self, learner: str) -> str:
         """dialogd lists sessions it is not driving without their game: read it once."""

@@ -5,12 +5,14 @@ answered with the page's buttons. The outcome is read from dialogd's stream."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
 from conftest import Processes, paper_learner_after_a_game
 from test_play_through_dialogd import LINE
 from test_web_teacher import chromium, open_page, reading, start_web
+from web_checks import audit
 
 from showme.bus import Bus
 from showme.schema.events import GameEnded, GameStarted, MovePlayed
@@ -32,20 +34,32 @@ def test_a_person_wins_a_game_in_the_page_that_the_robot_did_not_see(
     paper_learner_after_a_game(db)
     procs.dialogd("--no-robot", "--db", f"sqlite:///{db}")
     page = open_page(chromium, start_web(procs))
+    page.fill("#play-learner", "nobody")
+    page.click('[data-testid="play"]')  # refused where the person looks: under the form
+    page.wait_for_function("() => document.querySelector('#play-error').textContent.length > 0")
+    assert page.is_visible("#play-error")
     page.fill("#play-learner", "ada")
+    page.select_option("#play-game-name", "connect4")
     page.fill("#play-depth", "2")
     page.click('[data-testid="play"]')
-    column = '#play-game rect.column[data-column="0"]'
+    game = page.locator("#play-game")
+    column = game.get_by_role("button", name="drop into column 1", exact=True)
     for ply in (1, 3, 5):
         _status(page, "move", f"ply {ply})")
-        page.click(column)
+        column.click()
     _status(page, "move", "ply 7)")
-    page.check('[data-testid="game-won"]')
-    page.fill('[data-testid="game-cells"]', " ".join(map(str, LINE)))
-    page.click(column)
+    assert game.get_by_test_id("game-sides").inner_text() == "You play yellow; the robot plays red."
+    game.get_by_role("button", name="This move wins: mark my line").click()
+    audit(page, "game: a winning move")
+    for row in (1, 2, 3):  # the line's pieces, then the cell the winning disc goes to
+        game.get_by_role("button", name=re.compile(f"^row {row} column 1: yellow disc")).click()
+    game.get_by_role("button", name=re.compile("^row 4 column 1: empty")).click()
     assert "does not see a win" in _status(page, "verdict")
     page.click('[data-testid="game-yes"]')
     assert "You won" in _status(page, "over")
+    audit(page, "game over")
+    page.wait_for_selector('#games tr[data-session="ada.game-2"][data-status="finished"]')
+    assert page.locator("#sessions tr[data-session^='ada.game-']").count() == 0
     events = (
         reading(client)
         .expect(client.keys.dialogd("stream"), ReadStream(learner="ada"), StreamEvents)

@@ -268,7 +268,7 @@ def test_the_page_says_when_a_daemon_goes_and_waits_for_it(
     assert resumed is not None and resumed.correlation_id == ask.correlation_id
     procs.stop(dialogd, signal.SIGKILL)
     page.wait_for_selector("#banners [data-key=dialogd]")
-    assert "dialogd is away" in (page.text_content("#banners") or "")
+    assert "dialogd is not running" in (page.text_content("#banners") or "")
     procs.dialogd("--db", db, "--teacher-grace", "1")
     page.wait_for_selector("#alive-dialogd.up")
     page.wait_for_selector("#banners [data-key=dialogd]", state="detached")

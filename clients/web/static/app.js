@@ -58,6 +58,7 @@ function banner(key, text) {
 const handlers = {
   hello(m) {
     $("game").replaceChildren(...m.games.map((g) => new Option(g.title, g.name)));
+    $("play-game-name").replaceChildren(...m.games.map((g) => new Option(g.title, g.name)));
     $("policy").replaceChildren(...m.policies.map((p) => new Option(p, p, p === "best", p === "best")));
   },
   presence(m) {
@@ -67,7 +68,12 @@ const handlers = {
       pill.classList.toggle("up", !!m[process]);
       pill.title = m[process] ? `${process} is here` : `${process} is away`;
     }
-    banner("dialogd", m.dialogd ? null : "dialogd is away: the page waits for it to come back.");
+    banner("dialogd", m.dialogd ? null
+      : "dialogd is not running (start it with `showme dialogd` or use `showme teach`): the page waits for it.");
+    for (const id of ["start", "play"]) {
+      $(id).disabled = !m.dialogd;
+      $(id).title = m.dialogd ? "" : "dialogd is not running";
+    }
     banner("robotd", m.robotd ? null : "robotd is away: sessions on the robot's board wait for it.");
     $("question").classList.toggle("offline", !m.dialogd);
   },
@@ -110,7 +116,7 @@ const handlers = {
     send({ op: "list" });
   },
   knowledge(m) {
-    drawBeliefs($("beliefs"), m.beliefs);
+    drawBeliefs($("beliefs"), m.beliefs, state.spec);
     drawTree($("tree"), m.tree_svg);
     $("known").textContent = m.beliefs.length
       ? `${m.beliefs.length} rule(s); recognises ${m.recognised} winning pattern(s); ${m.branches} branch(es) in the tree`
@@ -119,10 +125,17 @@ const handlers = {
   accepted(m) {
     if (m.duplicate) { state.clickAt = null; panel.refused("That question was already answered (in another tab?)."); }
   },
-  game(m) { game.show(m.spec, m.view); },
+  game(m) { $("play-error").textContent = ""; game.show(m.spec, m.view); send({ op: "list" }); },
   refused(m) {
-    if (String(m.op).startsWith("game") || m.op === "play") { game.refused(m.message); return; }
-    state.clickAt = null; panel.refused(m.message); if (m.op !== "answer") $("form-error").textContent = m.message; },
+    if (String(m.op).startsWith("game") || m.op === "play") {
+      if ($("play-game").hidden || m.op === "play") $("play-error").textContent = m.message;
+      else game.refused(m.message);
+      return;
+    }
+    state.clickAt = null;
+    if (m.op === "start" || m.op === "list" || !state.session) $("form-error").textContent = m.message;
+    else panel.refused(m.message);
+  },
 };
 
 function receive(message) {
@@ -165,8 +178,20 @@ function drawHeader() {
   $("resume").hidden = info.status !== "paused";
 }
 
+// A game against the robot is kept as a session of its own (`<learner>.game-<n>`): it is
+// listed under Games, never as a teaching session, and opened as a game.
+const GAME_ID = /\.game-\d+$/;
+
 function drawSessions(sessions) {
-  const body = $("sessions");
+  const teaching = sessions.filter((s) => !GAME_ID.test(s.session_id));
+  const games = sessions.filter((s) => GAME_ID.test(s.session_id));
+  drawRows($("sessions"), teaching, (s) => send({ op: "watch", session: s.session_id }));
+  drawRows($("games"), games, (s) => send({ op: "game", learner: s.learner }));
+  $("no-sessions").hidden = teaching.length > 0;
+  $("no-games").hidden = games.length > 0;
+}
+
+function drawRows(body, sessions, open) {
   body.replaceChildren();
   for (const s of [...sessions].reverse()) {
     const row = document.createElement("tr");
@@ -174,17 +199,19 @@ function drawSessions(sessions) {
     row.dataset.status = s.status;
     row.classList.toggle("current", s.session_id === state.session);
     const who = document.createElement("td");
-    who.append(s.learner, Object.assign(document.createElement("small"), { textContent: s.session_id }));
+    const link = Object.assign(document.createElement("button"), { type: "button", className: "link", textContent: s.learner });
+    link.setAttribute("aria-label", `open ${s.session_id}: ${s.learner}, ${s.game}, ${s.status}`);
+    link.addEventListener("click", () => open(s));
+    who.append(link, Object.assign(document.createElement("small"), { textContent: s.session_id }));
     row.appendChild(who);
     for (const text of [s.game, s.status]) {
       const cell = document.createElement("td");
       cell.textContent = text;
       row.appendChild(cell);
     }
-    row.addEventListener("click", () => send({ op: "watch", session: s.session_id }));
+    row.addEventListener("click", (event) => { if (event.target === row || event.target.tagName === "TD") open(s); });
     body.appendChild(row);
   }
-  $("no-sessions").hidden = sessions.length > 0;
 }
 
 $("start-form").addEventListener("submit", (event) => {
@@ -197,7 +224,11 @@ $("start-form").addEventListener("submit", (event) => {
 });
 $("play-form").addEventListener("submit", (event) => {
   event.preventDefault();
-  send({ op: "play", learner: $("play-learner").value, depth: Number($("play-depth").value || 4) });
+  $("play-error").textContent = "";
+  send({
+    op: "play", learner: $("play-learner").value, game: $("play-game-name").value,
+    depth: Number($("play-depth").value || 4),
+  });
 });
 $("pause").addEventListener("click", () => send({ op: "pause", session: state.session }));
 $("resume").addEventListener("click", () => send({ op: "resume", session: state.session }));

@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from itertools import product
 from pathlib import Path
 from typing import Any
 
 from showme.clients.simulated.rules import is_win, positive_cells, true_patterns, winning_lines
 from showme.schema.board import Board, board_problems
-from showme.schema.game import GameSpec, game_spec
+from showme.schema.game import WILDCARD, GameSpec, game_spec
 
 STEP_MS = 60_000
 
@@ -46,8 +47,14 @@ READINGS: tuple[tuple[re.Pattern[str], str], ...] = (
     (re.compile(r"^Is it still a win in any row and any column\?$"), ALL_WIN),
 )
 ASKS_FOR_A_WIN = re.compile(r"show me (a|another) way to win\?$")
-PIECE_AT = re.compile(r"^(?P<what>.+?) in row (?P<row>\d+) column (?P<col>\d+)(?P<rest>.*)$")
+PIECE_AT = re.compile(
+    r"^(?P<what>.+?)(?: on top of \d+ more)? in row (?P<row>\d+) column (?P<col>\d+)(?P<rest>.*)$"
+)
 MOVE = re.compile(r"move (\d+)")
+
+
+def fits(wanted: str, code: str) -> bool:
+    return all(w in (WILDCARD, v) for w, v in zip(wanted, code, strict=True))
 
 
 def reading(sentence: str) -> str:
@@ -228,19 +235,39 @@ class ScreenTeacher:
     def next_win(self, player: int) -> tuple[dict[int, str], tuple[int, ...]] | None:
         """The first true way to win of a shape not yet taught, as a board a game can end
         on (pieces under a line are filled in), or None: the robot knows every way."""
-        owns = self.spec.player(player).owns
         candidates = []
         for pattern in true_patterns(self.spec, player):
             cells = positive_cells(pattern)
             if shape(cells, self.spec.cols) in self.taught:
                 continue
+            wanted = dict((c, code) for c, code in pattern if c in cells)
             under = self.supports(cells)
-            candidates.append((len(under), cells, under))
-        for _, cells, under in sorted(candidates):
-            board = self.set_up(cells, under, owns or "", player)
+            candidates.append((len(under), cells, under, wanted))
+        for _, cells, under, wanted in sorted(candidates, key=lambda c: c[:2]):
+            pieces = self.pieces_for(wanted)
+            board = self.set_up(pieces, under, player) if pieces else None
             if board is not None:
                 return board, cells
         return None
+
+    def pieces_for(self, wanted: dict[int, str]) -> dict[int, str] | None:
+        """A piece of the supply for each cell, as the true pattern allows ("*": any), that
+        share no feature the pattern leaves free: a teacher shows what wins, no more."""
+        cells = sorted(wanted)
+        fixed = {i for code in wanted.values() for i, w in enumerate(code) if w != WILDCARD}
+        supply = [code for code, count in self.spec.supply for _ in range(count)]
+        choices = [[c for c in dict.fromkeys(supply) if fits(wanted[cell], c)] for cell in cells]
+        for combo in product(*choices):
+            if any(combo.count(c) > supply.count(c) for c in combo):
+                continue
+            shared = {i for i in range(len(combo[0])) if len({c[i] for c in combo}) == 1}
+            if shared <= fixed | self.owner_index():
+                return dict(zip(cells, combo, strict=True))
+        return None
+
+    def owner_index(self) -> set[int]:
+        owner = self.spec.owner_feature
+        return {self.spec.feature_index(owner)} if owner else set()
 
     def supports(self, cells: tuple[int, ...]) -> tuple[int, ...]:
         if not self.spec.gravity:
@@ -249,20 +276,24 @@ class ScreenTeacher:
         return tuple(sorted(below - set(cells)))
 
     def set_up(
-        self, cells: tuple[int, ...], under: tuple[int, ...], mine: str, player: int
+        self, line: dict[int, str], under: tuple[int, ...], player: int
     ) -> dict[int, str] | None:
         """The line's pieces and the pieces under it, the others' first: a legal board on
         which the line is a win for `player` and nobody wins otherwise."""
+        cells = tuple(sorted(line))
+        mine = line[cells[0]]
         other = self.spec.opponent(player).owns or mine
         for first in (other, mine):
-            pieces = {c: mine for c in cells}
+            pieces = dict(line)
             turn = first
             for c in under:
                 pieces[c] = turn
                 turn = mine if turn == other else other
             board = Board.from_pieces(self.spec, sorted(pieces.items()))
             lines = winning_lines(self.spec, board, player)
-            theirs = winning_lines(self.spec, board, self.spec.opponent(player).id)
+            opponent = self.spec.opponent(player).id
+            shared = self.spec.owner_feature is None  # a line of shared pieces wins for both
+            theirs = () if shared else winning_lines(self.spec, board, opponent)
             if not board_problems(self.spec, board) and list(lines) == [cells] and not theirs:
                 return pieces
         return None

@@ -12,7 +12,7 @@ from typing import Any
 from conftest import Processes, paper_learner_after_a_game
 from test_play_through_dialogd import LINE
 from test_web_teacher import chromium, open_page, reading, start_web
-from web_checks import audit
+from web_checks import audit, shoot, table
 
 from showme.bus import Bus
 from showme.schema.events import GameEnded, GameStarted, MovePlayed
@@ -53,11 +53,14 @@ def test_a_person_wins_a_game_in_the_page_that_the_robot_did_not_see(
     audit(page, "game: a winning move")
     for row in (1, 2, 3):  # the line's pieces, then the cell the winning disc goes to
         game.get_by_role("button", name=re.compile(f"^row {row} column 1: yellow disc")).click()
+    page.set_viewport_size({"width": 1280, "height": 800})
+    shoot(page, "web-game-1280x800", tmp_path)
     game.get_by_role("button", name=re.compile("^row 4 column 1: empty")).click()
     assert "does not see a win" in _status(page, "verdict")
     page.click('[data-testid="game-yes"]')
     assert "You won" in _status(page, "over")
     audit(page, "game over")
+    print("\naxe-core violations (nodes) by impact\n" + table())
     page.wait_for_selector('#games tr[data-session="ada.game-2"][data-status="finished"]')
     assert page.locator("#sessions tr[data-session^='ada.game-']").count() == 0
     events = (

@@ -1,7 +1,7 @@
 """The page taught by a teacher who reads only the screen (`screen_teacher.py`): Debian's
 Chromium under Playwright, real dialogd and `showme web` on loopback. The robot must end
-knowing the true rules, judged from dialogd's own stream, and with as many questions as
-the simulated teacher (who reads the formal claim) needs on the same seed."""
+knowing the true rules, judged from dialogd's own stream, with no more questions than the
+simulated teacher (who reads the formal claim) needs on the same seed."""
 
 from __future__ import annotations
 
@@ -38,7 +38,21 @@ def simulated_questions(game: str, seed: int) -> int:
     return len(json.loads(run.stdout)["turns"])
 
 
-@pytest.mark.parametrize("game", ["connect4", "tictactoe"])
+GAMES = (
+    "connect4",
+    "tictactoe",
+    "connect4-straight",
+    "tictactoe-4x4",
+    "tictactoe-4x4-straight",
+    "connect5",
+    "gobblet",
+    "quarto",
+    "quarto-squares",
+    "gomoku",
+)
+
+
+@pytest.mark.parametrize("game", GAMES)
 def test_a_teacher_who_reads_only_the_screen_teaches_the_page_to_full_knowledge(
     procs: Processes, client: Bus, chromium: Any, game: str, tmp_path: Path
 ) -> None:
@@ -56,4 +70,4 @@ def test_a_teacher_who_reads_only_the_screen_teaches_the_page_to_full_knowledge(
     simulated = simulated_questions(game, 0)
     print(f"\n{game}: the screen teacher answered {answered} questions, the simulated teacher")
     print(f"{simulated} (seed 0)\n" + "\n".join(teacher.log))
-    assert answered == simulated, teacher.log
+    assert answered <= simulated, teacher.log  # reading the words costs no question

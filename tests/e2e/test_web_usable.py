@@ -3,7 +3,8 @@ Playwright, real dialogd and `showme web` on loopback, a whole Connect Four sess
 by the screen-reading teacher. On every kind of screen, at 1280x800 and at a phone's
 390x844: axe-core finds no serious or critical violation, the question and its board come
 first and fit the width, focus is on the new question, the formal claim is folded away,
-move numbers are readable, and the beliefs say what they mean. With dialogd away, Start is
+move numbers are readable, the way to win asked about is ringed on its boards, and the
+beliefs say what they mean. With dialogd away, Start is
 disabled and the page says how to start it."""
 
 from __future__ import annotations
@@ -74,6 +75,13 @@ def test_the_page_is_usable_without_help_on_a_phone_and_by_keyboard(
         assert page.evaluate("document.activeElement.id") == "question-words", kind
         assert not page.locator(".question .claim").is_visible()  # folded away, still there
         assert page.locator(".question details.formal code").count() == 1
+        if shown.boards:  # the way to win it asks about is ringed on its boards
+            page.wait_for_selector(".question .board-item svg[aria-label*=ringed]")
+            ringed = page.evaluate(
+                """() => [...document.querySelectorAll('.question .board-item svg')]
+                    .map((svg) => svg.getAttribute('aria-label').split('ringed').length - 1)"""
+            )
+            assert min(ringed) >= 3, (shown.sentence, ringed)
         if kind == "order":
             sizes = page.evaluate(
                 """() => [...document.querySelectorAll('.order .move-number')]

@@ -117,6 +117,7 @@ const handlers = {
   },
   knowledge(m) {
     drawBeliefs($("beliefs"), m.beliefs, state.spec);
+    panel.know(m.beliefs);
     drawTree($("tree"), m.tree_svg);
     $("known").textContent = m.beliefs.length
       ? `${m.beliefs.length} rule(s); recognises ${m.recognised} winning pattern(s); ${m.branches} branch(es) in the tree`
@@ -125,7 +126,12 @@ const handlers = {
   accepted(m) {
     if (m.duplicate) { state.clickAt = null; panel.refused("That question was already answered (in another tab?)."); }
   },
-  game(m) { $("play-error").textContent = ""; game.show(m.spec, m.view); send({ op: "list" }); },
+  game(m) {
+    $("play-error").textContent = "";
+    showTeaching(!!state.session);  // a game with no session open: the game comes first
+    game.show(m.spec, m.view);
+    send({ op: "list" });
+  },
   refused(m) {
     if (String(m.op).startsWith("game") || m.op === "play") {
       if ($("play-game").hidden || m.op === "play") $("play-error").textContent = m.message;
@@ -155,7 +161,13 @@ function statusText(status, reason) {
   return "Waiting for the robot's next question…";
 }
 
+function showTeaching(shown) {
+  $("question").hidden = !shown;
+  document.querySelector(".session-head").hidden = !shown;
+}
+
 function setSession(sessionId) {
+  showTeaching(true);
   if (state.session !== sessionId) {
     state.session = sessionId;
     state.clickAt = null;

@@ -104,6 +104,7 @@ export function describeBoard(spec, board, opts = {}) {
     let text = `${cellContents(spec, stack)} in ${cellName(spec, i)}`;
     if (opts.numbers?.has(i)) text += `, move ${opts.numbers.get(i)}`;
     if (marks.has(i)) text += ", marked";
+    if (opts.highlight?.has(i)) text += ", ringed";
     parts.push(text);
   });
   const count = parts.length ? `${parts.length} piece${parts.length === 1 ? "" : "s"}: ${parts.join("; ")}` : "empty";

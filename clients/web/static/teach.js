@@ -36,12 +36,93 @@ export function playerName(spec, id) {
 
 function plural(n, word) { return `${n} ${word}${n === 1 ? "" : "s"}`; }
 
+// Where a board shows the way to win the question is about (the rule's pattern, from the
+// beliefs): its pieces' shape, moved, turned or mirrored, or for a line any direction,
+// matched to the pieces of its owner (any piece where pieces are shared). The best place
+// is ringed when it holds all the pattern's pieces or all but one, and a line made longer
+// is ringed to its end; none is ringed where the board shows no such place.
+export function patternCells(spec, board, pattern) {
+  if (!pattern || !pattern.length) return new Set();
+  const owner = spec.features.findIndex((f) => f.name === spec.owner_feature);
+  const side = owner < 0 ? null : pattern[0][1][owner];
+  const like = (r, c) => {
+    if (r < 0 || c < 0 || r >= spec.rows || c >= spec.cols) return false;
+    const top = (board.cells[r * spec.cols + c] ?? []).at(-1);
+    return !!top && (side === null || top[owner] === side);
+  };
+  const points = pattern.map(([cell]) => [Math.floor(cell / spec.cols), cell % spec.cols]);
+  const shapes = [];
+  for (const [a, b, c, d] of [[1, 0, 0, 1], [0, 1, -1, 0], [-1, 0, 0, -1], [0, -1, 1, 0],
+    [1, 0, 0, -1], [-1, 0, 0, 1], [0, 1, 1, 0], [0, -1, -1, 0]]) {
+    shapes.push({ cells: points.map(([r, col]) => [a * r + b * col, c * r + d * col]) });
+  }
+  const n = points.length;
+  const line = n >= 2 && (() => {
+    const [dr, dc] = [points[1][0] - points[0][0], points[1][1] - points[0][1]];
+    return Math.max(Math.abs(dr), Math.abs(dc)) === 1
+      && points.every(([r, c], i) => r === points[0][0] + i * dr && c === points[0][1] + i * dc);
+  })();
+  if (line) {
+    for (const [dr, dc] of [[0, 1], [1, 0], [1, 1], [1, -1]]) {
+      shapes.push({ cells: points.map((_, i) => [i * dr, i * dc]), step: [dr, dc] });
+    }
+  }
+  let best = { score: -1, cells: [] };
+  for (const shape of shapes) {
+    const minR = Math.min(...shape.cells.map(([r]) => r)), minC = Math.min(...shape.cells.map(([, c]) => c));
+    for (let r0 = -minR - spec.rows; r0 < spec.rows; r0++) {
+      for (let c0 = -minC - spec.cols; c0 < spec.cols; c0++) {
+        const placed = shape.cells.map(([r, c]) => [r + r0, c + c0]);
+        if (placed.some(([r, c]) => r < 0 || c < 0 || r >= spec.rows || c >= spec.cols)) continue;
+        const held = placed.filter(([r, c]) => like(r, c));
+        if (held.length > best.score) best = { score: held.length, cells: held, placed, step: shape.step };
+      }
+    }
+  }
+  if (best.score < Math.max(2, n - 1)) return new Set();
+  const cells = best.cells.map(([r, c]) => [r, c]);
+  if (best.step && best.score === n) {
+    const [dr, dc] = best.step;
+    for (const [from, sign] of [[best.placed.at(-1), 1], [best.placed[0], -1]]) {
+      let [r, c] = [from[0] + sign * dr, from[1] + sign * dc];
+      while (like(r, c)) { cells.push([r, c]); r += sign * dr; c += sign * dc; }
+    }
+  }
+  return new Set(cells.map(([r, c]) => r * spec.cols + c));
+}
+
 export class QuestionPanel {
   constructor(root, send) {
     this.root = root;
     this.send = send; // send(correlationId, answer)
     this.ask = null;
     this.spec = null;
+    this.beliefs = [];
+    this.boardBoxes = [];
+  }
+
+  // The beliefs came (or changed): ring the way to win on the boards shown, if it was not
+  // known when they were drawn (the first question after a demonstration comes first).
+  know(beliefs) {
+    const had = this.rulePattern();
+    this.beliefs = beliefs ?? [];
+    if (this.ask && !had && this.rulePattern()) this.drawBoardBoxes();
+  }
+
+  rulePattern() {
+    const rule = this.ask?.question?.act?.rule;
+    return this.beliefs.find((b) => b.rule === rule)?.pattern ?? null;
+  }
+
+  drawBoardBoxes() {
+    const pattern = this.rulePattern();
+    const cell = Math.min(36, Math.floor(180 / this.spec.cols));
+    for (const [box, board] of this.boardBoxes) {
+      const highlight = patternCells(this.spec, board, pattern);
+      box.replaceChildren(drawBoard(this.spec, board, { cell, highlight }));
+      box.dataset.ringed = String(highlight.size);
+    }
+    if (this.ringNote) this.ringNote.hidden = !pattern;
   }
 
   clear(text) {
@@ -77,7 +158,8 @@ export class QuestionPanel {
     card.appendChild(words);
     const boards = ask.question.boards;
     const player = playerName(spec, act.player ?? 1);
-    const cell = Math.min(36, Math.floor(180 / spec.cols));
+    this.boardBoxes = [];
+    this.ringNote = null;
     if (boards.length) {
       const about = boards.length === 1
         ? `I play ${player}. The board I mean:`
@@ -88,7 +170,7 @@ export class QuestionPanel {
       const item = (board) => {
         const wrap = node("div", "board-item");
         wrap.setAttribute("role", "listitem");
-        wrap.appendChild(drawBoard(spec, board, { cell }));
+        this.boardBoxes.push([wrap, board]);
         return wrap;
       };
       for (const board of boards.slice(0, SHOWN_BOARDS)) strip.appendChild(item(board));
@@ -102,6 +184,9 @@ export class QuestionPanel {
         rest.appendChild(more);
         card.appendChild(rest);
       }
+      this.ringNote = node("p", "count", "Ringed: where each board shows the way to win this question is about.");
+      card.appendChild(this.ringNote);
+      this.drawBoardBoxes();
     }
     const games = ask.question.sequences ?? [];
     if (games.length) card.appendChild(this.games(spec, games));

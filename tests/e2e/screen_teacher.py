@@ -51,6 +51,7 @@ PIECE_AT = re.compile(
     r"^(?P<what>.+?)(?: on top of \d+ more)? in row (?P<row>\d+) column (?P<col>\d+)(?P<rest>.*)$"
 )
 MOVE = re.compile(r"move (\d+)")
+BOARDS = re.compile(r"The (\d+) boards these words are about")
 
 
 def fits(wanted: str, code: str) -> bool:
@@ -135,12 +136,22 @@ class ScreenTeacher:
     def read(self) -> Shown:
         page = self.page
         card = page.locator("#question .question")
-        labels = [str(b.get_attribute("aria-label")) for b in card.locator(".board-item svg").all()]
-        games = []
-        for svg in card.locator("figure.game svg").all():
-            moves = self.described(str(svg.get_attribute("aria-label")))
-            games.append([(cell, code) for cell, code, _ in sorted(moves, key=lambda m: m[2] or 0)])
         about = " ".join(card.locator(".about").all_inner_texts())
+        more = card.locator("details.more-boards > summary")
+        if more.count():  # "Show the other N boards": opened, as a person would
+            more.click()
+        counted = BOARDS.search(about)
+        wanted = int(counted[1]) if counted else card.locator(".board-item").count()
+        page.wait_for_function(
+            "(n) => document.querySelectorAll('#question .board-item svg').length === n",
+            arg=wanted,
+        )
+        names = "(svgs) => svgs.map((svg) => svg.getAttribute('aria-label'))"
+        labels = [str(n) for n in card.locator(".board-item svg").evaluate_all(names)]
+        games = []
+        for label in card.locator("figure.game svg").evaluate_all(names):
+            moves = self.described(str(label))
+            games.append([(cell, code) for cell, code, _ in sorted(moves, key=lambda m: m[2] or 0)])
         player = None
         for p in self.spec.players:
             if f"I play {p.name}." in about:

@@ -6,6 +6,7 @@ simulated teacher (who reads the formal claim) needs on the same seed."""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 from pathlib import Path
 from typing import Any
@@ -38,18 +39,19 @@ def simulated_questions(game: str, seed: int) -> int:
     return len(json.loads(run.stdout)["turns"])
 
 
-GAMES = (
-    "connect4",
-    "tictactoe",
+# One game of each kind: gravity, a flat board, stacks, pieces nobody owns. The others take
+# about six minutes more here (gomoku's questions are about hundreds of boards):
+# SHOWME_EVERY_GAME=1 runs them too (docs/web.md has their figures).
+KINDS = ("connect4", "tictactoe", "gobblet", "quarto")
+OTHERS = (
     "connect4-straight",
     "tictactoe-4x4",
     "tictactoe-4x4-straight",
     "connect5",
-    "gobblet",
-    "quarto",
     "quarto-squares",
     "gomoku",
 )
+GAMES = KINDS + (OTHERS if os.environ.get("SHOWME_EVERY_GAME") else ())
 
 
 @pytest.mark.parametrize("game", GAMES)

@@ -114,10 +114,14 @@ export class QuestionPanel {
     return this.beliefs.find((b) => b.rule === rule)?.pattern ?? null;
   }
 
+  // The boards in view, drawn (again): the folded ones wait until they are opened, so a
+  // question about hundreds of boards (every line of five on a 15x15 board) draws four.
   drawBoardBoxes() {
     const pattern = this.rulePattern();
     const cell = Math.min(36, Math.floor(180 / this.spec.cols));
     for (const [box, board] of this.boardBoxes) {
+      const folded = box.closest("details");
+      if (folded && !folded.open) { box.replaceChildren(); continue; }
       const highlight = patternCells(this.spec, board, pattern);
       box.replaceChildren(drawBoard(this.spec, board, { cell, highlight }));
       box.dataset.ringed = String(highlight.size);
@@ -182,6 +186,7 @@ export class QuestionPanel {
         more.setAttribute("role", "list");
         for (const board of boards.slice(SHOWN_BOARDS)) more.appendChild(item(board));
         rest.appendChild(more);
+        rest.addEventListener("toggle", () => this.drawBoardBoxes());
         card.appendChild(rest);
       }
       this.ringNote = node("p", "count", "Ringed: where each board shows the way to win this question is about.");

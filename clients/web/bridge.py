@@ -80,6 +80,14 @@ def whole(command: dict[str, Any], name: str, default: int) -> int:
         raise Refused(f"{name} must be a whole number, not {value!r}") from None
 
 
+def yes_or_no(command: dict[str, Any], name: str) -> bool:
+    """true or false as the page sent it (absent: false), never a string read as true."""
+    value = command.get(name, False)
+    if not isinstance(value, bool):
+        raise Refused(f"{name} must be true or false, not {value!r}")
+    return value
+
+
 class WebBridge:
     def __init__(self, bus: Bus) -> None:
         self.bus = bus
@@ -223,10 +231,10 @@ class WebBridge:
             cells = tuple(whole({"cell": c}, "cell", -1) for c in raw)
             key = "game-move"
             message = PlayMove(learner=learner, ply=ply, cell=whole(command, "cell", -1),
-                               won=command.get("won") is True, cells=cells)  # fmt: skip
+                               won=yes_or_no(command, "won"), cells=cells)  # fmt: skip
         else:
             key = "game-judge"
-            message = JudgeClaim(learner=learner, ply=ply, verdict=bool(command.get("verdict")))
+            message = JudgeClaim(learner=learner, ply=ply, verdict=yes_or_no(command, "verdict"))
         view = self._expect(key, message, GameView)
         spec = game_spec(view.game).model_dump(mode="json")
         return {"kind": "game", "view": view.model_dump(mode="json"), "spec": spec}

@@ -18,6 +18,7 @@ what it shows when asked for another; with none left it says there is no other w
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from itertools import product
 from pathlib import Path
@@ -165,9 +166,12 @@ class ScreenTeacher:
             games=games,
         )
 
-    def next_question(self, after: str | None) -> Shown | None:
+    def next_question(
+        self, after: str | None, arrived: Callable[[], None] | None = None
+    ) -> Shown | None:
         """The question on the page once it is not `after` (its turn line); None once the
-        page says the session is finished."""
+        page says the session is finished. `arrived` looks at the page first, as it came
+        (reading it opens the folded boards, and the focus goes with the click)."""
         try:
             self._wait(after)
         except Exception as error:
@@ -179,6 +183,8 @@ class ScreenTeacher:
             ) from error
         if (self.page.text_content("#session-status") or "").startswith("finished"):
             return None
+        if arrived is not None:
+            arrived()
         return self.read()
 
     def _wait(self, after: str | None) -> None:

@@ -69,10 +69,13 @@ def test_the_page_is_usable_without_help_on_a_phone_and_by_keyboard(
     start_session(page, "ux")
     teacher = ScreenTeacher(page, "connect4")
     seen: set[str] = set()
-    shown = teacher.next_question(None)
+
+    def focused() -> None:
+        assert page.evaluate("document.activeElement.id") == "question-words", teacher.log
+
+    shown = teacher.next_question(None, focused)
     while shown is not None:
         kind = kind_of(shown)
-        assert page.evaluate("document.activeElement.id") == "question-words", kind
         assert not page.locator(".question .claim").is_visible()  # folded away, still there
         assert page.locator(".question details.formal code").count() == 1
         if shown.boards:  # the way to win it asks about is ringed on its boards
@@ -92,7 +95,7 @@ def test_the_page_is_usable_without_help_on_a_phone_and_by_keyboard(
             seen.add(kind)
             check_screen(page, kind, figures)
         teacher.answer(shown)
-        shown = teacher.next_question(shown.turn)
+        shown = teacher.next_question(shown.turn, focused)
     assert seen == {"begin", "demonstration", "question", "order", "finish"}, seen
     page.wait_for_selector("#beliefs .rule")
     beliefs = page.inner_text("#beliefs")

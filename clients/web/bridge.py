@@ -16,6 +16,7 @@ threaded code; the ASGI app runs it off its event loop (`clients/web/app.py`).
 from __future__ import annotations
 
 import logging
+import re
 import threading
 from functools import partial
 from pathlib import Path
@@ -64,6 +65,27 @@ from showme.schema.wire import (
 
 log = logging.getLogger("web")
 M = TypeVar("M", bound=BaseModel)
+GAME_ID = re.compile(r"\.game-\d+$")
+DIALOGD_AWAY = "dialogd is not running (start it with `showme dialogd` or use `showme teach`)"
+
+
+def whole(command: dict[str, Any], name: str, default: int) -> int:
+    """A whole number the page sent, or a refusal that names it (not a TypeError)."""
+    value = command.get(name, default)
+    if isinstance(value, bool) or not isinstance(value, int | str):
+        raise Refused(f"{name} must be a whole number, not {value!r}")
+    try:
+        return int(value)
+    except ValueError:
+        raise Refused(f"{name} must be a whole number, not {value!r}") from None
+
+
+def yes_or_no(command: dict[str, Any], name: str) -> bool:
+    """true or false as the page sent it (absent: false), never a string read as true."""
+    value = command.get(name, False)
+    if not isinstance(value, bool):
+        raise Refused(f"{name} must be true or false, not {value!r}")
+    return value
 
 
 class WebBridge:
@@ -141,7 +163,24 @@ class WebBridge:
             row = info.model_dump()
             row["game"] = info.game or self._game_of(info.learner)
             rows.append(row)
+        self._game_status(rows)
         return rows
+
+    def _game_status(self, rows: list[dict[str, Any]]) -> None:
+        """A game is listed as a session of its own, whose row says nothing of its end:
+        every game but a learner's latest is over, and dialogd says whether that one is."""
+        latest: dict[str, dict[str, Any]] = {}
+        for row in rows:
+            if GAME_ID.search(row["session_id"]):
+                row["status"] = "finished"
+                latest[row["learner"]] = row
+        for learner, row in latest.items():
+            try:
+                view = self._expect("game", GetGame(learner=learner), GameView)
+            except Refused:
+                continue
+            if view.game_id == row["session_id"] and view.waiting != "over":
+                row["status"] = "running"
 
     def _game_of(self, learner: str) -> str:
         """dialogd lists sessions it is not driving without their game: read it once."""
@@ -171,23 +210,31 @@ class WebBridge:
     def game(self, op: str, command: dict[str, Any]) -> dict[str, Any]:
         """One game command of the page (`showme play --connect` sends the same)."""
         learner = str(command.get("learner", "")).strip()
-        ply = int(command.get("ply", 0))
+        problem = name_problem(learner)
+        if problem:
+            raise Refused(f"learner {problem}")
+        ply = whole(command, "ply", 0)
         message: BaseModel
         if op == "play":
             key = "game-start"
-            game = Path(self._game_of(learner) or "connect4").stem  # dialogd takes names
+            chosen = str(command.get("game") or "")
+            game = Path(chosen or self._game_of(learner) or "connect4").stem  # dialogd takes names
+            game_spec(game)
             message = StartGame(learner=learner, game=game,
-                                depth=int(command.get("depth", 4)), opponent="web")  # fmt: skip
+                                depth=whole(command, "depth", 4), opponent="web")  # fmt: skip
         elif op == "game":
             key, message = "game", GetGame(learner=learner)
         elif op == "game-move":
-            cells = tuple(int(c) for c in command.get("cells", ()))
+            raw = command.get("cells", [])
+            if not isinstance(raw, list):
+                raise Refused("the cells of the winning line come as a list of cell numbers")
+            cells = tuple(whole({"cell": c}, "cell", -1) for c in raw)
             key = "game-move"
-            message = PlayMove(learner=learner, ply=ply, cell=int(command.get("cell", -1)),
-                               won=bool(command.get("won")), cells=cells)  # fmt: skip
+            message = PlayMove(learner=learner, ply=ply, cell=whole(command, "cell", -1),
+                               won=yes_or_no(command, "won"), cells=cells)  # fmt: skip
         else:
             key = "game-judge"
-            message = JudgeClaim(learner=learner, ply=ply, verdict=bool(command.get("verdict")))
+            message = JudgeClaim(learner=learner, ply=ply, verdict=yes_or_no(command, "verdict"))
         view = self._expect(key, message, GameView)
         spec = game_spec(view.game).model_dump(mode="json")
         return {"kind": "game", "view": view.model_dump(mode="json"), "spec": spec}
@@ -199,8 +246,12 @@ class WebBridge:
             reply = error.reply
             if isinstance(reply, ErrorReply):
                 raise Refused(reply.message) from error
-            hint = identity_hint(self.bus) if identity_refused(self.bus, error) else ""
-            raise Refused(f"{error}{hint}") from error
+            if identity_refused(self.bus, error):
+                raise Refused(f"{error}{identity_hint(self.bus)}") from error
+            if not self.presence["dialogd"]:
+                raise Refused(DIALOGD_AWAY) from error
+            late = f"dialogd did not answer the page in time ({command}): try again"
+            raise Refused(late) from error
 
     # --- watching one session ---------------------------------------------------------
 

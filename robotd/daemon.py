@@ -91,7 +91,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--gui", action="store_true", help="PyBullet's window")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="robotd: %(message)s", stream=sys.stderr)
-    bus = bus_from_args(args, who="robotd")  # a bad --config: one line, before PyBullet loads
+    # A peer unless its file says otherwise: robotd may start before dialogd, and wait.
+    mode = None if args.config else "peer"
+    bus = bus_from_args(args, mode=mode, who="robotd")  # a bad --config: one line, first
     try:
         backend = load_backend(args.symbolic, args.gui)
         bootstrap(bus, backend)

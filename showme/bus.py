@@ -29,6 +29,8 @@ from showme.schema.wire import ErrorReply, Message, WireError, decode, encode
 log = logging.getLogger(__name__)
 M = TypeVar("M", bound=BaseModel)
 LOOPBACK_ANY_PORT = "tcp/127.0.0.1:0"
+CLIENT_CONNECT_S = 30.0
+"""How long a client waits at open for the listener it connects to."""
 
 
 class BusError(RuntimeError):
@@ -50,22 +52,36 @@ def zenoh_config(
     connect: list[str] | None = None,
     config_file: str | None = None,
     mode: str | None = None,
+    connect_wait_s: float = CLIENT_CONNECT_S,
 ) -> Any:
-    """A Zenoh config: the file if given, then peer mode on loopback with multicast
-    scouting off unless the file says otherwise, then the endpoints given here."""
+    """A Zenoh config: the file if given (its mode unless `mode` is given), multicast
+    scouting off unless the file says otherwise, then the endpoints given here. With no
+    file and no `mode`, a process that only connects is a client and one that listens is
+    a peer (docs/performance.md, "Many teachers on one host").
+
+    A client has one connection, to the one listener it names (dialogd or a router),
+    which routes everything for it, so N teachers make N connections; a peer would listen
+    too and gossip would link every pair of peers. A client waits up to `connect_wait_s`
+    for that listener when it opens (Zenoh's default is to fail at once) and reconnects by
+    itself when the listener comes back; a peer is open at once and connects whenever the
+    listener is there."""
     import zenoh
 
     config = zenoh.Config.from_file(config_file) if config_file else zenoh.Config()
     text = Path(config_file).read_text() if config_file else ""
-    if mode or not config_file:
-        config.insert_json5("mode", json.dumps(mode or "peer"))
+    if not mode and not config_file:
+        mode = "client" if connect and not listen else "peer"
+    if mode:
+        config.insert_json5("mode", json.dumps(mode))
     if "multicast" not in text:
         config.insert_json5("scouting/multicast/enabled", "false")
-    if listen or not config_file:
+    if (listen or not config_file) and mode != "client":
         # A connecting peer listens on loopback too, so gossip can link peers directly.
         config.insert_json5("listen/endpoints", json.dumps(listen or [LOOPBACK_ANY_PORT]))
     if connect:
         config.insert_json5("connect/endpoints", json.dumps(connect))
+    if mode == "client" and "timeout_ms" not in text:
+        config.insert_json5("connect/timeout_ms", str(round(connect_wait_s * 1000)))
     return config
 
 
@@ -217,19 +233,31 @@ def bus_from_args(
 ) -> Bus:
     """The bus a command line asks for; with no endpoint and no file, the defaults. A
     `--config` Zenoh refuses (missing, not JSON5, an unknown field, an endpoint it cannot
-    open) ends the command with one line naming the file and Zenoh's reason (exit 2)."""
+    open) ends the command with one line naming the file and Zenoh's reason (exit 2); a
+    client whose listener is not there within its `--wait` (30 s without one), in one
+    line too (exit 1)."""
     given = args.listen or args.connect or args.config
     listen = args.listen or ([default_listen] if default_listen and not given else None)
     connect = args.connect or ([default_connect] if default_connect and not given else None)
     keys = Keys(args.prefix, getattr(args, "identity", DEFAULT_IDENTITY))
+    wait_s = float(getattr(args, "wait", CLIENT_CONNECT_S))
     try:
-        config = zenoh_config(listen=listen, connect=connect, config_file=args.config, mode=mode)
+        config = zenoh_config(listen=listen, connect=connect, config_file=args.config,
+                              mode=mode, connect_wait_s=wait_s)  # fmt: skip
         return Bus.open(config, keys)
     except Exception as error:
-        if not args.config:
-            raise
-        print(f"{who}: --config {args.config}: {first_line(error)}", file=sys.stderr)
-        raise SystemExit(2) from None
+        if args.config:
+            print(f"{who}: --config {args.config}: {first_line(error)}", file=sys.stderr)
+            raise SystemExit(2) from None
+        if connect and not listen and mode in (None, "client"):
+            where = ", ".join(connect)
+            print(
+                f"{who}: nothing listens on {where} (waited {wait_s:g} s): start dialogd, "
+                "or the router, first",
+                file=sys.stderr,
+            )
+            raise SystemExit(1) from None
+        raise
 
 
 def wait_alive(bus: Bus, key: str, timeout: float) -> bool:

@@ -18,7 +18,7 @@ from pathlib import Path
 from showme.bus import Bus, wait_alive, zenoh_config
 from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.simulated.teacher import SimulatedTeacher
-from showme.clients.teachers.link import TeacherLink, open_session
+from showme.clients.teachers.link import TeacherLink
 from showme.schema.game import CONNECT4
 from showme.schema.wire import Observe, Observed, StartSession
 
@@ -31,9 +31,8 @@ def _round_trips(
         start = StartSession(
             learner=f"bench-{policy}-{index}", game="connect4", policy=policy, seed=index
         )
-        info = open_session(bus, start, None, None)
-        link = TeacherLink(bus, SimulatedTeacher(CONNECT4, seed=index, noise=0.0), info)
-        link.attach()
+        link = TeacherLink(bus, SimulatedTeacher(CONNECT4, seed=index, noise=0.0))
+        link.open(start, None, None)
         outcome = link.run()
         samples += [trip for trip in outcome.round_trips if trip[1] == visual]
     return samples

@@ -117,9 +117,10 @@ def _over_zenoh(
 ) -> tuple[Send, Callable[[], None], Callable[[], LearnerState]]:
     """`send` to dialogd, a learning turn through it and the learner's state as its stream
     has it; `game` is the game as dialogd names it (`wire_name`)."""
-    from showme.bus import bus_from_args, wait_alive
+    from showme.bus import BusError, bus_from_args, wait_alive
     from showme.clients.cli.wire_commands import DEFAULT_ENDPOINT
-    from showme.clients.teachers.link import TeacherLink, open_session, session_events
+    from showme.clients.teachers.dialogd_calls import DialogdGone
+    from showme.clients.teachers.link import TeacherLink, session_events
 
     bus = bus_from_args(args, default_connect=DEFAULT_ENDPOINT)
     held.callback(bus.close)
@@ -130,10 +131,12 @@ def _over_zenoh(
         opening = StartSession(
             learner=args.learner, game=game, policy="play", seed=args.seed, teacher="terminal"
         )
-        info = open_session(bus, opening, None, args.learner)
-        link = TeacherLink(bus, TerminalTeacher(args.game), info)
-        link.attach()
-        link.run()
+        link = TeacherLink(bus, TerminalTeacher(args.game))
+        try:
+            link.open(opening, None, args.learner)
+            link.run()
+        except (DialogdGone, BusError) as error:
+            raise PlayError(f"the learning turn stopped: {error}") from None
 
     def state_now() -> LearnerState:
         return replay(session_events(bus, args.learner))

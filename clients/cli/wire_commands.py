@@ -22,16 +22,17 @@ from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.presentation.session_report import SessionResult, print_session
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
 from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
-from showme.clients.teachers.link import (
-    Outcome,
-    TeacherLink,
-    identity_hint,
-    identity_refused,
-    open_session,
-    session_events,
+from showme.clients.teachers.dialogd_calls import (
+    ATTEMPT_S,
+    GIVE_UP_S,
+    DialogdCalls,
+    DialogdGone,
+    IdentityRefused,
 )
+from showme.clients.teachers.link import Outcome, TeacherLink, session_events
 from showme.schema.acts import TeacherAct
 from showme.schema.game import builtin_games, game_path, game_spec
+from showme.schema.ports import Teacher
 from showme.schema.wire import AskQuestion, SessionParams, StartSession
 from showme.service.knowledge.learner import replay
 
@@ -52,6 +53,25 @@ class SpeakingOracle:
         print(f"simteacher: {text}", file=sys.stderr, flush=True)
 
 
+class LateTeacher:
+    """The teacher of a session whose game is known once it is opened (a reattached one
+    has its own): what is noticed before then is said on stderr."""
+
+    def __init__(self, kind: str) -> None:
+        self.kind = kind
+        self.teacher: Teacher | None = None
+
+    def answer(self, ask: AskQuestion) -> TeacherAct | None:
+        assert self.teacher is not None, "a question before the session was opened"
+        return self.teacher.answer(ask)
+
+    def notice(self, text: str) -> None:
+        if self.teacher is not None:
+            self.teacher.notice(text)
+        else:
+            print(f"showme: {text}", file=sys.stderr, flush=True)
+
+
 def teacher_options(p: argparse.ArgumentParser) -> None:
     add_bus_options(p)
     p.add_argument("--learner", help="whose knowledge is being taught (default: learner)")
@@ -62,6 +82,20 @@ def teacher_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--wait", type=float, default=30.0, help="seconds to wait for dialogd to appear")
     p.add_argument(
         "--wait-robot", type=float, default=0.0, help="seconds to wait for robotd before starting"
+    )
+    p.add_argument(
+        "--timeout",
+        type=float,
+        default=ATTEMPT_S,
+        help=f"seconds to wait for each reply of dialogd before asking again "
+        f"(default {ATTEMPT_S:g})",
+    )
+    p.add_argument(
+        "--give-up",
+        type=float,
+        default=GIVE_UP_S,
+        help="seconds without a reply from dialogd (gone, or stalled) before this teacher "
+        f"stops with one line; the session waits in dialogd's store (default {GIVE_UP_S:g})",
     )
 
 
@@ -99,26 +133,28 @@ def run_remote(args: argparse.Namespace, make_teacher: Any, kind: str) -> tuple[
         )
     if args.wait_robot and not wait_alive(bus, bus.keys.alive("robotd"), args.wait_robot):
         print("showme: no robotd yet; dialogd will pause until it comes", file=sys.stderr)
+    teacher = LateTeacher(kind)
+    calls = DialogdCalls(bus, teacher.notice, attempt_s=args.timeout, give_up_s=args.give_up)
+    link = TeacherLink(bus, teacher, calls=calls)
     try:
-        info = open_session(bus, start_request(args, kind), args.session, args.learner or "learner")
-    except BusError as error:
-        hint = identity_hint(bus) if identity_refused(bus, error) else ""
-        bus.close()
-        raise SystemExit(f"showme: {error}{hint}") from error
-    except BaseException:
-        bus.close()
-        raise
-    try:
-        teacher = make_teacher(info.game)
-        link = TeacherLink(bus, teacher, info)
-        link.attach()
+        info = link.open(start_request(args, kind), args.session, args.learner or "learner")
+        teacher.teacher = make_teacher(info.game)
         return bus, link.run()
-    except BusError as error:
+    except DialogdGone as error:
         bus.close()
-        raise SystemExit(f"showme: {error}") from error
+        raise SystemExit(f"showme: {error}{_go_on(link)}") from None
+    except (BusError, IdentityRefused) as error:  # refused: dialogd's line, or the router's
+        bus.close()
+        raise SystemExit(f"showme: {error}") from None
     except BaseException:
         bus.close()
         raise
+
+
+def _go_on(link: TeacherLink) -> str:
+    """How to take the session up again once dialogd is back (it keeps what it committed)."""
+    sid = link.info.session_id
+    return f"; the session waits in its store: go on with --session {sid}" if sid else ""
 
 
 def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> int:
@@ -131,6 +167,8 @@ def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> in
             )
             return 0
         events = session_events(bus, outcome.learner)
+    except DialogdGone as error:
+        raise SystemExit(f"showme: the session ended; its events were not read: {error}") from None
     finally:
         bus.close()
     if timings:
@@ -207,7 +245,26 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     memory.add_argument("--sessions", type=int, default=1000, help="sessions to run (1000)")
     memory.add_argument("--json", action="store_true", help="print one JSON object")
     memory.set_defaults(run=cmd_bench_memory)
+    load = benches.add_parser(
+        "load", help="N simulated teachers at once, each a process, on one dialogd"
+    )
+    load.add_argument("--teachers", type=int, default=100, help="teachers at once (100)")
+    load.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
+    load.add_argument(
+        "--mode",
+        choices=("client", "peer"),
+        default="client",
+        help="the teachers' Zenoh mode: client (the default of every client) or peer",
+    )
+    load.add_argument("--json", action="store_true", help="print one JSON object")
+    load.set_defaults(run=cmd_bench_load)
     return benches
+
+
+def cmd_bench_load(args: argparse.Namespace) -> int:
+    from showme.clients.bench.load import bench_load
+
+    return bench_load(args.teachers, args.symbolic, args.mode, args.json)
 
 
 def cmd_bench_memory(args: argparse.Namespace) -> int:

@@ -10,18 +10,20 @@ its last committed move (`GetGame`) when it is back.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from typing import Protocol
 
 from pydantic import BaseModel
 
-from showme.bus import Bus, BusError, wait_alive
-from showme.clients.teachers.link import identity_hint, identity_refused
+from showme.bus import Bus
+from showme.clients.teachers.dialogd_calls import (
+    GIVE_UP_S,
+    DialogdCalls,
+    DialogdGone,
+    IdentityRefused,
+)
 from showme.schema.wire import ErrorReply, GameView, GetGame, JudgeClaim, PlayMove, StartGame
-from showme.service.daemon.dialogd import COMMAND_OF
 
-COMMAND_TIMEOUT_S = 30.0
 Send = Callable[[BaseModel], BaseModel]
 
 
@@ -42,10 +44,6 @@ class GameTeacher(Protocol):
 
 class GameLeft(Exception):
     """The teacher left: the game waits in the learner's stream for them to come back."""
-
-
-class DialogdGone(Exception):
-    """No reply from dialogd: the game is taken up again when it is back."""
 
 
 def play_one(send: Send, teacher: GameTeacher, start: StartGame) -> GameView:
@@ -86,45 +84,28 @@ def play_one(send: Send, teacher: GameTeacher, start: StartGame) -> GameView:
         reply = send(move)
 
 
-def bus_sender(bus: Bus, notice: Callable[[str], None], wait_s: float = 600.0) -> Send:
-    """`send` over Zenoh, to the key each message goes to. A request nobody answers
-    waits for dialogd (up to `wait_s`) and then asks where the game stands, so a move or
-    a verdict sent as dialogd died is asked for again rather than lost or sent twice. A
-    request the router refuses for this identity while dialogd is up ends the game at
-    once with the hint (a `RuntimeError`), instead of waiting for a dialogd that is there."""
-
-    def request(message: BaseModel, again: bool = True) -> BaseModel:
-        key = bus.keys.dialogd(COMMAND_OF[type(message).__name__])
-        try:
-            return bus.request(key, message, COMMAND_TIMEOUT_S)
-        except BusError as error:
-            if error.reply is not None:
-                return error.reply
-            if identity_refused(bus, error):
-                if again:  # once more a moment later: a dialogd dying now is no refusal
-                    time.sleep(1.0)
-                    return request(message, again=False)
-                raise RuntimeError(f"{error}{identity_hint(bus)}") from error
-            raise DialogdGone(str(error)) from error
+def bus_sender(bus: Bus, notice: Callable[[str], None], give_up_s: float = GIVE_UP_S) -> Send:
+    """`send` over Zenoh, through `DialogdCalls`: a command nobody answers is not sent
+    twice but followed by a `GetGame` (where the game stands), so a move or a verdict sent
+    as dialogd died or stalled is asked for again rather than lost or played twice; a
+    `StartGame` takes up the game in play, so it is sent again as it is. A dialogd gone for
+    `give_up_s`, or a router that refuses this identity while dialogd is up, ends the game
+    (a `RuntimeError` with the one line)."""
+    calls = DialogdCalls(
+        bus,
+        notice,
+        give_up_s=give_up_s,
+        back="dialogd is back: the game goes on from its last committed move",
+    )
 
     def send(message: BaseModel) -> BaseModel:
         learner = str(getattr(message, "learner", ""))
+        again = None if isinstance(message, StartGame) else GetGame(learner=learner)
         try:
-            return request(message)
-        except DialogdGone:
-            pass
-        while True:
-            notice("dialogd went away: waiting for it to come back")
-            deadline = time.monotonic() + wait_s
-            while not wait_alive(bus, bus.keys.alive("dialogd"), 2.0):
-                if time.monotonic() > deadline:
-                    raise RuntimeError(f"no dialogd for {wait_s:g} s: the game waits in its stream")
-            notice("dialogd is back: the game goes on from its last committed move")
-            try:
-                if isinstance(message, StartGame):
-                    return request(message)
-                return request(GetGame(learner=learner))
-            except DialogdGone:
-                continue
+            return calls.request(message, again)
+        except DialogdGone as error:
+            raise RuntimeError(f"{error}: the game waits in its stream") from None
+        except IdentityRefused as error:
+            raise RuntimeError(str(error)) from None
 
     return send

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from showme.bus import Bus, BusError
+from showme.clients.teachers.dialogd_calls import DialogdCalls, new_session_id
 from showme.schema.acts import Inform, TeacherAct
 from showme.schema.board import Board
 from showme.schema.events import Event
@@ -41,7 +42,8 @@ from showme.schema.wire import (
 )
 
 log = logging.getLogger("teacher")
-COMMAND_TIMEOUT_S = 30.0
+NO_SESSION = SessionInfo(session_id="", learner="", game="", policy="", status="running")
+"""The info of a link not yet opened."""
 
 
 @dataclass
@@ -52,36 +54,6 @@ class Outcome:
     round_trips: list[tuple[float, bool, bool]] = field(default_factory=list)
     """(ms from answer sent to next question received, whether that question has an image,
     whether the robot worked on the turn: read a demonstration or drew a picture)."""
-
-
-def identity_refused(bus: Bus, error: BusError) -> bool:
-    """Whether a request nothing heard was refused for this identity: dialogd is up, so the
-    router's access control dropped it (under the TLS router, a process may use only the
-    keys of its certificate's common name). The router drops such a request at once, so
-    this is known at once, not after the command's timeout."""
-    return error.dropped and bus.is_alive(bus.keys.alive("dialogd"), timeout=2.0)
-
-
-def identity_hint(bus: Bus) -> str:
-    """The one line that follows a request `identity_refused`."""
-    return (
-        f" (dialogd is up: under the TLS router, --identity {bus.keys.identity} "
-        "must be the common name of your certificate)"
-    )
-
-
-def open_session(
-    bus: Bus, start: StartSession | None, session_id: str | None, learner: str | None
-) -> SessionInfo:
-    """Start a session, or resume/reattach to one already there."""
-    if start is not None:
-        return bus.expect(bus.keys.dialogd("start"), start, SessionInfo, COMMAND_TIMEOUT_S)
-    return bus.expect(
-        bus.keys.dialogd("resume"),
-        ResumeSession(session_id=session_id, learner=learner),
-        SessionInfo,
-        COMMAND_TIMEOUT_S,
-    )
 
 
 def place_demonstration(bus: Bus, board: Board, question: str) -> None:
@@ -101,28 +73,71 @@ def place_demonstration(bus: Bus, board: Board, question: str) -> None:
 
 
 class TeacherLink:
-    def __init__(self, bus: Bus, teacher: Teacher, info: SessionInfo) -> None:
-        self.bus, self.teacher, self.info = bus, teacher, info
+    """One teacher's session over Zenoh. Every command goes through `DialogdCalls`, so a
+    dialogd that is slow, stalled or restarted is asked again until it answers or the
+    calls' deadline passes (`DialogdGone` out of `open` or `run`, its text the one line
+    to show); a question that does not come is asked for again (`GetPending`)."""
+
+    def __init__(
+        self,
+        bus: Bus,
+        teacher: Teacher,
+        info: SessionInfo | None = None,
+        calls: DialogdCalls | None = None,
+    ) -> None:
+        self.bus, self.teacher, self.info = bus, teacher, info or NO_SESSION
+        self.calls = calls or DialogdCalls(bus, teacher.notice)
         self.inbox: queue.Queue[tuple[float, str, Any]] = queue.Queue()
         self.answered: set[str] = set()
         self.sent_at: float | None = None
         self.robot_reads = False
-        self.outcome = Outcome(info.session_id, info.learner, info.status)
+        self.subscribed: str | None = None
+        self.said: tuple[str, str] | None = None
+        self.outcome = Outcome(self.info.session_id, self.info.learner, self.info.status)
+
+    def open(
+        self, start: StartSession | None, session_id: str | None, learner: str | None
+    ) -> SessionInfo:
+        """Start a session (under an id picked here) or resume one, then attach. The
+        session's keys are subscribed to before the start is sent, so its first question
+        cannot be published before anyone listens; a resume by learner learns the id from
+        the reply, and the pending question is fetched after attaching in every case."""
+        if start is not None and start.session_id is None:
+            start = start.model_copy(update={"session_id": new_session_id()})
+        known = start.session_id if start is not None else session_id
+        if known:
+            self._subscribe(known)
+        if start is not None:
+            self.info = self.calls.start(start)
+        else:
+            resume = ResumeSession(session_id=session_id, learner=learner)
+            self.info = self.calls.expect(resume, SessionInfo)
+        self.outcome = Outcome(self.info.session_id, self.info.learner, self.info.status)
+        self.attach()
+        return self.info
 
     def _put(self, kind: str, item: Any) -> None:
         """Queue for the loop; tell the teacher at once of dialogd or the robot going away
         or coming back, even while they are thinking over a question."""
         if kind == "dialogd":
-            self.teacher.notice(
-                "dialogd is here" if item else "dialogd went away: waiting for it to come back"
-            )
+            self.calls.presence(bool(item))
         elif isinstance(item, SessionStatus):
-            self.teacher.notice(f"session {item.status}: {item.reason}")
+            said = (item.status, item.reason)
+            if said != self.said:  # the same status fetched again is not news
+                self.teacher.notice(f"session {item.status}: {item.reason}")
+            self.said = said
         self.inbox.put((time.perf_counter(), kind, item))
+
+    def _subscribe(self, session_id: str) -> None:
+        if self.subscribed != session_id:
+            self.bus.subscribe(
+                self.bus.keys.session_all(session_id), lambda _k, m: self._put("msg", m)
+            )
+            self.subscribed = session_id
 
     def attach(self) -> None:
         sid = self.info.session_id
-        self.bus.subscribe(self.bus.keys.session_all(sid), lambda _k, m: self._put("msg", m))
+        self._subscribe(sid)
         self.bus.declare_alive(self.bus.keys.teacher_alive(sid, self.bus.zid))
         self.bus.watch_alive(
             self.bus.keys.alive("dialogd"), lambda _k, up: self._put("dialogd", up)
@@ -130,13 +145,10 @@ class TeacherLink:
 
     def _fetch_pending(self) -> None:
         try:
-            pending = self.bus.expect(
-                self.bus.keys.dialogd("pending"),
-                GetPending(session_id=self.info.session_id),
-                PendingQuestion,
-                COMMAND_TIMEOUT_S,
+            pending = self.calls.expect(
+                GetPending(session_id=self.info.session_id), PendingQuestion
             )
-        except BusError as error:
+        except BusError as error:  # refused: the session is not there to be taught
             self.teacher.notice(f"could not fetch the pending question: {error}")
             return
         if pending.question is not None:
@@ -154,7 +166,11 @@ class TeacherLink:
     def run(self) -> Outcome:
         """Answer questions until the session finishes or the teacher pauses it."""
         while True:
-            at, kind, item = self.inbox.get()
+            try:
+                at, kind, item = self.inbox.get(timeout=self.calls.attempt_s)
+            except queue.Empty:  # no question for a while: ask for it (one may be lost)
+                self._fetch_pending()
+                continue
             if kind == "dialogd":
                 if item:
                     self._fetch_pending()
@@ -177,11 +193,7 @@ class TeacherLink:
             self.sent_at = None
         act = self.teacher.answer(message)
         if act is None:
-            self.bus.expect(
-                self.bus.keys.dialogd("pause"),
-                PauseSession(session_id=message.session_id),
-                SessionInfo,
-            )
+            self.calls.expect(PauseSession(session_id=message.session_id), SessionInfo)
             return "paused"
         return self._send(message, act)
 
@@ -193,18 +205,19 @@ class TeacherLink:
             if self.robot_reads and isinstance(act, Inform) and act.demonstration:
                 place_demonstration(self.bus, act.demonstration.board, ask.correlation_id)
             self.sent_at = time.perf_counter()
-            reply = self.bus.request(
-                self.bus.keys.dialogd("answer"),
+            reply = self.calls.request(
                 AnswerQuestion(
                     correlation_id=ask.correlation_id, session_id=ask.session_id, answer=act
-                ),
-                COMMAND_TIMEOUT_S,
+                )
             )
-        except BusError as error:
+        except BusError as error:  # the robot's hand did not take the demonstration
             self.sent_at = None
-            code = error.reply.code if isinstance(error.reply, ErrorReply) else "gone"
-            self.teacher.notice(f"answer not taken ({code}): {error}")
-            if code == "bad_answer":
+            self.teacher.notice(f"answer not taken (robot): {error}")
+            return None
+        if isinstance(reply, ErrorReply):
+            self.sent_at = None
+            self.teacher.notice(f"answer not taken ({reply.code}): {reply.message}")
+            if reply.code == "bad_answer":
                 self._put("msg", ask)  # ask again: the teacher may put it right
             return None
         self.answered.add(ask.correlation_id)
@@ -214,6 +227,5 @@ class TeacherLink:
 
 
 def session_events(bus: Bus, learner: str) -> tuple[Event, ...]:
-    return bus.expect(
-        bus.keys.dialogd("stream"), ReadStream(learner=learner), StreamEvents, COMMAND_TIMEOUT_S
-    ).events
+    calls = DialogdCalls(bus, lambda _text: None)
+    return calls.expect(ReadStream(learner=learner), StreamEvents).events

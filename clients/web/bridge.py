@@ -24,7 +24,12 @@ from typing import Any, TypeVar
 from pydantic import BaseModel
 
 from showme.bus import Bus, BusError
-from showme.clients.teachers.link import COMMAND_TIMEOUT_S, identity_hint, identity_refused
+from showme.clients.teachers.dialogd_calls import (
+    ATTEMPT_S,
+    DialogdCalls,
+    DialogdGone,
+    IdentityRefused,
+)
 from showme.clients.web.answering import (
     Refused,
     check_demonstration,
@@ -69,6 +74,8 @@ M = TypeVar("M", bound=BaseModel)
 class WebBridge:
     def __init__(self, bus: Bus) -> None:
         self.bus = bus
+        # A page waits on each command: it is asked again for a while, then refused in a line.
+        self.calls = DialogdCalls(bus, log.warning, attempt_s=ATTEMPT_S / 3, give_up_s=ATTEMPT_S)
         self.lock = threading.RLock()
         self.watching = threading.Lock()
         self.watched: dict[str, Watched] = {}
@@ -158,7 +165,12 @@ class WebBridge:
         learner = learner.strip()
         game_spec(game)
         request = StartSession(learner=learner, game=game, policy=policy, seed=seed, teacher="web")
-        return self._expect("start", request, SessionInfo)
+        try:
+            return self.calls.start(request)
+        except BusError as error:
+            raise Refused(error.reply.message if error.reply else str(error)) from error
+        except (DialogdGone, IdentityRefused) as error:
+            raise Refused(str(error)) from error
 
     def resume(self, session_id: str) -> SessionInfo:
         return self._expect("resume", ResumeSession(session_id=session_id), SessionInfo)
@@ -193,14 +205,16 @@ class WebBridge:
         return {"kind": "game", "view": view.model_dump(mode="json"), "spec": spec}
 
     def _expect(self, command: str, message: BaseModel, kind: type[M]) -> M:
+        """`message` to dialogd's `command` key (the one `COMMAND_OF` names)."""
         try:
-            return self.bus.expect(self.bus.keys.dialogd(command), message, kind, COMMAND_TIMEOUT_S)
+            return self.calls.expect(message, kind)
         except BusError as error:
             reply = error.reply
             if isinstance(reply, ErrorReply):
                 raise Refused(reply.message) from error
-            hint = identity_hint(self.bus) if identity_refused(self.bus, error) else ""
-            raise Refused(f"{error}{hint}") from error
+            raise Refused(str(error)) from error
+        except (DialogdGone, IdentityRefused) as error:
+            raise Refused(str(error)) from error
 
     # --- watching one session ---------------------------------------------------------
 

@@ -90,7 +90,8 @@ def pytest_runtest_makereport(item: Any, call: Any) -> Any:
 
 @pytest.fixture
 def client(procs: Processes) -> Iterator[Bus]:
-    bus = Bus.open(zenoh_config(connect=[procs.endpoint]))
+    # A peer: it is opened before dialogd listens, and a client would fail at open.
+    bus = Bus.open(zenoh_config(connect=[procs.endpoint], mode="peer"))
     yield bus
     bus.close()
 

@@ -1,0 +1,108 @@
+"""Teachers outlast a dialogd that stalls or dies: every command is asked again until it
+is answered (a start twice starts one session), and a dialogd that stays gone is named
+in one line. dialogd is stalled for real, with SIGSTOP: nothing it was sent is answered
+until SIGCONT, so a reply a teacher waits for does not come in time."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pexpect
+from conftest import Processes, export_and_replay
+
+from showme.bus import Bus, wait_alive
+from showme.clients.cli.stack import showme_cmd
+from showme.schema.events import SessionFinished, SessionStarted
+from showme.schema.wire import ReadStream, StreamEvents
+
+TEACHERS = 3
+
+
+def _stall_until(dialogd: subprocess.Popen[bytes], done: threading.Event) -> None:
+    """Stop dialogd for 1.5 s, let it run for 0.3 s, again, until `done`: each stall is
+    longer than the teachers' 1 s wait for a reply, shorter than Zenoh's 10 s link lease."""
+    while not done.is_set():
+        os.kill(dialogd.pid, signal.SIGSTOP)
+        done.wait(1.5)
+        os.kill(dialogd.pid, signal.SIGCONT)
+        time.sleep(0.3)
+
+
+def test_teachers_finish_through_a_dialogd_that_keeps_stalling(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    db = f"sqlite:///{tmp_path / 'events.db'}"
+    dialogd = procs.dialogd("--no-robot", "--db", db)
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    done = threading.Event()
+    staller = threading.Thread(target=_stall_until, args=(dialogd, done), daemon=True)
+    staller.start()
+    argv = ["simteacher", "--connect", procs.endpoint, "--game", "tictactoe", "--timeout", "1",
+            "--give-up", "120", "--wait", "60", "--json"]  # fmt: skip
+    teachers = [
+        subprocess.Popen(
+            showme_cmd(*argv, "--learner", f"t{index}", "--seed", str(index)),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for index in range(TEACHERS)
+    ]
+    try:
+        results = [teacher.communicate(timeout=240) for teacher in teachers]
+    finally:
+        done.set()
+        staller.join()
+        for teacher in teachers:
+            if teacher.poll() is None:
+                teacher.kill()
+    said = "".join(err for _out, err in results)
+    assert [t.returncode for t in teachers] == [0] * TEACHERS, said
+    assert "Traceback" not in said
+    assert "asking again" in said  # replies were late, and the commands were asked again
+    for index, (out, _err) in enumerate(results):
+        assert json.loads(out)["turns"], out  # the session printed, as it ended
+        events = client.expect(
+            client.keys.dialogd("stream"), ReadStream(learner=f"t{index}"), StreamEvents
+        ).events
+        starts = [e for e in events if isinstance(e, SessionStarted)]
+        assert len(starts) == 1, starts  # a start asked again started no second session
+        ends = [e for e in events if isinstance(e, SessionFinished)]
+        assert [e.session_id for e in ends] == [starts[0].session_id], ends
+    export_and_replay(db, "t0", tmp_path)
+
+
+def test_a_teacher_whose_dialogd_is_gone_is_told_so_in_one_line(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    db = f"sqlite:///{tmp_path / 'events.db'}"
+    dialogd = procs.dialogd("--no-robot", "--db", db)
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    argv = ["-m", "showme.clients.cli", "teacher", "--connect", procs.endpoint,
+            "--learner", "p", "--game", "tictactoe", "--give-up", "3"]  # fmt: skip
+    child = pexpect.spawn(sys.executable, argv, encoding="utf-8", timeout=30,
+                          dimensions=(50, 160), env={"NO_COLOR": "1", "TERM": "dumb"})  # fmt: skip
+    child.expect("press a key")
+    procs.stop(dialogd, signal.SIGKILL)
+    child.expect("dialogd went away")
+    child.sendline("go")  # the answer finds no dialogd, for 3 s
+    child.expect(r"showme: dialogd has not answered for 3 s: it is gone or stalled; "
+                 r"the session waits in its store: go on with --session (s-[0-9a-f]+)")  # fmt: skip
+    session = child.match.group(1)
+    child.expect(pexpect.EOF)
+    child.close()
+    assert child.exitstatus == 1
+    assert "Traceback" not in (child.before or "")
+    procs.dialogd("--no-robot", "--db", db)  # what it committed is there to go on with
+    again = pexpect.spawn(sys.executable, ["-m", "showme.clients.cli", "teacher", "--connect",
+                          procs.endpoint, "--session", session], encoding="utf-8", timeout=30,
+                          dimensions=(50, 160), env={"NO_COLOR": "1", "TERM": "dumb"})  # fmt: skip
+    again.expect("press a key")
+    again.close()

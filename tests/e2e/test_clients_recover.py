@@ -15,9 +15,10 @@ import time
 from pathlib import Path
 
 import pexpect
-from conftest import Processes, export_and_replay
+from conftest import Processes, export_and_replay, until
 
 from showme.bus import Bus, wait_alive
+from showme.clients.bench.load import established_sockets
 from showme.clients.cli.stack import showme_cmd
 from showme.schema.events import SessionFinished, SessionStarted
 from showme.schema.wire import ReadStream, StreamEvents
@@ -77,6 +78,39 @@ def test_teachers_finish_through_a_dialogd_that_keeps_stalling(
         ends = [e for e in events if isinstance(e, SessionFinished)]
         assert [e.session_id for e in ends] == [starts[0].session_id], ends
     export_and_replay(db, "t0", tmp_path)
+
+
+def test_a_start_dialogd_answers_too_late_is_asked_again_and_starts_one_session(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    """With the default wait for a reply (30 s): dialogd stalls for 32 s while the start
+    is on its way, longer than Zenoh's link lease too, so the teacher also sees it go
+    and come back."""
+    db = f"sqlite:///{tmp_path / 'events.db'}"
+    dialogd = procs.dialogd("--no-robot", "--db", db)
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    argv = ["simteacher", "--connect", procs.endpoint, "--learner", "late", "--game",
+            "tictactoe", "--wait-robot", "4", "--json"]  # fmt: skip
+    teacher = subprocess.Popen(showme_cmd(*argv), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)  # fmt: skip
+    try:
+        until(lambda: established_sockets([teacher.pid]) > 0, 60, "the teacher's connection")
+        time.sleep(1.0)  # it has seen dialogd; it waits 4 s for a robotd that is not there
+        os.kill(dialogd.pid, signal.SIGSTOP)
+        time.sleep(32)  # the start is sent, and waits for a reply, in vain
+        os.kill(dialogd.pid, signal.SIGCONT)
+        out, err = teacher.communicate(timeout=180)
+    finally:
+        os.kill(dialogd.pid, signal.SIGCONT)
+        if teacher.poll() is None:
+            teacher.kill()
+    assert teacher.returncode == 0, err
+    assert json.loads(out)["turns"], out
+    events = client.expect(
+        client.keys.dialogd("stream"), ReadStream(learner="late"), StreamEvents, 30
+    ).events
+    starts = [e for e in events if isinstance(e, SessionStarted)]
+    assert len(starts) == 1, starts
 
 
 def test_a_teacher_whose_dialogd_is_gone_is_told_so_in_one_line(

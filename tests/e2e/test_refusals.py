@@ -62,7 +62,8 @@ def db(tmp_path: Path) -> str:
 
 @pytest.fixture
 def bob(procs: Processes) -> Iterator[Bus]:
-    bus = Bus.open(zenoh_config(connect=[procs.endpoint]), Keys(identity="bob"))
+    # A peer: it is opened before dialogd listens, and a client would fail at open.
+    bus = Bus.open(zenoh_config(connect=[procs.endpoint], mode="peer"), Keys(identity="bob"))
     yield bus
     bus.close()
 

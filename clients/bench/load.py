@@ -1,6 +1,8 @@
 """`showme bench load`: N simulated teachers at once, each a process of its own, on one
-dialogd, as `showme teach` starts it (robotd beside it, `--symbolic` without the
-simulation).
+dialogd, as `showme teach` starts it: without a robot by default (`--robot none`: the
+demonstrations are taken as stated), or with robotd beside it (`symbolic`, `pybullet`).
+With one robot, teachers who demonstrate at once share its one board, and one teacher's
+discs spoil another's demonstration, so a robot measures contention, not capacity.
 
 Each teacher is `showme simteacher` over Zenoh, teaching a learner of its own a whole
 Connect Four session and writing its turn round trips (answer sent to next question
@@ -114,7 +116,7 @@ def _teacher(stack: Stack, index: int, timings: Path, config: Path | None) -> li
                       str(timings / f"{index}.json"), "--wait", "120")  # fmt: skip
 
 
-def bench_load(teachers: int, symbolic: bool, mode: str, as_json: bool) -> int:
+def bench_load(teachers: int, robot: str, mode: str, as_json: bool) -> int:
     scratch = tempfile.TemporaryDirectory(prefix="bench-load-")
     folder = Path(scratch.name)
     profile = folder / "turns.json"
@@ -123,13 +125,15 @@ def bench_load(teachers: int, symbolic: bool, mode: str, as_json: bool) -> int:
         config = folder / "peer.json5"
         config.write_text(PEER_CONFIG)
     dialogd_args = ["--db", "memory:", "--turn-profile", str(profile)]
-    robotd_args = ["--symbolic"] if symbolic else []
-    with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
+    robotd_args = ["--symbolic"] if robot == "symbolic" else []
+    with running_stack(
+        robot=robot != "none", dialogd_args=dialogd_args, robotd_args=robotd_args
+    ) as stack:
         bus = Bus.open(zenoh_config(connect=[stack.endpoint], connect_wait_s=60))
         try:
             if not (
                 wait_alive(bus, bus.keys.alive("dialogd"), 60)
-                and wait_alive(bus, bus.keys.alive("robotd"), 120)
+                and (robot == "none" or wait_alive(bus, bus.keys.alive("robotd"), 120))
             ):
                 raise SystemExit("showme bench: the daemons did not come up")
             idle = [t for t in (trivial_round_trip(bus) for _ in range(20)) if t is not None]
@@ -173,7 +177,7 @@ def bench_load(teachers: int, symbolic: bool, mode: str, as_json: bool) -> int:
     figures: dict[str, Any] = {
         "teachers": teachers,
         "mode": mode,
-        "robot": "symbolic" if symbolic else "pybullet",
+        "robot": robot,
         "sessions_started": len(ours),
         "sessions_finished": sum(1 for s in ours if s.status == "finished"),
         "teachers_failed": len(failed),

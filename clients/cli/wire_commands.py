@@ -249,7 +249,13 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
         "load", help="N simulated teachers at once, each a process, on one dialogd"
     )
     load.add_argument("--teachers", type=int, default=100, help="teachers at once (100)")
-    load.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
+    load.add_argument(
+        "--robot",
+        choices=("none", "symbolic", "pybullet"),
+        default="none",
+        help="none (dialogd --no-robot, the default), or robotd beside dialogd, without or "
+        "with the simulation: the teachers then share its one board",
+    )
     load.add_argument(
         "--mode",
         choices=("client", "peer"),
@@ -264,7 +270,7 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
 def cmd_bench_load(args: argparse.Namespace) -> int:
     from showme.clients.bench.load import bench_load
 
-    return bench_load(args.teachers, args.symbolic, args.mode, args.json)
+    return bench_load(args.teachers, args.robot, args.mode, args.json)
 
 
 def cmd_bench_memory(args: argparse.Namespace) -> int:

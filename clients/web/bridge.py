@@ -25,7 +25,12 @@ from typing import Any, TypeVar
 from pydantic import BaseModel
 
 from showme.bus import Bus, BusError
-from showme.clients.teachers.link import COMMAND_TIMEOUT_S, identity_hint, identity_refused
+from showme.clients.teachers.dialogd_calls import (
+    ATTEMPT_S,
+    DialogdCalls,
+    DialogdGone,
+    IdentityRefused,
+)
 from showme.clients.web.answering import (
     Refused,
     check_demonstration,
@@ -91,6 +96,8 @@ def yes_or_no(command: dict[str, Any], name: str) -> bool:
 class WebBridge:
     def __init__(self, bus: Bus) -> None:
         self.bus = bus
+        # A page waits on each command: it is asked again for a while, then refused in a line.
+        self.calls = DialogdCalls(bus, log.warning, attempt_s=ATTEMPT_S / 3, give_up_s=ATTEMPT_S)
         self.lock = threading.RLock()
         self.watching = threading.Lock()
         self.watched: dict[str, Watched] = {}
@@ -197,7 +204,12 @@ class WebBridge:
         learner = learner.strip()
         game_spec(game)
         request = StartSession(learner=learner, game=game, policy=policy, seed=seed, teacher="web")
-        return self._expect("start", request, SessionInfo)
+        try:
+            return self.calls.start(request)
+        except BusError as error:
+            raise Refused(error.reply.message if error.reply else str(error)) from error
+        except (DialogdGone, IdentityRefused) as error:
+            raise Refused(str(error)) from error
 
     def resume(self, session_id: str) -> SessionInfo:
         return self._expect("resume", ResumeSession(session_id=session_id), SessionInfo)
@@ -240,18 +252,19 @@ class WebBridge:
         return {"kind": "game", "view": view.model_dump(mode="json"), "spec": spec}
 
     def _expect(self, command: str, message: BaseModel, kind: type[M]) -> M:
+        """`message` to dialogd's `command` key (the one `COMMAND_OF` names)."""
         try:
-            return self.bus.expect(self.bus.keys.dialogd(command), message, kind, COMMAND_TIMEOUT_S)
+            return self.calls.expect(message, kind)
         except BusError as error:
             reply = error.reply
             if isinstance(reply, ErrorReply):
                 raise Refused(reply.message) from error
-            if identity_refused(self.bus, error):
-                raise Refused(f"{error}{identity_hint(self.bus)}") from error
-            if not self.presence["dialogd"]:
-                raise Refused(DIALOGD_AWAY) from error
-            late = f"dialogd did not answer the page in time ({command}): try again"
-            raise Refused(late) from error
+            raise Refused(str(error)) from error
+        except IdentityRefused as error:
+            raise Refused(str(error)) from error
+        except DialogdGone as error:
+            # A person reads what to start, not how long a request went unheard.
+            raise Refused(DIALOGD_AWAY if not self.presence["dialogd"] else str(error)) from error
 
     # --- watching one session ---------------------------------------------------------
 

@@ -263,7 +263,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     teacher_options(teach)
     teach.add_argument(
-        "--policy", type=_choice(list(POLICIES), "policy"), default="best", help=", ".join(POLICIES)
+        "--policy",
+        type=_choice(list(POLICIES), "policy"),
+        default="best",
+        help="how the robot picks its questions: " + ", ".join(POLICIES),
     )
     teach.add_argument("--svg", type=Path, help="also draw the learned tree in this SVG file")
     teach.add_argument(
@@ -276,7 +279,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev = sub.add_parser("eval", help="many sessions per policy, summarised in a table")
     _session_options(ev)
     ev.add_argument("--policy", type=policy_list, default=EVAL_POLICIES, help=POLICY_HELP)
-    ev.add_argument("--episodes", type=int, default=100)
+    ev.add_argument(
+        "--episodes", type=int, default=100, help="sessions per policy, seeds S, S+1, ..."
+    )
     ev.add_argument(
         "--teacher",
         default="sim",

@@ -122,24 +122,39 @@ def cmd_eval(args: argparse.Namespace) -> int:
         f"teacher {args.teacher}"
     )
     columns = (
-        "policy",
-        "turns_mean",
-        "turns_max",
-        "coverage_mean",
-        "precision_mean",
-        "full_knowledge_rate",
-        "sessions_per_s",
-        "decide_ms_median",
-        *(("play_score",) if args.play else ()),
+        ("policy", "policy"),
+        ("turns_mean", "turns"),
+        ("turns_max", "max"),
+        ("coverage_mean", "coverage"),
+        ("precision_mean", "precision"),
+        ("full_knowledge_rate", "full"),
+        ("sessions_per_s", "sess/s"),
+        ("decide_ms_median", "decide ms"),
+        *((("play_score", "play"),) if args.play else ()),
     )
-    for column in columns:
-        table.add_column(column, justify="right")
+    for _, header in columns:
+        table.add_column(header, justify="right", no_wrap=True)
     for row in rows:
         table.add_row(
-            *(f"{row[c]:.3f}" if isinstance(row[c], float) else str(row[c]) for c in columns)
+            *(f"{row[c]:.3f}" if isinstance(row[c], float) else str(row[c]) for c, _ in columns)
         )
-    Console().print(table)
+    console = Console()
+    console.print(table)
+    console.print(
+        EVAL_LEGEND + (EVAL_PLAY_LEGEND if args.play else ""), markup=False, highlight=False
+    )
     return 0
+
+
+#: What the short headers of `eval`'s table mean (the `--json` keys in brackets), so that the
+#: table fits 100 columns with its widest policy name.
+EVAL_LEGEND = (
+    "turns: question exchanges, mean (turns_mean); max: the most (turns_max); coverage, "
+    "precision: means by the true rules; full: share of sessions in full knowledge "
+    "(full_knowledge_rate); sess/s: sessions per second; decide ms: median time to decide "
+    "a question"
+)
+EVAL_PLAY_LEGEND = "; play: score against the reference player (play_score)"
 
 
 def cmd_games(args: argparse.Namespace) -> int:

@@ -32,16 +32,29 @@ from showme.service.sessions.local import SessionRefused
 from showme.service.store import StoreError
 
 
+#: The line `demo` ends with: a newcomer reads "coverage 0.377 ... full knowledge: no" as a
+#: failure, when it is the dialog of the paper's section 4.3 reproduced.
+PAPER_RESULT = (
+    "This is the paper's expected result: its robot learns two specific ways to win and one "
+    "general way (every horizontal line), 26 of the 69 lines; `showme teach --policy best` "
+    "learns all 69."
+)
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     if args.in_process:
         result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
         print_session(result, args.json, args.svg)
-        return 0
-    if args.svg:
-        raise SystemExit("showme demo: --svg draws the tree in this process: add --in-process")
-    from showme.clients.cli.wire_commands import demo_through_stack
+        status = 0
+    else:
+        if args.svg:
+            raise SystemExit("showme demo: --svg draws the tree in this process: add --in-process")
+        from showme.clients.cli.wire_commands import demo_through_stack
 
-    return demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
+        status = demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
+    if status == 0 and not args.json and args.pu == 1.0:
+        print(PAPER_RESULT)
+    return status
 
 
 def check_policy_runs(game: str, policy: str, seed: int) -> None:

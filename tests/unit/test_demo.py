@@ -83,6 +83,17 @@ def test_demo_command_prints_the_json_object(capsys) -> None:  # type: ignore[no
     }
 
 
+def test_demo_ends_saying_its_coverage_is_the_papers(capsys) -> None:  # type: ignore[no-untyped-def]
+    """The summary's coverage 0.377 and "full knowledge: no" are the paper's own result, and
+    the last line says so; the JSON a program reads carries no such sentence."""
+    assert main(["demo", "--in-process"]) == 0
+    out = capsys.readouterr().out.rstrip().splitlines()
+    assert "coverage 0.377" in " ".join(out[-5:])
+    assert out[-1].startswith("This is the paper's expected result")
+    assert main(["demo", "--in-process", "--json"]) == 0
+    assert "expected result" not in capsys.readouterr().out
+
+
 def test_schema_command_exports_every_document(tmp_path) -> None:  # type: ignore[no-untyped-def]
     assert main(["schema", "--out", str(tmp_path)]) == 0
     names = sorted(p.name for p in tmp_path.iterdir())

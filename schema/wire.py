@@ -310,7 +310,7 @@ ErrorCode = Literal[
 
 class ErrorReply(_Wire):
     """A refused command: nothing was written. `code` is for programs, `message` one line
-    for people (README, "The wire for a third-party client", lists the codes)."""
+    for people (docs/wire.md lists the codes)."""
 
     type: Literal["ErrorReply"] = "ErrorReply"
     code: ErrorCode

@@ -1,4 +1,4 @@
-"""Print the learning figures of `make bench-learn` as the README's Markdown table.
+"""Print the learning figures of `make bench-learn` as the Markdown table of docs/learning.md.
 
     python tools/learn_table.py build/learn/*.json
     python tools/learn_table.py --compare learned best build/learn/*.json

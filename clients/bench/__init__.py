@@ -1,1 +1,1 @@
-"""Benchmarks behind `showme bench`: the figures of the README's performance section."""
+"""Benchmarks behind `showme bench`: the figures of docs/performance.md."""

@@ -31,7 +31,6 @@ from showme.service.dialog.policies import POLICIES, PolicyCannotRunError, Unkno
 from showme.service.sessions.local import SessionRefused
 from showme.service.store import StoreError
 
-
 #: The line `demo` ends with: a newcomer reads "coverage 0.377 ... full knowledge: no" as a
 #: failure, when it is the dialog of the paper's section 4.3 reproduced.
 PAPER_RESULT = (

@@ -41,7 +41,10 @@ def register(sub: Any, game_type: Any, policy_type: Any) -> None:
         "dialogd there, on a learner of dialogd's store.",
     )
     p.add_argument(
-        "--game", type=game_type, default="connect4", help="a game's name (see showme games) or the path of a game file"
+        "--game",
+        type=game_type,
+        default="connect4",
+        help="a game's name (see showme games) or the path of a game file",
     )
     p.add_argument("--learner", help="a learner in the event store plays")
     p.add_argument("--db", help="the event store (default: $SHOWME_DB, then the user data dir)")
@@ -76,7 +79,10 @@ def register(sub: Any, game_type: Any, policy_type: Any) -> None:
 def register_bench(bench_sub: Any, game_type: Any) -> None:
     p = bench_sub.add_parser("play", help="search speed by depth: move time and nodes per second")
     p.add_argument(
-        "--game", type=game_type, default="connect4", help="a game's name (see showme games) or the path of a game file"
+        "--game",
+        type=game_type,
+        default="connect4",
+        help="a game's name (see showme games) or the path of a game file",
     )
     p.add_argument("--max-depth", type=int, default=8, help="deepest search measured")
     p.add_argument("--positions", type=int, default=20, help="positions from seeded random games")

@@ -7,7 +7,7 @@ import argparse
 
 from showme.service.dialog.policies import POLICIES
 
-#: What `all` means: the policies the README's tables compare.
+#: What `all` means: the policies the tables of docs/learning.md compare.
 EVAL_POLICIES = ("best", "semi-random", "visual", "learned")
 HELP = (
     "a policy, several joined by commas (best,learned), or all (" + ", ".join(EVAL_POLICIES) + ")"

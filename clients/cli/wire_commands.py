@@ -187,7 +187,9 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     person.add_argument("--images", help="folder for the pictures of visual questions")
     person.set_defaults(run=cmd_teacher)
     add_router_command(sub, add_bus_options)
-    bench = sub.add_parser("bench", help="benchmarks that produce the README's figures")
+    bench = sub.add_parser(
+        "bench", help="benchmarks that produce the figures of docs/performance.md"
+    )
     benches = bench.add_subparsers(dest="bench_command", required=True)
     turn = benches.add_parser("turn", help="turn round trips over Zenoh, and the demo's wall time")
     turn.add_argument("--json", action="store_true", help="print one JSON object")

@@ -155,7 +155,7 @@ def training_figure(
     played (dots) and its moving mean, and by round the mean's return against `best`'s on
     the same episodes (common random numbers) and the score the search ranked it by (a
     loss against `best` weighing ten times a gain), with the final validation returns;
-    with `grouping` (files since the sixth round), the score of each grouping limit on
+    with `grouping` (files whose search chose a grouping limit), the score of each grouping limit on
     the grid the search's result was tried with, where a cliff shows the rare losses."""
     rows = 3 if grouping else 2
     figure = Figure(figsize=(7.5, 5.5 if rows == 2 else 8.0), layout="constrained")

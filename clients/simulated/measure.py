@@ -1,4 +1,5 @@
-"""Score what a learner knows against the true rules (DESIGN section 3, "Measuring").
+"""Score what a learner knows against the true rules (docs/design.md section 3,
+"Measuring knowledge").
 
 coverage: true minimal win patterns the robot recognises / all of them; precision:
 recognised patterns that are truly wins / all recognised (1.0 when it recognises nothing:

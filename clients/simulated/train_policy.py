@@ -7,15 +7,13 @@ rate and its weight in answers), the threshold the estimate's own pictures must 
 the turn cost, and below what chance of a wrong belief two pictures are shown as one.
 The floor is not searched: it is at stake 0 (`FLOOR_STAKE`), so every picture `best`
 would show is shown, and the estimate only adds pictures (a teacher who errs) or groups
-them (one who does not). Why: the fourth round searched the floor too and found 0.244,
-and below it a lower estimate dropped pictures that `best` shows; that cost precision on
-quarto-squares at noise 0.2 (0.912 against 0.920) and on the held-out variant wherever
-the search trusted the teacher a little more (0.948 against 0.983 at noise 0.1).
+them (one who does not). Why: a searched floor lets a lower estimate drop pictures that
+`best` shows, and those pictures are what keeps precision at noise (quarto-squares at
+noise 0.2, the held-out variant at 0.1).
 
-An earlier round fitted linear advantages over 21 action slots by rollouts and never beat
-`best` on validation: the states where checking pays are rare and a linear fit of them
-over slots had false positives. Five numbers that set *how much and how to verify* are
-few enough to search directly.
+Five numbers that set *how much and how to verify* are few enough to search directly; a
+linear fit of advantages over the 21 action slots does not beat `best` on validation,
+because the states where checking pays are rare and such a fit has false positives there.
 
 The search is the cross-entropy method over `DialogEnv` episodes (training games only:
 `HELD_OUT` is never drawn), with common random numbers: every round draws a batch of
@@ -24,20 +22,19 @@ episode seeds, and every candidate of the round (the current mean, `best` itself
 what they asked, not by the teacher's luck. The return is knowledge by the true rules
 minus `TURN_PENALTY` a question; a candidate is scored by its paired difference from
 `best` on each episode, a loss weighing `LOSS_WEIGHT` times a gain (`paired_score`),
-because the issue's target is no row worse than `best`: the mean return let many small
+because the aim is no game and teacher worse than `best`: a mean return lets many small
 savings of turns outweigh a few lost rules. The `elite` best candidates set the next
 mean and spread.
 
 Then the grouping limit is chosen again (`refine_grouping`): the final mean with each
-limit of `GROUP_GRID` plays `REFINE` episodes of their own, and the limit that scores best
-against `best` is kept. A grouped picture loses knowledge only where one of its beliefs is
-wrong and the teacher errs on the picture too, a few sessions in a thousand that the
-rounds' batches do not see; the fifth round's search stood at 0.258, which on the
-held-out variant at noise 0.2 ended 56 sessions of 1,000 knowing less than `best` (31
-more; seeds 10001-11000). Such losses need a training game where a belief the picture
-groups is false: `tictactoe-4x4-straight` (no diagonals) is that game, the held-out
-variant's sibling on another board; without it the training world had no false "turned"
-to lose on.
+limit of `GROUP_GRID` plays `REFINE` episodes of their own, and the limit that scores
+best against `best` is kept. A grouped picture loses knowledge only where one of its
+beliefs is wrong and the teacher errs on the picture too, a few sessions in a thousand
+that the rounds' batches do not see (a limit near 0.26 ends a few percent of the held-out
+variant's sessions at noise 0.2 knowing less than `best`, docs/learning.md). Such losses
+need a training game where a belief the picture groups is false: `tictactoe-4x4-straight`
+(no diagonals) is that game, the held-out variant's sibling on another board; without it
+the training world had no false "turned" to lose on.
 
 At the end the final mean and `best` play the same validation episodes (their own seeds,
 drawn before training); the file keeps the mean only when its paired score is above 0
@@ -80,8 +77,8 @@ FLOOR = 0.05
 POPULATION = 14
 ELITE = 4
 #: What an episode's loss against `best` weighs against a gain of the same size. The
-#: issue asks for no row worse than `best`, not for the higher mean: a mean let many
-#: small savings of turns outweigh a few lost rules (the previous round's 12 worse rows).
+#: aim is no row worse than `best`, not the higher mean: a mean lets many small savings
+#: of turns outweigh a few lost rules.
 LOSS_WEIGHT = 10.0
 #: The grouping limits the search's result is tried with at the end (`refine_grouping`),
 #: on episodes of their own: 0 (never, as `best`) to past where the search has stood.
@@ -89,9 +86,7 @@ GROUP_GRID = (0.0, 0.01, 0.02, 0.03, 0.05, 0.08, 0.12, 0.18, 0.26, 0.35)
 #: How many episodes that comparison plays. A grouped picture loses knowledge only when
 #: one of its beliefs is wrong and the teacher errs on it too: in a few episodes of a
 #: thousand, each weighing `LOSS_WEIGHT` times its loss, which the search's 200 episodes
-#: a round cannot see (the fifth round shipped 0.258, and on the held-out variant at noise
-#: 0.2 it ended 56 sessions of 1,000 knowing less than `best` and 31 knowing more, seeds
-#: 10001-11000).
+#: a round cannot see.
 REFINE = 2000
 
 
@@ -167,7 +162,7 @@ def refine_grouping(
 
 
 def condition(env: DialogEnv, seed: int) -> str:
-    """An episode's game and teacher band, as the README's table has them: the oracle
+    """An episode's game and teacher band, as the table of docs/learning.md has them: the oracle
     (reticent or not) without noise, with noise 0.05-0.1 or 0.15-0.2, or the yes-sayer."""
     env.reset(seed=seed)
     noise = env.draw.noise

@@ -27,10 +27,11 @@ simulation (`showme train-policy`, `clients/simulated/train_policy.py`) and ship
 `best` is the member of this family with prior_error 0.1, an infinite pseudo-count,
 threshold 0.01, turn cost 0.3, no floor and no grouping (`BEST`).
 
-The estimate of the fourth round counted contradictions and surprises, and a teacher
-erring one answer in five contradicts themselves only where a question is asked twice:
-it put such a teacher at 4 % and trusted most the teacher it should trust least. A file
-written for that estimate is refused in one line (`read_params`).
+The estimate is a posterior over error rates, not a count of contradictions: a teacher
+erring one answer in five contradicts themselves only where a question is asked twice, so
+a count would put such a teacher near 4 % and trust most the teacher it should trust
+least. A file written for a count is refused in one line (`read_params`). How the
+numbers are trained: docs/design.md section 11.
 
 The decision is a pure function of the folded state, so replay draws the same questions.
 """
@@ -117,7 +118,7 @@ def params_to_json(params: Params) -> dict[str, float]:
 
 def read_params(path: Path | None = None) -> Params:
     """The parameters of a policy file (the shipped one by default); a file of another
-    layout (the earlier linear weights, the fourth round's counts of contradictions) is
+    layout (linear weights over action slots, or counts of contradictions) is
     refused in one line, not misread."""
     name = str(path or PARAMS_FILE)
     if path is None:

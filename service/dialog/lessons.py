@@ -1,4 +1,4 @@
-"""The `play` policy: the learning turn a game leaves behind (DESIGN section 7).
+"""The `play` policy: the learning turn a game leaves behind (docs/design.md section 7).
 
 A game ends with a lesson when the robot claimed a win that the teacher denied, or when
 the opponent won with a pattern the robot did not see (`GameEnded.lesson`). The next

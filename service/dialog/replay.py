@@ -184,7 +184,7 @@ def _check_belief(state: LearnerState, event: BeliefUpdated) -> Divergence | Non
 
 
 def _check_move(state: LearnerState, event: MovePlayed) -> Divergence | None:
-    """A robot's move must be the one its search makes from the state (DESIGN section 7)."""
+    """A robot's move must be the one its search makes from the state (docs/design.md section 7)."""
     if event.by != "robot":
         return None
     cell, piece, give = robot_move(state)

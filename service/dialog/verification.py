@@ -1,65 +1,16 @@
 """Verification: before the robot leaves a rule (asks for another way to win, or says
-goodbye), it checks the beliefs that widen what it recognises, that may well be wrong
-for the answers they heard, and that much depends on, with an independent observation:
-one concrete board those beliefs imply, shown as a picture ("is this a win?"), rather
-than the same words again.
+goodbye), it checks the beliefs that widen what it recognises, that may well be wrong for
+the answers they heard, and that much depends on, with one concrete board those beliefs
+imply, shown as a picture ("is this a win?"), rather than the same words again.
 
-Why: a wrong answer against the robot's expectation is caught already (it is asked once
-more, `actions.doubtful`), but a wrong "yes" that agrees with the prior ("a longer line
-wins too" in Gomoku, "a turned row wins" in Connect Four with straight lines only, "the
-fill does not matter" in Quarto) looks exactly like a true one. Asking everything twice
-would double every session. So each belief is weighed by the chance that it is wrong
-given the robot's prior and the answers it heard (`chance_wrong`, each answer assumed
-wrong with `ASSUMED_ERROR`, an assumption about teachers: the simulated teacher's noise
-is never read; one yes agreeing with the prior is about 3-5 %, two about 0.5 %) times
-the share of the win predicate it controls (patterns that change when it flips), and
-only beliefs worth `VERIFY_VALUE` are checked. Only widening beliefs are: a wrong one
-claims wins that are not, and nothing the teacher shows later takes it back; a wrong
-narrowing one costs coverage, which the teacher's next demonstrations give back (a row
-the robot would not move is shown again).
-
-Two pictures at most per rule, each checking several beliefs at once:
-
-* the rule's: its pattern turned and moved (when "turned" and "moved" are worth a check)
-  with every such feature called free changed at one piece (or, when "any shared
-  feature" is, pieces that share another feature and nothing else), at a
-  place no other belief makes it recognise (a diagonal for "turned", not the vertical
-  another rule knows);
-* the game's: the line made longer, with one of the other player's pieces elsewhere
-  ("a longer line wins too", "their pieces change nothing"); "any shared feature" and "the
-  other value wins too" have their own picture (the verbal question's first board).
-
-A policy that trusts its teacher more (`Doubt.group_below`, the `learned` policy) shows
-the two as one board, the rule's pattern turned and moved and made longer with the other
-player's piece beside it (`_grouped_picture`): group testing. A "yes" settles every
-belief it checks in one turn; a "no" changes none of them and the two pictures follow.
-
-A win shown again (one the robot recognises but for the cells that must stay free of a
-piece) says that "a longer line is no win" or "their pieces spoil it" is wrong: the
-robot then shows a picture of what those conditions deny.
-
-Where one wrong "no" would lose whole ways to win (a rule that may neither move nor
-turn, shared pieces that must agree in two features), "there is no other way to win" is
-believed the second time it is said (`learner._heard_no_more`).
-
-A picture that agrees adds a second agreeing answer to every belief it checks. One that
-disagrees says only that one of them is wrong (or the picture's answer is): it counts
-against each, and a belief heard once is turned and asked again in words
-(`actions.doubtful`), while one heard twice the same way is kept (`outvoted`): the
-picture's one answer never outweighs two words.
-
-Where "turned" or "moved" has already heard a "no" (the teacher contradicted themselves
-on it), the picture is of the one more likely wrong alone: a picture of both that
-disagrees would not say which, and counted against both it wore the right one down while
-the wrong one, heard twice, was kept (connect4-straight seed 119 at noise 0.1: two
-dozen pictures in a row, and the diagonals believed at the end).
-
-A demonstration the robot recognises but for its features (a square sharing the shape
-where the first square's rule wants the colour) says that a narrowing feature belief is
-wrong ("no other shared feature wins", "its other value does not win"), or the teacher
-would not have shown it: before asking anything about the new rule, the robot shows the
-earlier rule's picture of what that belief denies (`revisit`). Otherwise one wrong "no"
-makes the teacher show square after square, each a new rule asking its features itself.
+A wrong "yes" that agrees with the prior looks exactly like a true one, and asking
+everything twice would double every session; so each belief is weighed by its chance of
+being wrong (`chance_wrong`, each answer assumed wrong with `ASSUMED_ERROR`) times the
+share of the predicate it controls, and only those worth `VERIFY_VALUE` are pictured: the
+rule's picture (moved and turned) and the game's (longer, the other player's piece),
+grouped into one board below `Doubt.group_below`. How a picture that agrees or disagrees
+is counted, why a contradicted move is pictured alone, revisiting an earlier rule, and
+hearing "no other way to win" twice: docs/design.md section 10.
 """
 
 from __future__ import annotations

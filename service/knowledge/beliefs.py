@@ -1,4 +1,4 @@
-"""Belief vectors and their updates (eq. 1-3 of the paper, DESIGN section 3).
+"""Belief vectors and their updates (eq. 1-3 of the paper, docs/design.md section 3).
 
 A rule's belief vector is the concatenation of components (eq. 1): coordinate, permute,
 translate, rotate, other_player, property. Each component maps positions (a cell, `All`,

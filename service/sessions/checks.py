@@ -2,7 +2,7 @@
 
 A refusal is one `ErrorReply` with a specific code and a reason a person reads at a
 glance; nothing is committed for a command that fails here. The limits are documented in
-the README's wire table.
+the tables of docs/wire.md.
 """
 
 from __future__ import annotations

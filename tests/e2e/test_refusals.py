@@ -1,4 +1,4 @@
-"""Every bad command a live dialogd met last round, sent again over Zenoh on loopback: each
+"""Every kind of bad command a live dialogd may meet, sent again over Zenoh on loopback: each
 gets a one-line refusal with its own code, nothing is written, dialogd stays up, and the
 database still loads after a restart (and replays)."""
 

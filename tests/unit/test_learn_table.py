@@ -52,4 +52,4 @@ def test_the_sign_test_is_the_binomial_tail() -> None:
     assert sign_test(0, 5) == 2 / 32
     assert sign_test(9, 1) == 2 * 11 / 1024
     assert sign_test(3, 3) == sign_test(0, 0) == 1.0
-    assert sign_test(59, 20) < 1e-4  # the fifth round's held-out variant at noise 0.2
+    assert sign_test(59, 20) < 1e-4  # 59 seeds knowing less, 20 more: far from chance

@@ -233,9 +233,10 @@ def test_the_error_estimate_falls_with_clean_answers_and_rises_with_contradictio
 
 
 def test_the_estimate_of_a_teacher_wrong_one_time_in_five_is_not_below_bests() -> None:
-    """The fourth round's estimate counted contradictions, and a teacher who errs where
-    nothing is asked twice contradicts nobody: it put quarto-squares at noise 0.2, seed 7,
-    at 4 % after 190 questions. The posterior reads every answer against the robot's prior;
+    """An estimate that counted contradictions would miss a teacher who errs where
+    nothing is asked twice (such a teacher contradicts nobody: quarto-squares at noise 0.2,
+    seed 7, would read as 4 % after 190 questions). The posterior reads every answer
+    against the robot's prior;
     over long noisy dialogs it stays above `best`'s assumed one answer in ten, and after
     clean ones below it."""
     params = Params(prior_error=0.1, prior_answers=20.0, threshold=0.01, turn_cost=0.3)
@@ -332,11 +333,11 @@ def test_a_loss_weighs_more_than_a_gain_and_a_steady_loss_blocks_shipping() -> N
 
 
 def test_a_file_written_for_the_counted_estimate_is_refused_in_one_line(tmp_path: Path) -> None:
-    """The fourth round's file weighed contradictions and surprises; read now, its numbers
+    """A file that weighs contradictions and surprises is of another estimate; read now, its numbers
     would mean another estimate, so it is refused and says what to do."""
     raw = json.loads((Path(__file__).parents[2] / "service/dialog/learned_policy.json").read_text())
     raw["params"] |= {"per_contradiction": 0.45, "per_surprise": 0.0}
-    old = tmp_path / "fourth-round.json"
+    old = tmp_path / "counted.json"
     old.write_text(json.dumps(raw))
     with pytest.raises(PolicyFileError, match=r"per_contradiction.*train it again"):
         read_params(old)
@@ -367,8 +368,8 @@ def test_the_shipped_policy_keeps_bests_knowledge_on_the_held_out_variant_in_few
 def test_the_shipped_policy_shows_a_picture_wherever_best_would(game: str, noise: float) -> None:
     """The floor at 0, read in the dialog: in every state of `best`'s own noisy dialogs
     where `best` would show a picture before leaving the rule, the shipped policy shows
-    one too (its own, or the grouped board), whatever it estimates of the teacher. The
-    fourth round's floor at 0.244 failed this on quarto-squares, and lost precision there."""
+    one too (its own, or the grouped board), whatever it estimates of the teacher: a floor
+    above 0 (0.244, say) fails this on quarto-squares, and loses precision there."""
     params = shipped_params()
     checked = 0
     for seed in range(3):

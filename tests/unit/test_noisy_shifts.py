@@ -1,5 +1,5 @@
 """Two wrong answers on one rule's moves must not cost the right one: the shapes of
-connect4-straight seeds 103 and 119 at `--noise 0.1` (README, "Noise 0.1").
+connect4-straight seeds 103 and 119 at `--noise 0.1` (docs/learning.md, "At noise 0.1").
 
 A teacher says "no" to "in any row?" and then "yes" to "turned too?" (both wrong). The
 robot hears "in any row?" a third time to settle the first two. That question used to

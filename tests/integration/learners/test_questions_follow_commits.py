@@ -1,5 +1,5 @@
 """A question goes out only once the exchange before it is committed, on a real SQLite
-file (issue #10: nothing durable is weakened by trimming the turn path).
+file (nothing durable is weakened by a faster turn path).
 
 The file is read by a connection of its own (plain sqlite3, as another process would)
 at the very moment the engine publishes each question: a transaction not yet committed

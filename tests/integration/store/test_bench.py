@@ -1,4 +1,4 @@
-"""The store bench runs and reports every figure the README and `--json` promise."""
+"""The store bench runs and reports every figure docs/performance.md and `--json` promise."""
 
 from __future__ import annotations
 

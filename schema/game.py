@@ -149,8 +149,11 @@ def game_path(name: str) -> Path:
         with as_file(files("showme.games") / f"{name}.toml") as path:
             return Path(path)
     path = Path(name)
-    if path.suffix in (".toml", ".json") and path.is_file():
-        return path
+    if path.suffix in (".toml", ".json"):
+        if path.is_file():
+            return path
+        # Named as a file, so a missing file is what went wrong, not an unknown game.
+        raise UnknownGameError(f"{name}: no such game file")
     choices = ", ".join(builtin_games())
     raise UnknownGameError(
         f"unknown game {name!r}: choose one of {choices}, or give a .toml or .json game file"

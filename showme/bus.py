@@ -13,6 +13,7 @@ import argparse
 import json
 import logging
 import os
+import re
 import signal
 import sys
 import threading
@@ -217,7 +218,8 @@ def bus_from_args(
 ) -> Bus:
     """The bus a command line asks for; with no endpoint and no file, the defaults. A
     `--config` Zenoh refuses (missing, not JSON5, an unknown field, an endpoint it cannot
-    open) ends the command with one line naming the file and Zenoh's reason (exit 2)."""
+    open) ends the command with one line naming the file and Zenoh's reason (exit 2), and so
+    does a `--listen` endpoint Zenoh cannot bind (a port in use)."""
     given = args.listen or args.connect or args.config
     listen = args.listen or ([default_listen] if default_listen and not given else None)
     connect = args.connect or ([default_connect] if default_connect and not given else None)
@@ -226,9 +228,15 @@ def bus_from_args(
         config = zenoh_config(listen=listen, connect=connect, config_file=args.config, mode=mode)
         return Bus.open(config, keys)
     except Exception as error:
-        if not args.config:
+        if args.config:
+            print(f"{who}: --config {args.config}: {first_line(error)}", file=sys.stderr)
+        elif listen:  # an endpoint in use or not ours to bind: the user's to change
+            reason = first_line(error)
+            said = re.search(r"([^:\[\]]+) \(os error \d+\)", reason)  # the OS's own words
+            reason = said.group(1).strip().lower() if said else reason
+            print(f"{who}: --listen {' '.join(listen)}: {reason}", file=sys.stderr)
+        else:
             raise
-        print(f"{who}: --config {args.config}: {first_line(error)}", file=sys.stderr)
         raise SystemExit(2) from None
 
 

@@ -19,6 +19,7 @@ from showme.clients.cli import play_commands, store_commands
 from showme.clients.cli.learners import teach_learner
 from showme.clients.cli.policy_args import EVAL_POLICIES, policy_list
 from showme.clients.cli.policy_args import HELP as POLICY_HELP
+from showme.clients.cli.values import at_least, confidence, probability
 from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
@@ -105,8 +106,6 @@ def cmd_eval(args: argparse.Namespace) -> int:
     policies = args.policy
     for policy in policies:
         check_policy_runs(args.game, policy, args.seed)
-    if args.play < 0 or args.depth < 1:
-        raise SystemExit("showme eval: --play must be 0 or more and --depth at least 1")
     rows: list[dict[str, Any]] = []
     with Progress(disable=args.json, transient=True) as progress:
         for policy in policies:
@@ -170,13 +169,15 @@ EVAL_PLAY_LEGEND = "; play: score against the reference player (play_score)"
 
 
 def cmd_games(args: argparse.Namespace) -> int:
-    from showme.clients.simulated.catalogue import describe_games, games_table
+    from showme.clients.simulated.catalogue import describe_file, describe_games, games_table
 
-    rows = describe_games(builtin_games())
+    rows = describe_games([args.file] if args.file else builtin_games())
     if args.json:
-        print(json.dumps(rows, indent=2))
-        return 0
-    Console().print(games_table(rows))
+        print(json.dumps(rows[0] if args.file else rows, indent=2))
+    elif args.file:
+        print(describe_file(rows[0]))
+    else:
+        Console().print(games_table(rows))
     return 0
 
 
@@ -207,9 +208,16 @@ def _choice(choices: Sequence[str], kind: str) -> Any:
 
 
 def game_choice(value: str) -> str:
-    """A shipped game's name, or a game file's path (then named by its absolute path)."""
+    """A shipped game's name, or a game file's path (then named by its absolute path). A
+    file's true rules are read here too, so that a mistake in them, or a win its supply
+    cannot make, is refused before any daemon or session starts."""
+    from showme.clients.simulated.true_rules import true_rules
+
     try:
-        return game_spec(value).name
+        spec = game_spec(value)
+        if spec.name not in builtin_games():
+            true_rules(spec)
+        return spec.name
     except (UnknownGameError, GameFileError) as error:
         raise argparse.ArgumentTypeError(str(error)) from None
 
@@ -226,15 +234,18 @@ def _session_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--noise",
-        type=float,
+        type=probability,
         default=0.0,
         help="probability that the simulated teacher answers wrongly",
     )
     p.add_argument(
-        "--max-turns", type=int, default=None, help="stop after this many question exchanges"
+        "--max-turns",
+        type=at_least(1),
+        default=None,
+        help="stop after this many question exchanges",
     )
     p.add_argument(
-        "--pu", type=float, default=1.0, help="P_u, the confidence in each answer (eq. 2-3)"
+        "--pu", type=confidence, default=1.0, help="P_u, the confidence in each answer (eq. 2-3)"
     )
     p.add_argument(
         "--json", action="store_true", help="print one JSON object instead of the transcript"
@@ -261,7 +272,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--svg", type=Path, help="also draw the learned tree (Figure 4) in this SVG file"
     )
-    demo.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence in each answer")
+    demo.add_argument(
+        "--pu", type=confidence, default=1.0, help="P_u, the confidence in each answer"
+    )
     demo.add_argument(
         "--in-process",
         action="store_true",
@@ -307,7 +320,7 @@ def build_parser() -> argparse.ArgumentParser:
     _session_options(ev)
     ev.add_argument("--policy", type=policy_list, default=EVAL_POLICIES, help=POLICY_HELP)
     ev.add_argument(
-        "--episodes", type=int, default=100, help="sessions per policy, seeds S, S+1, ..."
+        "--episodes", type=at_least(1), default=100, help="sessions per policy, seeds S, S+1, ..."
     )
     ev.add_argument(
         "--teacher",
@@ -317,14 +330,27 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "--play",
-        type=int,
+        type=at_least(0),
         default=0,
         help="also play N games against the reference (colours alternating): play_score",
     )
-    ev.add_argument("--depth", type=int, default=4, help="--play: plies both players search")
+    ev.add_argument(
+        "--depth", type=at_least(1), default=4, help="--play: plies both players search"
+    )
     ev.set_defaults(run=cmd_eval)
-    games = sub.add_parser("games", help="the games showme ships, and what each one is")
-    games.add_argument("--json", action="store_true", help="print a JSON list")
+    games = sub.add_parser(
+        "games", help="the games showme ships, and what each one is; or check a game file"
+    )
+    games.add_argument(
+        "file",
+        nargs="?",
+        type=game_choice,
+        help="a game file of your own: check it and describe it (board, pieces, ways to win, "
+        "how many winning patterns its rules define)",
+    )
+    games.add_argument(
+        "--json", action="store_true", help="print a JSON list (one object for FILE)"
+    )
     games.set_defaults(run=cmd_games)
     schema = sub.add_parser("schema", help="JSON Schema of boards, acts, questions and events")
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")

@@ -11,6 +11,7 @@ from typing import Any
 from rich.console import Console
 from rich.table import Table
 
+from showme.clients.cli.values import existing_file
 from showme.clients.presentation.display import print_transcript
 from showme.clients.presentation.session_report import spoken_side
 from showme.schema.events import BeliefUpdated, DemonstrationObserved, Event, TurnExchanged
@@ -115,15 +116,30 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 def cmd_export(args: argparse.Namespace) -> int:
     store = _store(args)
-    with args.output.open("w") as out:
+    try:
+        # What is asked for must exist before the file is opened: a mistyped name leaves
+        # no empty log behind to be imported or replayed later as if it said something.
         if args.session:
-            count = export_jsonl(store, out, session_id=args.session)
+            if store.session(args.session) is None:
+                return _nothing_to_export(f"no session {args.session!r}", args.db)
         else:
-            streams = {r.stream_id for r in store.sessions(learner=args.learner)}
-            count = sum(export_jsonl(store, out, stream_id=s) for s in sorted(streams))
-    store.close()
+            streams = sorted({r.stream_id for r in store.sessions(learner=args.learner)})
+            if not streams:
+                return _nothing_to_export(f"no learner {args.learner!r}", args.db)
+        with args.output.open("w") as out:
+            if args.session:
+                count = export_jsonl(store, out, session_id=args.session)
+            else:
+                count = sum(export_jsonl(store, out, stream_id=s) for s in streams)
+    finally:
+        store.close()
     print(f"exported {count} events to {args.output}")
-    return 0 if count else 2
+    return 0
+
+
+def _nothing_to_export(what: str, db: str | None) -> int:
+    print(f"showme export: {what} in {resolve_db_url(db)}; nothing was written", file=sys.stderr)
+    return 2
 
 
 def cmd_import(args: argparse.Namespace) -> int:
@@ -211,12 +227,12 @@ def register(sub: Any) -> None:
     p.set_defaults(run=cmd_export)
     p = sub.add_parser("import", help="read a JSON Lines log into the database, all or nothing")
     _db(p)
-    p.add_argument("file", type=Path)
+    p.add_argument("file", type=existing_file, help="a JSON Lines log (showme export)")
     p.set_defaults(run=cmd_import)
     p = sub.add_parser(
         "replay", help="re-run a log through the current code; exit 1 on a divergence"
     )
-    p.add_argument("file", type=Path)
+    p.add_argument("file", type=existing_file, help="a JSON Lines log (showme export)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(run=cmd_replay)
     db = sub.add_parser("db", help="database maintenance")

@@ -7,6 +7,7 @@ from typing import Any
 
 from rich.table import Table
 
+from showme.clients.simulated.rules import true_patterns
 from showme.clients.simulated.true_rules import WinShape, true_rules
 from showme.schema.game import game_path, game_spec
 
@@ -41,6 +42,9 @@ def describe_games(names: list[str]) -> list[dict[str, Any]]:
                 "features": [f.name for f in spec.features],
                 "pieces": sum(n for _, n in spec.supply),
                 "wins": [win_words(w) for w in rules.wins],
+                # As coverage counts them: Quarto's line of four is 8 patterns, one per
+                # feature value the pieces may share.
+                "win_patterns": len(true_patterns(spec, 1)),
                 "file": str(game_path(name)),
             }
         )
@@ -56,3 +60,24 @@ def games_table(rows: list[dict[str, Any]]) -> Table:
         board += ", stacking" if row["stacking"] else ""
         table.add_row(row["name"], row["title"], board, str(row["pieces"]), "; ".join(row["wins"]))
     return table
+
+
+def describe_file(row: dict[str, Any]) -> str:
+    """One game described for the person who wrote its file: what the robot will be told
+    (board, players, pieces) and what it has to learn (the ways to win, and how many
+    winning patterns they define, the number its coverage is counted against)."""
+    spec = game_spec(row["name"])
+    board = f"{row['rows']} rows x {row['cols']} columns"
+    board += ", gravity" if row["gravity"] else ""
+    board += ", stacking" if row["stacking"] else ""
+    players = ", ".join(p.name + (f" (pieces {p.owns})" if p.owns else "") for p in spec.players)
+    features = ", ".join(f"{f.name} ({', '.join(f.words)})" for f in spec.features)
+    lines = [
+        f"{row['file']}: {row['title']}, a valid game file",
+        f"  board      {board}",
+        f"  players    {players}",
+        f"  pieces     {row['pieces']} ({len(spec.supply)} kinds); features: {features}",
+        *(f"  to win     {w}" for w in row["wins"]),
+        f"  patterns   {row['win_patterns']} winning patterns for each player",
+    ]
+    return "\n".join(lines)

@@ -91,10 +91,40 @@ def read_true_rules(path: Path, spec: GameSpec) -> TrueRules:
             problem = 'share = "owner" needs players who own pieces (an owner_feature)'
         elif win.length > max(spec.rows, spec.cols):
             problem = f"length {win.length} does not fit a {spec.rows}x{spec.cols} board"
+        else:
+            problem = _unwinnable(spec, win)
         if problem:
             line = field_line(text, ("rules", "wins", index))
             raise GameFileError(f"{path}, line {line}, field rules.wins.{index}: {problem}")
     return rules
+
+
+def _unwinnable(spec: GameSpec, win: WinShape) -> str | None:
+    """Why the supply cannot make this win at all, or None. Checked when the file is read,
+    so that a game nobody can win is refused in one line before any session starts,
+    rather than met halfway through one when the teacher cannot set its win up."""
+    cells = win.length * win.length if win.shape == "square" else win.length
+    if win.share == "owner":
+        index = spec.feature_index(spec.owner_feature or "")
+        have = {
+            p.name: sum(n for code, n in spec.supply if code[index] == p.owns) for p in spec.players
+        }
+        if max(have.values()) >= cells:
+            return None
+        counts = ", ".join(f"{name} {n}" for name, n in have.items())
+        return f"no player can make this win: it takes {cells} pieces and the supply gives {counts}"
+    shared = win.features or tuple(f.name for f in spec.piece_features())
+    most = 0
+    for name in shared:
+        index = spec.feature_index(name)
+        for value in {code[index] for code, _ in spec.supply}:
+            most = max(most, sum(n for code, n in spec.supply if code[index] == value))
+    if most >= cells:
+        return None
+    return (
+        f"the supply cannot make this win: it takes {cells} pieces sharing a feature and "
+        f"at most {most} share one"
+    )
 
 
 @cache

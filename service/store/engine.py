@@ -61,11 +61,16 @@ def sqlite_path(url: str) -> Path | None:
 def create_store_engine(
     url: str, *, synchronous: Synchronous = "FULL", busy_timeout_s: float = 5.0
 ) -> Engine:
-    """An engine configured for the event store; SQLite files get their folder made."""
+    """An engine configured for the event store. Only the default database's folder (the
+    user data directory) is made: a folder named by the user that does not exist is a
+    mistake to say, not a tree of folders to create behind their back."""
     path = sqlite_path(url)
     if path is None:
         return create_engine(url, connect_args=_postgres_args(url, busy_timeout_s))
-    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.parent == platformdirs.user_data_path("showme").resolve():
+        path.parent.mkdir(parents=True, exist_ok=True)
+    elif not path.parent.is_dir():
+        raise StoreError(f"{path}: no such folder {path.parent}; nothing was created")
     engine = create_engine(url, connect_args={"timeout": busy_timeout_s})
     _configure_sqlite(engine, synchronous, busy_timeout_s)
     return engine

@@ -6,7 +6,17 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-FOLDERS = ("schema", "service", "clients", "robotd", "showme", "tools", "tests", "examples", "deploy")
+FOLDERS = (
+    "schema",
+    "service",
+    "clients",
+    "robotd",
+    "showme",
+    "tools",
+    "tests",
+    "examples",
+    "deploy",
+)
 SUFFIXES = {".py", ".md", ".toml", ".js", ".html", ".css", ".json5", ".sh", ".txt"}
 
 HISTORY = {

@@ -15,6 +15,7 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
+from showme import __version__
 from showme.clients.cli import play_commands, store_commands
 from showme.clients.cli.learners import teach_learner
 from showme.clients.cli.policy_args import EVAL_POLICIES, policy_list
@@ -264,6 +265,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="showme",
         description="A robot that learns to win board games by asking the person who teaches it.",
     )
+    parser.add_argument("--version", action="version", version=f"showme {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     demo = sub.add_parser(
         "demo", help="the paper's example dialog (section 4.3), by the general mechanism"

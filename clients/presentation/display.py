@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from rich.console import Console
+from rich.console import Console, ConsoleOptions, RenderResult
 from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
@@ -23,7 +23,9 @@ _COLOURS = {
 _QUARTO = {"D": "bold white on grey23", "L": "bold black on grey85"}
 
 
-def _cell_text(spec: GameSpec, stack: tuple[str, ...]) -> Text:
+def _cell_text(spec: GameSpec, stack: tuple[str, ...], plain: bool = False) -> Text:
+    """One cell. `plain` is a terminal without colour (NO_COLOR, or piped): there both
+    players' discs would be the same `●`, so a piece is drawn by its letters instead."""
     if not stack:
         return Text(" · ", style="dim")
     piece = stack[-1]
@@ -31,31 +33,46 @@ def _cell_text(spec: GameSpec, stack: tuple[str, ...]) -> Text:
         return Text(f"{piece}", style=_QUARTO.get(piece[1:2], "bold"))
     if spec.look == "gobblet":
         colour = "bold blue" if piece[0] == "B" else "bold dark_orange"
-        return Text(f" {'sml'[int(piece[1]) - 1].upper()} ", style=colour)
-    if spec.look == "discs":
+        size = "sml"[int(piece[1]) - 1]
+        return Text(f"{piece[0]}{size} " if plain else f" {size.upper()} ", style=colour)
+    if spec.look == "discs" and not plain:
         return Text(" ● ", style=_COLOURS.get(piece[0], "bold"))
     return Text(f" {piece} ", style=_COLOURS.get(piece[0], "bold"))
 
 
-def board_text(spec: GameSpec, board: Board, highlight: tuple[int, ...] = ()) -> Text:
-    """Row 0 at the bottom, as the board stands on the table; highlighted cells underlined."""
-    text = Text()
-    for row in reversed(range(board.rows)):
-        text.append(f"{row} ", style="dim")
-        for col in range(board.cols):
-            cell = row * board.cols + col
-            piece = _cell_text(spec, board.cells[cell])
-            if cell in highlight:
-                piece.stylize("underline")
-            text.append_text(piece)
-            text.append(" " if spec.look == "quarto" else "")
-        text.append("\n")
-    text.append(
-        "  "
-        + "".join(f" {c} " + (" " * 2 if spec.look == "quarto" else "") for c in range(board.cols)),
-        style="dim",
-    )
-    return text
+class BoardText:
+    """A board for the terminal, drawn when printed: in colour where the console shows
+    colour, by the pieces' letters where it does not."""
+
+    def __init__(self, spec: GameSpec, board: Board, highlight: tuple[int, ...] = ()) -> None:
+        self.spec, self.board, self.highlight = spec, board, highlight
+
+    def __rich_console__(self, console: Console, options: ConsoleOptions) -> RenderResult:
+        yield self.text(plain=console.no_color or console.color_system is None)
+
+    def text(self, plain: bool = False) -> Text:
+        """Row 0 at the bottom, as the board stands on the table; highlighted cells
+        underlined."""
+        spec, board = self.spec, self.board
+        text = Text()
+        for row in reversed(range(board.rows)):
+            text.append(f"{row} ", style="dim")
+            for col in range(board.cols):
+                cell = row * board.cols + col
+                piece = _cell_text(spec, board.cells[cell], plain)
+                if cell in self.highlight:
+                    piece.stylize("underline")
+                text.append_text(piece)
+                text.append(" " if spec.look == "quarto" else "")
+            text.append("\n")
+        wide = " " * 2 if spec.look == "quarto" else ""
+        text.append("  " + "".join(f" {c} {wide}" for c in range(board.cols)), style="dim")
+        return text
+
+
+def board_text(spec: GameSpec, board: Board, highlight: tuple[int, ...] = ()) -> BoardText:
+    """The board as a terminal shows it (`BoardText`)."""
+    return BoardText(spec, board, highlight)
 
 
 def print_transcript(

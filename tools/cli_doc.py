@@ -110,12 +110,15 @@ def _section(parser: argparse.ArgumentParser, title: str, about: str, depth: int
 def parsers() -> list[tuple[str, argparse.ArgumentParser]]:
     from showme.clients.cli.main import build_parser
     from showme.robotd.cli import build_parser as robotd_parser
+    from showme.robotd.daemon import main as robotd_daemon
     from showme.service.daemon.dialogd import main as dialogd_main
 
+    # `robotd` with no tool's name (or `robotd serve`) is the daemon, a parser of its own.
     return [
         ("showme", build_parser()),
         ("dialogd", captured_parser(dialogd_main)),
         ("robotd", robotd_parser()),
+        ("robotd serve", captured_parser(robotd_daemon)),
     ]
 
 

@@ -36,9 +36,13 @@ def cmd_sessions(args: argparse.Namespace) -> int:
     # Whose each learner is: the identity that started its first session (`local`, the
     # default identity, for one trusted host and for every session from before identities).
     owners = {stream: load_learner(store, stream).owner for stream in {r.stream_id for r in rows}}
+    questions = _questions(store, {r.stream_id for r in rows})
     store.close()
     if args.json:
-        listed = [{**_summary(r), "owner": owners[r.stream_id]} for r in rows]
+        listed = [
+            {**_summary(r), "owner": owners[r.stream_id], "questions": questions.get(r.session_id)}
+            for r in rows
+        ]
         print(json.dumps(listed, indent=2, default=str))
         return 0
     table = Table(title=f"sessions in {resolve_db_url(args.db)}")
@@ -53,12 +57,32 @@ def cmd_sessions(args: argparse.Namespace) -> int:
             r.game,
             r.policy,
             r.status,
-            str(r.turns),
+            str(questions.get(r.session_id, r.turns)),
             r.started_at.strftime("%Y-%m-%d %H:%M:%S"),
             r.reason or "",
         )
-    Console(width=max(140, Console().width)).print(table)
+    console = Console(width=max(140, Console().width))
+    console.print(table)
+    console.print(
+        "turns: question exchanges, Start and Finish not counted, as showme eval counts them "
+        "(a game: its moves)",
+        style="dim",
+        markup=False,
+    )
     return 0
+
+
+def _questions(store: Any, streams: set[str]) -> dict[str, int]:
+    """Each session's question exchanges, every exchange but Start and Finish: the row's
+    `turns` counts those two as well (a game's row counts its moves, and is left out)."""
+    found: dict[str, int] = {}
+    for stream in streams:
+        for record in store.read(stream):
+            event = record.event
+            if isinstance(event, TurnExchanged):
+                asked = event.agent.act.type not in ("Start", "Finish")
+                found[event.session_id] = found.get(event.session_id, 0) + asked
+    return found
 
 
 def _summary(row: Any) -> dict[str, Any]:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import json
 import re
 import shlex
 import subprocess
@@ -71,7 +72,7 @@ def test_the_readme_commands_that_run_in_seconds_print_what_it_says(tmp_path: Pa
     for line in commands():
         if not RUN.search(line):
             continue
-        program, *argv = shlex.split(line)
+        _, *argv = shlex.split(line)
         done = subprocess.run(
             [*SHOWME, *argv], cwd=tmp_path, capture_output=True, text=True, timeout=300
         )
@@ -92,4 +93,9 @@ def test_the_readme_commands_that_run_in_seconds_print_what_it_says(tmp_path: Pa
         capture_output=True,
         text=True,
     )
-    assert sessions.stdout.count('"session_id"') == 2
+    listed = json.loads(sessions.stdout)
+    assert len(listed) == 2
+    # `--max-turns 3` is three questions, counted as `eval` counts them; the stored row's
+    # turns count Start and Finish too.
+    first = min(listed, key=lambda r: r["started_at"])
+    assert first["questions"] == 3 and first["turns"] == 5

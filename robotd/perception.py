@@ -216,8 +216,8 @@ def _lower_top_edge(
     def share_blue(points: NDArray[np.float64], tops: NDArray[np.float64]) -> NDArray[Any]:
         xs = np.clip(points[:, 0].round().astype(np.intp), 0, width - 1)
         ys = tops[:, None] + points[None, :, 1] * (height - tops[:, None]) / height
-        ys = np.clip(ys.round().astype(np.intp), 0, height - 1)
-        return np.asarray(blue[ys, xs[None, :]].mean(axis=1))
+        rows = np.clip(ys.round().astype(np.intp), 0, height - 1)  # an index, not a float
+        return np.asarray(blue[rows, xs[None, :]].mean(axis=1))
 
     best = 0.0
     for step, span in ((2.0, 0.12 * height), (0.5, 2.0)):  # coarse, then fine around it

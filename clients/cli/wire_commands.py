@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -121,12 +122,29 @@ def run_remote(args: argparse.Namespace, make_teacher: Any, kind: str) -> tuple[
         raise
 
 
-def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None) -> int:
+def resume_command(args: Any, session_id: str) -> str:
+    """The whole command that takes a paused session up again: a session paused under
+    `showme teach` is resumed by `showme teach` on the same database (its dialogd went with
+    it), one paused under `showme teacher --connect` by the same client of that dialogd."""
+    from showme.service.store import resolve_db_url
+
+    words = ["showme", args.command]
+    if args.command == "teach" and getattr(args, "started_stack", False):
+        words += ["--game", args.game, "--teacher", args.teacher]
+        words += ["--db", resolve_db_url(args.db)]
+    else:
+        words += [w for endpoint in args.connect or () for w in ("--connect", endpoint)]
+        words += ["--config", args.config] if args.config else []
+        words += ["--teacher", args.teacher] if args.command == "teach" else []
+    return shlex.join([*words, "--session", session_id])
+
+
+def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None, resume: str = "") -> int:
     try:
         if outcome.status != "finished":
             print(
                 f"session {outcome.session_id} paused: resume it with "
-                f"--session {outcome.session_id}",
+                f"{resume or '--session ' + outcome.session_id}",
                 file=sys.stderr,
             )
             return 0
@@ -151,14 +169,14 @@ def cmd_simteacher(args: argparse.Namespace) -> int:
         ),
         kind,
     )
-    return finish(bus, outcome, args.json, args.timings)
+    return finish(bus, outcome, args.json, args.timings, resume_command(args, outcome.session_id))
 
 
 def cmd_teacher(args: argparse.Namespace) -> int:
     from showme.clients.teachers.terminal import TerminalTeacher
 
     bus, outcome = run_remote(args, lambda game: TerminalTeacher(game, args.images), "terminal")
-    return finish(bus, outcome, args.json, None)
+    return finish(bus, outcome, args.json, None, resume_command(args, outcome.session_id))
 
 
 def now() -> float:
@@ -280,4 +298,5 @@ def teach_through_stack(args: Any) -> int:
     robotd_args = ["--symbolic"] if args.symbolic else []
     with running_stack(dialogd_args=dialogd_args, robotd_args=robotd_args) as stack:
         args.connect, args.wait_robot = [stack.endpoint], max(args.wait_robot, 60.0)
+        args.started_stack = True
         return command(args)

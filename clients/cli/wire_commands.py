@@ -188,7 +188,9 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     sim = sub.add_parser("simteacher", help="the simulated teacher, over Zenoh")
     session_options(sim)
     teacher_options(sim)
-    sim.add_argument("--policy", type=policy_type, default="best")
+    sim.add_argument(
+        "--policy", type=policy_type, default="best", help="how the robot picks its questions"
+    )
     sim.add_argument("--script", choices=("paper",), help="the paper's demonstrations")
     sim.add_argument(
         "--teacher",
@@ -201,7 +203,9 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     person = sub.add_parser("teacher", help="teach in this terminal, over Zenoh")
     session_options(person)
     teacher_options(person)
-    person.add_argument("--policy", type=policy_type, default="best")
+    person.add_argument(
+        "--policy", type=policy_type, default="best", help="how the robot picks its questions"
+    )
     person.add_argument("--images", help="folder for the pictures of visual questions")
     person.set_defaults(run=cmd_teacher)
     add_router_command(sub, add_bus_options)

@@ -253,8 +253,34 @@ def _session_options(p: argparse.ArgumentParser) -> None:
     )
 
 
+class DefaultsHelp(argparse.HelpFormatter):
+    """`--help` says each option's default where it has one worth saying (not None, not an
+    off switch, and not where the help already says it)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        default = action.default
+        if (
+            default is None
+            or default is False
+            or default is argparse.SUPPRESS
+            or default in ([], ())
+            or action.nargs == 0
+            or "default" in text
+            or not action.option_strings
+        ):
+            return text
+        shown = ",".join(map(str, default)) if isinstance(default, list | tuple) else default
+        return f"{text} (default: {shown})".strip() if text else f"default: {shown}"
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """Usage errors in one line a person reads at a glance, instead of a usage dump."""
+    """Usage errors in one line a person reads at a glance, instead of a usage dump; help
+    that says the defaults."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", DefaultsHelp)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")

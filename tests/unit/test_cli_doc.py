@@ -36,3 +36,15 @@ def test_every_subcommand_and_option_is_in_the_reference() -> None:
             for option in action.option_strings:
                 if option not in ("-h", "--help"):
                     assert f"`{option}" in text
+
+
+def test_help_says_the_defaults(capsys) -> None:  # type: ignore[no-untyped-def]
+    import pytest
+
+    from showme.clients.cli.main import main
+
+    with pytest.raises(SystemExit):
+        main(["eval", "--help"])
+    shown = " ".join(capsys.readouterr().out.split())
+    assert "(default: 100)" in shown and "(default: 0)" in shown  # --episodes, --seed
+    assert "--json print one JSON object instead of the transcript --policy" in shown

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from showme.clients.cli.values import at_least
 
 OPPONENTS = ("random", "reference", "terminal", "learner:NAME")
 
@@ -56,10 +55,8 @@ def register(sub: Any, game_type: Any, policy_type: Any) -> None:
         help="teach a fresh learner with this policy first (in this process, simulated teacher)",
     )
     p.add_argument("--opponent", default="reference", help=", ".join(OPPONENTS))
-    p.add_argument(
-        "--games", type=at_least(1), default=10, help="games to play, colours alternating"
-    )
-    p.add_argument("--depth", type=at_least(1), default=4, help="plies the search looks ahead")
+    p.add_argument("--games", type=int, default=10, help="games to play, colours alternating")
+    p.add_argument("--depth", type=int, default=4, help="plies the search looks ahead")
     p.add_argument("--seed", type=int, default=0, help="seeds the teaching and the tie breaks")
     p.add_argument(
         "--robot",
@@ -88,7 +85,7 @@ def register_bench(bench_sub: Any, game_type: Any) -> None:
         default="connect4",
         help="a game's name (see showme games) or the path of a game file",
     )
-    p.add_argument("--max-depth", type=at_least(1), default=8, help="deepest search measured")
+    p.add_argument("--max-depth", type=int, default=8, help="deepest search measured")
     p.add_argument("--positions", type=int, default=20, help="positions from seeded random games")
     p.add_argument("--seed", type=int, default=1, help="seeds the random games")
     p.add_argument("--json", action="store_true", help="print one JSON object")

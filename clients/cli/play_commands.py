@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-
 OPPONENTS = ("random", "reference", "terminal", "learner:NAME")
 
 

@@ -13,6 +13,7 @@ import argparse
 import json
 import logging
 import os
+import re
 import signal
 import sys
 import threading
@@ -233,9 +234,9 @@ def bus_from_args(
 ) -> Bus:
     """The bus a command line asks for; with no endpoint and no file, the defaults. A
     `--config` Zenoh refuses (missing, not JSON5, an unknown field, an endpoint it cannot
-    open) ends the command with one line naming the file and Zenoh's reason (exit 2); a
-    client whose listener is not there within its `--wait` (30 s without one), in one
-    line too (exit 1)."""
+    open) ends the command with one line naming the file and Zenoh's reason (exit 2), and so
+    does a `--listen` endpoint Zenoh cannot bind (a port in use); a client whose listener
+    is not there within its `--wait` (30 s without one), in one line too (exit 1)."""
     given = args.listen or args.connect or args.config
     listen = args.listen or ([default_listen] if default_listen and not given else None)
     connect = args.connect or ([default_connect] if default_connect and not given else None)
@@ -257,7 +258,14 @@ def bus_from_args(
                 file=sys.stderr,
             )
             raise SystemExit(1) from None
-        raise
+        if not listen:
+            raise
+        # An endpoint in use or not ours to bind: the user's to change.
+        reason = first_line(error)
+        said = re.search(r"([^:\[\]]+) \(os error \d+\)", reason)  # the OS's own words
+        reason = said.group(1).strip().lower() if said else reason
+        print(f"{who}: --listen {' '.join(listen)}: {reason}", file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 def wait_alive(bus: Bus, key: str, timeout: float) -> bool:

@@ -15,10 +15,12 @@ from rich.console import Console
 from rich.progress import Progress
 from rich.table import Table
 
+from showme import __version__
 from showme.clients.cli import play_commands, store_commands
 from showme.clients.cli.learners import teach_learner
 from showme.clients.cli.policy_args import EVAL_POLICIES, policy_list
 from showme.clients.cli.policy_args import HELP as POLICY_HELP
+from showme.clients.cli.values import at_least, confidence, probability
 from showme.clients.presentation.session_report import print_session
 from showme.clients.simulated.evaluate import evaluate
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
@@ -32,17 +34,29 @@ from showme.service.dialog.policies import POLICIES, PolicyCannotRunError, Unkno
 from showme.service.sessions.local import SessionRefused
 from showme.service.store import StoreError
 
+#: The line `demo` ends with: a newcomer reads "coverage 0.377 ... full knowledge: no" as a
+#: failure, when it is the dialog of the paper's section 4.3 reproduced.
+PAPER_RESULT = (
+    "This is the paper's expected result: its robot learns two specific ways to win and one "
+    "general way (every horizontal line), 26 of the 69 lines; `showme teach --policy best` "
+    "learns all 69."
+)
+
 
 def cmd_demo(args: argparse.Namespace) -> int:
     if args.in_process:
         result = run_session("connect4", "scripted", 0, script=PAPER_DEMONSTRATIONS, p_u=args.pu)
         print_session(result, args.json, args.svg)
-        return 0
-    if args.svg:
-        raise SystemExit("showme demo: --svg draws the tree in this process: add --in-process")
-    from showme.clients.cli.wire_commands import demo_through_stack
+        status = 0
+    else:
+        if args.svg:
+            raise SystemExit("showme demo: --svg draws the tree in this process: add --in-process")
+        from showme.clients.cli.wire_commands import demo_through_stack
 
-    return demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
+        status = demo_through_stack(args.json, args.pu, symbolic=args.symbolic)
+    if status == 0 and not args.json and args.pu == 1.0:
+        print(PAPER_RESULT)
+    return status
 
 
 def check_policy_runs(game: str, policy: str, seed: int) -> None:
@@ -94,8 +108,6 @@ def cmd_eval(args: argparse.Namespace) -> int:
     policies = args.policy
     for policy in policies:
         check_policy_runs(args.game, policy, args.seed)
-    if args.play < 0 or args.depth < 1:
-        raise SystemExit("showme eval: --play must be 0 or more and --depth at least 1")
     rows: list[dict[str, Any]] = []
     with Progress(disable=args.json, transient=True) as progress:
         for policy in policies:
@@ -124,34 +136,51 @@ def cmd_eval(args: argparse.Namespace) -> int:
         f"teacher {args.teacher}"
     )
     columns = (
-        "policy",
-        "turns_mean",
-        "turns_max",
-        "coverage_mean",
-        "precision_mean",
-        "full_knowledge_rate",
-        "sessions_per_s",
-        "decide_ms_median",
-        *(("play_score",) if args.play else ()),
+        ("policy", "policy"),
+        ("turns_mean", "turns"),
+        ("turns_max", "max"),
+        ("coverage_mean", "coverage"),
+        ("precision_mean", "precision"),
+        ("full_knowledge_rate", "full"),
+        ("sessions_per_s", "sess/s"),
+        ("decide_ms_median", "decide ms"),
+        *((("play_score", "play"),) if args.play else ()),
     )
-    for column in columns:
-        table.add_column(column, justify="right")
+    for _, header in columns:
+        table.add_column(header, justify="right", no_wrap=True)
     for row in rows:
         table.add_row(
-            *(f"{row[c]:.3f}" if isinstance(row[c], float) else str(row[c]) for c in columns)
+            *(f"{row[c]:.3f}" if isinstance(row[c], float) else str(row[c]) for c, _ in columns)
         )
-    Console().print(table)
+    console = Console()
+    console.print(table)
+    console.print(
+        EVAL_LEGEND + (EVAL_PLAY_LEGEND if args.play else ""), markup=False, highlight=False
+    )
     return 0
 
 
-def cmd_games(args: argparse.Namespace) -> int:
-    from showme.clients.simulated.catalogue import describe_games, games_table
+#: What the short headers of `eval`'s table mean (the `--json` keys in brackets), so that the
+#: table fits 100 columns with its widest policy name.
+EVAL_LEGEND = (
+    "turns: question exchanges, mean (turns_mean); max: the most (turns_max); coverage, "
+    "precision: means by the true rules; full: share of sessions in full knowledge "
+    "(full_knowledge_rate); sess/s: sessions per second; decide ms: median time to decide "
+    "a question"
+)
+EVAL_PLAY_LEGEND = "; play: score against the reference player (play_score)"
 
-    rows = describe_games(builtin_games())
+
+def cmd_games(args: argparse.Namespace) -> int:
+    from showme.clients.simulated.catalogue import describe_file, describe_games, games_table
+
+    rows = describe_games([args.file] if args.file else builtin_games())
     if args.json:
-        print(json.dumps(rows, indent=2))
-        return 0
-    Console().print(games_table(rows))
+        print(json.dumps(rows[0] if args.file else rows, indent=2))
+    elif args.file:
+        print(describe_file(rows[0]))
+    else:
+        Console().print(games_table(rows))
     return 0
 
 
@@ -182,9 +211,16 @@ def _choice(choices: Sequence[str], kind: str) -> Any:
 
 
 def game_choice(value: str) -> str:
-    """A shipped game's name, or a game file's path (then named by its absolute path)."""
+    """A shipped game's name, or a game file's path (then named by its absolute path). A
+    file's true rules are read here too, so that a mistake in them, or a win its supply
+    cannot make, is refused before any daemon or session starts."""
+    from showme.clients.simulated.true_rules import true_rules
+
     try:
-        return game_spec(value).name
+        spec = game_spec(value)
+        if spec.name not in builtin_games():
+            true_rules(spec)
+        return spec.name
     except (UnknownGameError, GameFileError) as error:
         raise argparse.ArgumentTypeError(str(error)) from None
 
@@ -201,23 +237,52 @@ def _session_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--noise",
-        type=float,
+        type=probability,
         default=0.0,
         help="probability that the simulated teacher answers wrongly",
     )
     p.add_argument(
-        "--max-turns", type=int, default=None, help="stop after this many question exchanges"
+        "--max-turns",
+        type=at_least(1),
+        default=None,
+        help="stop after this many question exchanges",
     )
     p.add_argument(
-        "--pu", type=float, default=1.0, help="P_u, the confidence in each answer (eq. 2-3)"
+        "--pu", type=confidence, default=1.0, help="P_u, the confidence in each answer (eq. 2-3)"
     )
     p.add_argument(
         "--json", action="store_true", help="print one JSON object instead of the transcript"
     )
 
 
+class DefaultsHelp(argparse.HelpFormatter):
+    """`--help` says each option's default where it has one worth saying (not None, not an
+    off switch, and not where the help already says it)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        default = action.default
+        if (
+            default is None
+            or default is False
+            or default is argparse.SUPPRESS
+            or default in ([], ())
+            or action.nargs == 0
+            or "default" in text
+            or not action.option_strings
+        ):
+            return text
+        shown = ",".join(map(str, default)) if isinstance(default, list | tuple) else default
+        return f"{text} (default: {shown})".strip() if text else f"default: {shown}"
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """Usage errors in one line a person reads at a glance, instead of a usage dump."""
+    """Usage errors in one line a person reads at a glance, instead of a usage dump; help
+    that says the defaults."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", DefaultsHelp)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
@@ -228,6 +293,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="showme",
         description="A robot that learns to win board games by asking the person who teaches it.",
     )
+    parser.add_argument("--version", action="version", version=f"showme {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     demo = sub.add_parser(
         "demo", help="the paper's example dialog (section 4.3), by the general mechanism"
@@ -236,7 +302,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument(
         "--svg", type=Path, help="also draw the learned tree (Figure 4) in this SVG file"
     )
-    demo.add_argument("--pu", type=float, default=1.0, help="P_u, the confidence in each answer")
+    demo.add_argument(
+        "--pu", type=confidence, default=1.0, help="P_u, the confidence in each answer"
+    )
     demo.add_argument(
         "--in-process",
         action="store_true",
@@ -265,7 +333,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     teacher_options(teach)
     teach.add_argument(
-        "--policy", type=_choice(list(POLICIES), "policy"), default="best", help=", ".join(POLICIES)
+        "--policy",
+        type=_choice(list(POLICIES), "policy"),
+        default="best",
+        help="how the robot picks its questions: " + ", ".join(POLICIES),
     )
     teach.add_argument("--svg", type=Path, help="also draw the learned tree in this SVG file")
     teach.add_argument(
@@ -278,7 +349,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev = sub.add_parser("eval", help="many sessions per policy, summarised in a table")
     _session_options(ev)
     ev.add_argument("--policy", type=policy_list, default=EVAL_POLICIES, help=POLICY_HELP)
-    ev.add_argument("--episodes", type=int, default=100)
+    ev.add_argument(
+        "--episodes", type=at_least(1), default=100, help="sessions per policy, seeds S, S+1, ..."
+    )
     ev.add_argument(
         "--teacher",
         default="sim",
@@ -287,11 +360,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ev.add_argument(
         "--play",
-        type=int,
+        type=at_least(0),
         default=0,
         help="also play N games against the reference (colours alternating): play_score",
     )
-    ev.add_argument("--depth", type=int, default=4, help="--play: plies both players search")
+    ev.add_argument(
+        "--depth", type=at_least(1), default=4, help="--play: plies both players search"
+    )
     ev.add_argument(
         "--workers",
         type=worker_count,
@@ -301,8 +376,19 @@ def build_parser() -> argparse.ArgumentParser:
         f"{machine_cores()})",
     )
     ev.set_defaults(run=cmd_eval)
-    games = sub.add_parser("games", help="the games showme ships, and what each one is")
-    games.add_argument("--json", action="store_true", help="print a JSON list")
+    games = sub.add_parser(
+        "games", help="the games showme ships, and what each one is; or check a game file"
+    )
+    games.add_argument(
+        "file",
+        nargs="?",
+        type=game_choice,
+        help="a game file of your own: check it and describe it (board, pieces, ways to win, "
+        "how many winning patterns its rules define)",
+    )
+    games.add_argument(
+        "--json", action="store_true", help="print a JSON list (one object for FILE)"
+    )
     games.set_defaults(run=cmd_games)
     schema = sub.add_parser("schema", help="JSON Schema of boards, acts, questions and events")
     schema.add_argument("--out", type=Path, help="write one file per document into this folder")

@@ -12,6 +12,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from showme.clients.cli.values import existing_file
 from showme.clients.presentation.display import print_transcript
 from showme.clients.presentation.session_report import spoken_side
 from showme.clients.study.table_files import FORMATS, ExportError, write_tables
@@ -39,9 +40,13 @@ def cmd_sessions(args: argparse.Namespace) -> int:
     # Whose each learner is: the identity that started its first session (`local`, the
     # default identity, for one trusted host and for every session from before identities).
     owners = {stream: load_learner(store, stream).owner for stream in {r.stream_id for r in rows}}
+    questions = _questions(store, {r.stream_id for r in rows})
     store.close()
     if args.json:
-        listed = [{**_summary(r), "owner": owners[r.stream_id]} for r in rows]
+        listed = [
+            {**_summary(r), "owner": owners[r.stream_id], "questions": questions.get(r.session_id)}
+            for r in rows
+        ]
         print(json.dumps(listed, indent=2, default=str))
         return 0
     table = Table(title=f"sessions in {resolve_db_url(args.db)}")
@@ -51,8 +56,16 @@ def cmd_sessions(args: argparse.Namespace) -> int:
     for r in rows:
         cells = (r.session_id, r.learner, owners[r.stream_id], r.game, r.policy, r.status)
         started = r.started_at.strftime("%Y-%m-%d %H:%M:%S")
-        table.add_row(*map(_shown, (*cells, str(r.turns), started, r.reason or "")))
-    Console(width=max(140, Console().width)).print(table)
+        turns = str(questions.get(r.session_id, r.turns))
+        table.add_row(*map(_shown, (*cells, turns, started, r.reason or "")))
+    console = Console(width=max(140, Console().width))
+    console.print(table)
+    console.print(
+        "turns: question exchanges, Start and Finish not counted, as showme eval counts them "
+        "(a game: its moves)",
+        style="dim",
+        markup=False,
+    )
     return 0
 
 
@@ -60,6 +73,19 @@ def _shown(text: str) -> str:
     """A stored text as a terminal can show it harmlessly: control characters written as
     escapes (a store may hold an imported log dialogd never checked), markup as text."""
     return escape(CONTROL.sub(lambda found: found.group().encode("unicode_escape").decode(), text))
+
+
+def _questions(store: Any, streams: set[str]) -> dict[str, int]:
+    """Each session's question exchanges, every exchange but Start and Finish: the row's
+    `turns` counts those two as well (a game's row counts its moves, and is left out)."""
+    found: dict[str, int] = {}
+    for stream in streams:
+        for record in store.read(stream):
+            event = record.event
+            if isinstance(event, TurnExchanged):
+                asked = event.agent.act.type not in ("Start", "Finish")
+                found[event.session_id] = found.get(event.session_id, 0) + asked
+    return found
 
 
 def _summary(row: Any) -> dict[str, Any]:
@@ -267,12 +293,12 @@ def register(sub: Any) -> None:
     )
     _db(p)
     p.add_argument("--learner", help="only this learner's sessions")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("--json", action="store_true", help="print a JSON list")
     p.set_defaults(run=cmd_sessions)
     p = sub.add_parser("show", help="one session's transcript and the beliefs after every turn")
     _db(p)
-    p.add_argument("session")
-    p.add_argument("--json", action="store_true")
+    p.add_argument("session", help="a session id (showme sessions lists them)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=cmd_show)
     p = sub.add_parser(
         "export",
@@ -298,13 +324,13 @@ def register(sub: Any) -> None:
     p.set_defaults(run=cmd_export)
     p = sub.add_parser("import", help="read a JSON Lines log into the database, all or nothing")
     _db(p)
-    p.add_argument("file", type=Path)
+    p.add_argument("file", type=existing_file, help="a JSON Lines log (showme export)")
     p.set_defaults(run=cmd_import)
     p = sub.add_parser(
         "replay", help="re-run a log through the current code; exit 1 on a divergence"
     )
-    p.add_argument("file", type=Path)
-    p.add_argument("--json", action="store_true")
+    p.add_argument("file", type=existing_file, help="a JSON Lines log (showme export)")
+    p.add_argument("--json", action="store_true", help="print a JSON list, one object per stream")
     p.set_defaults(run=cmd_replay)
     db = sub.add_parser("db", help="database maintenance")
     db_sub = db.add_subparsers(dest="db_command", required=True)

@@ -182,13 +182,13 @@ def _go_on(args: argparse.Namespace, link: TeacherLink) -> str:
     sid = link.info.session_id
     if not sid:
         return ""
-    return f"; the session waits in its store: go on with  {resume_command(args, sid)}"
+    return f"; the session waits in its store: go on with {resume_command(args, sid)}"
 
 
 def finish(bus: Bus, outcome: Outcome, as_json: bool, timings: str | None, resume: str) -> int:
     try:
         if outcome.status != "finished":
-            print(f"session {outcome.session_id} paused: resume it with  {resume}", file=sys.stderr)
+            print(f"session {outcome.session_id} paused: resume it with {resume}", file=sys.stderr)
             return 0
         events = session_events(bus, outcome.learner)
     except DialogdGone as error:
@@ -234,7 +234,9 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     sim = sub.add_parser("simteacher", help="the simulated teacher, over Zenoh")
     session_options(sim)
     teacher_options(sim)
-    sim.add_argument("--policy", type=policy_type, default="best")
+    sim.add_argument(
+        "--policy", type=policy_type, default="best", help="how the robot picks its questions"
+    )
     sim.add_argument("--script", choices=("paper",), help="the paper's demonstrations")
     sim.add_argument(
         "--teacher",
@@ -247,11 +249,15 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     person = sub.add_parser("teacher", help="teach in this terminal, over Zenoh")
     session_options(person)
     teacher_options(person)
-    person.add_argument("--policy", type=policy_type, default="best")
+    person.add_argument(
+        "--policy", type=policy_type, default="best", help="how the robot picks its questions"
+    )
     person.add_argument("--images", help="folder for the pictures of visual questions")
     person.set_defaults(run=cmd_teacher)
     add_router_command(sub, add_bus_options)
-    bench = sub.add_parser("bench", help="benchmarks that produce the README's figures")
+    bench = sub.add_parser(
+        "bench", help="benchmarks that produce the figures of docs/performance.md"
+    )
     benches = bench.add_subparsers(dest="bench_command", required=True)
     turn = benches.add_parser("turn", help="turn round trips over Zenoh, and the demo's wall time")
     turn.add_argument("--json", action="store_true", help="print one JSON object")

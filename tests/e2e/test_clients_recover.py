@@ -128,7 +128,8 @@ def test_a_teacher_whose_dialogd_is_gone_is_told_so_in_one_line(
     child.expect("dialogd went away")
     child.sendline("go")  # the answer finds no dialogd, for 3 s
     child.expect(r"showme: dialogd has not answered for 3 s: it is gone or stalled; "
-                 r"the session waits in its store: go on with --session (s-[0-9a-f]+)")  # fmt: skip
+                 r"the session waits in its store: "
+                 r"go on with .*--session (s-[0-9a-f]+)")  # fmt: skip
     session = child.match.group(1)
     child.expect(pexpect.EOF)
     child.close()

@@ -253,8 +253,9 @@ def bus_from_args(
         if connect and not listen and mode in (None, "client"):
             where = ", ".join(connect)
             print(
-                f"{who}: nothing listens on {where} (waited {wait_s:g} s): start dialogd, "
-                "or the router, first",
+                f"{who}: dialogd at {where} is not running (nothing listens there; waited "
+                f"{wait_s:g} s): start it with `dialogd --listen {where}` (or the router first), "
+                "or leave --connect out and `showme teach` starts its own",
                 file=sys.stderr,
             )
             raise SystemExit(1) from None

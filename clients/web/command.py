@@ -49,7 +49,10 @@ def cmd_web(args: argparse.Namespace) -> int:
     if problem:
         print(f"showme web: {problem}", file=sys.stderr)
         return 2
-    bus = bus_from_args(args, default_connect=DEFAULT_ENDPOINT, who="showme web")
+    # A peer, not a client: the page comes up before dialogd does and says that it is away
+    # (a client would stop at once with nothing to connect to). One web server a host adds
+    # one peer, not the mesh that every teacher as a peer made.
+    bus = bus_from_args(args, default_connect=DEFAULT_ENDPOINT, mode="peer", who="showme web")
     try:
         bridge = WebBridge(bus)
         bridge.open()

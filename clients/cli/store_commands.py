@@ -158,7 +158,7 @@ def cmd_export(args: argparse.Namespace) -> int:
             tables = _only_session(tables, args.session)
         paths = write_tables(tables, args.output, args.format)
     except ExportError as error:
-        print(f"showme export: {error}", file=sys.stderr)
+        print(f"showme export: {error}; nothing was written", file=sys.stderr)
         return 2
     finally:
         store.close()

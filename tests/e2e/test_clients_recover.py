@@ -27,13 +27,15 @@ TEACHERS = 3
 
 
 def _stall_until(dialogd: subprocess.Popen[bytes], done: threading.Event) -> None:
-    """Stop dialogd for 1.5 s, let it run for 0.3 s, again, until `done`: each stall is
-    longer than the teachers' 1 s wait for a reply, shorter than Zenoh's 10 s link lease."""
+    """Stop dialogd for 1.5 s, let it run for 0.1 s, again, until `done`: each stall is
+    longer than the teachers' 1 s wait for a reply, shorter than Zenoh's 10 s link lease,
+    and a window is shorter than a whole session (a fast dialogd finished a tic-tac-toe
+    session inside a 0.3 s window, so no reply was ever late)."""
     while not done.is_set():
         os.kill(dialogd.pid, signal.SIGSTOP)
         done.wait(1.5)
         os.kill(dialogd.pid, signal.SIGCONT)
-        time.sleep(0.3)
+        time.sleep(0.1)
 
 
 def test_teachers_finish_through_a_dialogd_that_keeps_stalling(
@@ -45,8 +47,8 @@ def test_teachers_finish_through_a_dialogd_that_keeps_stalling(
     done = threading.Event()
     staller = threading.Thread(target=_stall_until, args=(dialogd, done), daemon=True)
     staller.start()
-    argv = ["simteacher", "--connect", procs.endpoint, "--game", "tictactoe", "--timeout", "1",
-            "--give-up", "120", "--wait", "60", "--json"]  # fmt: skip
+    argv = ["simteacher", "--connect", procs.endpoint, "--game", "connect4-straight",
+            "--timeout", "1", "--give-up", "120", "--wait", "60", "--json"]  # fmt: skip
     teachers = [
         subprocess.Popen(
             showme_cmd(*argv, "--learner", f"t{index}", "--seed", str(index)),

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import multiprocessing
 import os
+import signal
 from collections.abc import Callable, Iterable, Sequence
 from typing import TypeVar
 
@@ -71,9 +72,28 @@ def run_all(
         return results
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
     chunk = max(1, len(rest) // (workers * 16))  # fewer messages, and progress still moves
-    with multiprocessing.get_context(method).Pool(min(workers, len(rest))) as pool:
+    pool = multiprocessing.get_context(method).Pool(
+        min(workers, len(rest)), initializer=_default_signals
+    )
+    try:
         for result in pool.imap(run, rest, chunksize=chunk):
             results.append(result)
             if progress:
                 progress()
+        # Workers that finished are let go, not terminated: a forked worker keeps the
+        # parent's signal handlers (a test runner turns SIGTERM into an exception), and one
+        # terminated while it waits for work could hold the pool's join forever.
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
     return results
+
+
+def _default_signals() -> None:
+    """A worker stops when told to: SIGTERM does what it does by default, whatever handler
+    the parent had when it forked; Ctrl-C is the parent's to handle."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 import multiprocessing
+import os
 import threading
 import time
 from collections.abc import Callable
@@ -35,6 +36,22 @@ def search_within(state: LearnerState, seconds: float) -> Found:
     """The robot's move in `state`, searched for at most about `seconds` (in a worker)."""
     deadline = time.monotonic() + seconds
     return robot_move_within(state, lambda: time.monotonic() >= deadline)
+
+
+PARENT_CHECK_S = 1.0
+
+
+def _leave_with_parent(parent: int) -> None:
+    """A worker ends when dialogd is gone: a SIGKILLed dialogd cannot end its workers, and
+    an idle worker would wait on its queue for ever (its parent's pid is checked each
+    second, on a thread of its own)."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(PARENT_CHECK_S)
+        os._exit(0)
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
 
 
 class SearchesFull(Exception):
@@ -89,7 +106,12 @@ class BackgroundSearches:
     def _new_pool() -> ProcessPoolExecutor:
         # spawn, not fork: dialogd's Zenoh and store threads must not be copied mid-flight.
         context = multiprocessing.get_context("spawn")
-        return ProcessPoolExecutor(max_workers=SEARCH_WORKERS, mp_context=context)
+        return ProcessPoolExecutor(
+            max_workers=SEARCH_WORKERS,
+            mp_context=context,
+            initializer=_leave_with_parent,
+            initargs=(os.getpid(),),
+        )
 
     def close(self) -> None:
         """Stop the searches: dialogd answers none of them any more, so nothing is lost."""

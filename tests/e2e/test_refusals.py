@@ -35,9 +35,20 @@ from showme.service.sessions.checks import CONTROL
 from showme.service.store import open_store
 
 
-def _send(bus: Bus, command: str, payload: dict[str, Any] | bytes) -> Any:
+def _send(
+    bus: Bus, command: str, payload: dict[str, Any] | bytes, until_served: float = 0.0
+) -> Any:
+    """dialogd's reply; with `until_served`, asked again for that many seconds while nothing
+    serves the key: a restarted dialogd's queryable may reach this peer a moment after its
+    liveliness token, and a query nothing serves reaches no dialogd (so asking again cannot
+    start a second session)."""
     data = payload if isinstance(payload, bytes) else json.dumps(payload).encode()
-    replies = list(bus.session.get(bus.keys.dialogd(command), payload=data, timeout=20))
+    deadline = time.monotonic() + until_served
+    while True:
+        replies = list(bus.session.get(bus.keys.dialogd(command), payload=data, timeout=20))
+        if replies or time.monotonic() >= deadline:
+            break
+        time.sleep(0.2)
     assert replies, f"dialogd did not answer {command}"
     return decode(bytes(replies[0].ok.payload.to_bytes()))
 
@@ -103,7 +114,7 @@ def test_bad_starts_are_refused_before_anything_is_written(
     procs.stop(dialogd, signal.SIGKILL)
     procs.dialogd("--no-robot", "--db", db)  # it starts on the database it wrote
     assert until(lambda: wait_alive(client, client.keys.alive("dialogd"), 5) or None)
-    info = decode_info(_send(client, "start", _start("g1", game="tictactoe")))
+    info = decode_info(_send(client, "start", _start("g1", game="tictactoe"), until_served=20))
     assert info.status == "running"
 
 

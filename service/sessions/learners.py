@@ -13,10 +13,10 @@ from collections.abc import Sequence
 from showme.schema.events import Event
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.snapshot import SNAPSHOT_VERSION, state_from_json, state_to_json
-from showme.service.store import EventStore, Resumed, StateSource, resume
+from showme.service.store import Recorder, Resumed, StateSource, resume
 
 
-def resume_learner(store: EventStore, learner: str) -> Resumed[LearnerState]:
+def resume_learner(store: Recorder, learner: str) -> Resumed[LearnerState]:
     """The learner's state now, with how it was found (which snapshot, how many events
     folded after it)."""
     return resume(
@@ -29,13 +29,13 @@ def resume_learner(store: EventStore, learner: str) -> Resumed[LearnerState]:
     )
 
 
-def load_learner(store: EventStore, learner: str) -> LearnerState:
+def load_learner(store: Recorder, learner: str) -> LearnerState:
     """The learner's state now (a new, empty state when it has no stream yet)."""
     return resume_learner(store, learner).state
 
 
 def commit(
-    store: EventStore, learner: str, state: LearnerState, events: Sequence[Event]
+    store: Recorder, learner: str, state: LearnerState, events: Sequence[Event]
 ) -> LearnerState:
     """Append `events` after `state` (optimistically: a writer who came first wins) and
     return the state they lead to."""

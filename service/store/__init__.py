@@ -21,9 +21,13 @@ from showme.service.store.errors import (
     UnknownEventTypeError,
 )
 from showme.service.store.port import (
+    Archive,
     EventStore,
+    Leases,
     RecordedEvent,
+    Recorder,
     SessionSummary,
+    SessionsView,
     Snapshot,
     SnapshotPolicy,
     StateSource,
@@ -61,6 +65,7 @@ def upgrade_database(url: str) -> str:
 
 
 __all__ = [
+    "Archive",
     "ConcurrencyError",
     "DatabaseLockedError",
     "EventDecodeError",
@@ -68,11 +73,14 @@ __all__ = [
     "ImportFileError",
     "InvalidEventError",
     "LeaseHeldError",
+    "Leases",
     "MissingUpcasterError",
     "NewerSchemaVersionError",
     "RecordedEvent",
+    "Recorder",
     "Resumed",
     "SessionSummary",
+    "SessionsView",
     "Snapshot",
     "SnapshotPolicy",
     "SqlAlchemyEventStore",

@@ -16,7 +16,7 @@ from typing import IO, Any
 
 from showme.service.store import mapper
 from showme.service.store.errors import ConcurrencyError, EventDecodeError, ImportFileError
-from showme.service.store.port import EventStore, StoredRecord
+from showme.service.store.port import Archive, StoredRecord
 
 _FIELDS: dict[str, type] = {
     "stream_id": str,
@@ -44,7 +44,7 @@ def record_to_line(record: StoredRecord) -> str:
 
 
 def export_jsonl(
-    store: EventStore,
+    store: Archive,
     out: IO[str],
     *,
     stream_id: str | None = None,
@@ -113,7 +113,7 @@ def _parse_line(text: str, source: str, number: int) -> StoredRecord:
     )
 
 
-def import_jsonl(store: EventStore, path: Path) -> int:
+def import_jsonl(store: Archive, path: Path) -> int:
     """Import a file written by `export_jsonl`, all or nothing; return how many events."""
     with path.open(encoding="utf-8") as lines:
         numbered = _numbered_records(lines, source=str(path))

@@ -97,12 +97,17 @@ def decode(
     try:
         event: Event = cls.model_validate(fields)  # type: ignore[assignment]
     except ValidationError as exc:
-        first = exc.errors()[0]
-        at = ".".join(str(p) for p in first["loc"])
-        raise InvalidEventError(
-            f"{where}: {event_type} v{version} invalid at {at}: {first['msg']}"
-        ) from exc
+        raise invalid_event(exc, where, event_type, version) from exc
     return event
+
+
+def invalid_event(
+    exc: ValidationError, where: str, event_type: str, version: int
+) -> InvalidEventError:
+    """The one-line refusal of a row pydantic would not validate: its first error, placed."""
+    first = exc.errors()[0]
+    at = ".".join(str(p) for p in first["loc"])
+    return InvalidEventError(f"{where}: {event_type} v{version} invalid at {at}: {first['msg']}")
 
 
 @cache
@@ -149,9 +154,5 @@ def decode_json(
     try:
         event: Event = event_classes()[event_type].model_validate_json(text)  # type: ignore[assignment]
     except ValidationError as exc:
-        first = exc.errors()[0]
-        at = ".".join(str(p) for p in first["loc"])
-        raise InvalidEventError(
-            f"{where()}: {event_type} v{version} invalid at {at}: {first['msg']}"
-        ) from exc
+        raise invalid_event(exc, where(), event_type, version) from exc
     return event

@@ -3,14 +3,19 @@
 `showme eval`, the in-process demo and the benches run the one session engine like dialogd
 does, through the store port; when nothing is to be kept they use this adapter instead of
 a database. It keeps the port's contract (optimistic concurrency, the sessions projection,
-snapshots) so the engine cannot tell, and it encodes a payload only when one is exported.
+snapshots, rows exported as they were imported, an import that lands whole or not at all)
+so the engine cannot tell; `tests/integration/store` holds it to the same contract as the
+SQL stores. It encodes a payload only when one is exported.
 """
 
 from __future__ import annotations
 
+import json
+import threading
 from collections.abc import Sequence
 from dataclasses import replace
 from datetime import datetime
+from itertools import groupby
 
 from showme.schema.events import Event
 from showme.service.store.errors import ConcurrencyError
@@ -25,16 +30,21 @@ from showme.service.store.port import (
     StoredRecord,
 )
 from showme.service.store.projection import advances, project
-from showme.service.store.rows import decode_record, record_of, utc_now
+from showme.service.store.rows import decode_record, record_of, utc, utc_now
 
 
 class InMemoryEventStore(EventStore):
+    """One lock makes each call atomic, as a transaction does in SQL: two threads on one
+    learner conflict instead of repeating a version."""
+
     def __init__(self, policy: SnapshotPolicy | None = None) -> None:
         self.policy = policy or SnapshotPolicy()
+        self._lock = threading.RLock()
         self._events: list[RecordedEvent] = []
         self._streams: dict[str, list[RecordedEvent]] = {}
         self._sessions: dict[str, SessionSummary] = {}
         self._snapshots: dict[str, Snapshot] = {}
+        self._imported: dict[int, StoredRecord] = {}
         self._leases: dict[str, str] = {}
 
     def append(
@@ -47,6 +57,16 @@ class InMemoryEventStore(EventStore):
     ) -> list[int]:
         if not events:
             return []
+        with self._lock:
+            return self._append(stream_id, expected_version, events, state)
+
+    def _append(
+        self,
+        stream_id: str,
+        expected_version: int,
+        events: Sequence[Event],
+        state: StateSource | None,
+    ) -> list[int]:
         stream = self._streams.setdefault(stream_id, [])
         if len(stream) != expected_version:
             raise ConcurrencyError(stream_id, expected_version, len(stream))
@@ -83,55 +103,93 @@ class InMemoryEventStore(EventStore):
         return recorded.position
 
     def import_records(self, records: Sequence[StoredRecord]) -> list[int]:
-        positions = []
-        for record in records:
-            stream = self._streams.setdefault(record.stream_id, [])
-            if record.stream_version != len(stream) + 1:
-                raise ConcurrencyError(record.stream_id, record.stream_version - 1, len(stream))
-            event = decode_record(record)
-            positions.append(self._add(record.stream_id, stream, record.recorded_at, event))
-        return positions
+        """Every record is decoded and every stream checked before anything is written,
+        so a refused import leaves the store as it was (SQL rolls its transaction back)."""
+        decoded = [(r, decode_record(r)) for r in records]
+        with self._lock:
+            versions = {s: len(events) for s, events in self._streams.items()}
+            for stream_id, group in groupby(records, key=lambda r: r.stream_id):
+                items = list(group)
+                first = items[0].stream_version - 1
+                if [r.stream_version for r in items] != list(
+                    range(first + 1, first + 1 + len(items))
+                ):
+                    raise ValueError(f"stream {stream_id!r}: versions not contiguous")
+                if versions.get(stream_id, 0) != first:
+                    raise ConcurrencyError(stream_id, first, versions.get(stream_id, 0))
+                versions[stream_id] = first + len(items)
+            positions = []
+            for record, event in decoded:
+                stream = self._streams.setdefault(record.stream_id, [])
+                position = self._add(record.stream_id, stream, utc(record.recorded_at), event)
+                self._imported[position] = record
+                positions.append(position)
+            return positions
 
     def read(
         self, stream_id: str, *, after: int = 0, limit: int | None = None
     ) -> list[RecordedEvent]:
-        tail = self._streams.get(stream_id, [])[after:]
+        with self._lock:
+            tail = self._streams.get(stream_id, [])[after:]
         return tail[:limit] if limit is not None else tail
 
     def read_all(self, *, after: int = 0, limit: int | None = None) -> list[RecordedEvent]:
-        tail = self._events[after:]
+        with self._lock:
+            tail = self._events[after:]
         return tail[:limit] if limit is not None else tail
 
     def read_records(
         self, *, stream_id: str | None = None, session_id: str | None = None
     ) -> list[StoredRecord]:
-        return [
-            record_of(r.stream_id, r.stream_version, r.recorded_at, r.event)
-            for r in self._events
-            if (stream_id is None or r.stream_id == stream_id)
-            and (session_id is None or r.event.session_id == session_id)
-        ]
+        """An imported row comes back as it was written (an old schema version stays old,
+        as in SQL); an appended event is encoded now."""
+        with self._lock:
+            chosen = [
+                r
+                for r in self._events
+                if (stream_id is None or r.stream_id == stream_id)
+                and (session_id is None or r.event.session_id == session_id)
+            ]
+            imported = dict(self._imported)
+        return [self._stored(r, imported.get(r.position)) for r in chosen]
+
+    @staticmethod
+    def _stored(r: RecordedEvent, imported: StoredRecord | None) -> StoredRecord:
+        record = imported or record_of(r.stream_id, r.stream_version, r.recorded_at, r.event)
+        return replace(record, recorded_at=r.recorded_at, position=r.position)
 
     def stream_version(self, stream_id: str) -> int:
-        return len(self._streams.get(stream_id, []))
+        with self._lock:
+            return len(self._streams.get(stream_id, []))
 
     def latest_snapshot(self, stream_id: str) -> Snapshot | None:
-        return self._snapshots.get(stream_id)
+        with self._lock:
+            return self._snapshots.get(stream_id)
 
     def save_snapshot(
         self, stream_id: str, version: int, state: JsonObject, *, state_version: int
     ) -> None:
-        self._snapshots[stream_id] = Snapshot(stream_id, version, state_version, state, utc_now())
+        """The state is kept as its JSON reads back, as a database would keep it: a caller
+        that changes its dict later, or a tuple in it, cannot make the snapshot differ."""
+        stored = json.loads(json.dumps(state))
+        snapshot = Snapshot(stream_id, version, state_version, stored, utc_now())
+        with self._lock:
+            current = self._snapshots.get(stream_id)
+            if current is None or current.version <= version:
+                self._snapshots[stream_id] = snapshot
 
     def sessions(self, *, learner: str | None = None) -> list[SessionSummary]:
-        rows = sorted(self._sessions.values(), key=lambda r: (r.started_at, r.session_id))
+        with self._lock:
+            rows = sorted(self._sessions.values(), key=lambda r: (r.started_at, r.session_id))
         return [r for r in rows if learner is None or r.learner == learner]
 
     def session(self, session_id: str) -> SessionSummary | None:
-        return self._sessions.get(session_id)
+        with self._lock:
+            return self._sessions.get(session_id)
 
     def session_events(self, session_id: str) -> list[RecordedEvent]:
-        return [r for r in self._events if r.event.session_id == session_id]
+        with self._lock:
+            return [r for r in self._events if r.event.session_id == session_id]
 
     def claim_lease(self, name: str, holder: str, ttl_s: float) -> str | None:
         """A memory store has one process: whoever asks first holds the name."""
@@ -146,4 +204,6 @@ class InMemoryEventStore(EventStore):
         return self._leases.get(name)
 
     def close(self) -> None:
-        self._events, self._streams, self._sessions, self._snapshots = [], {}, {}, {}
+        with self._lock:
+            self._events, self._streams, self._sessions = [], {}, {}
+            self._snapshots, self._imported = {}, {}

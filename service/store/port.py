@@ -5,6 +5,12 @@ One stream per learner (a robot's knowledge of one game); its events are numbere
 streams. `append` takes the version the caller last saw and fails with `ConcurrencyError`
 if someone else wrote since: that is the whole concurrency story. One `append` is one
 transaction: a turn exchange and its belief updates land together or not at all.
+
+The port is four small ones, so that code asks for what it uses: `Recorder` (the
+streams and their snapshots), `SessionsView` (the sessions projection), `Archive` (rows
+as stored, for export and import) and `Leases`. `EventStore` is all four on one database,
+which an adapter implements and whoever opens a store holds; `tests/integration/store`
+runs one contract over every adapter.
 """
 
 from __future__ import annotations
@@ -103,8 +109,12 @@ class SessionSummary:
     last_version: int
 
 
-class EventStore(ABC):
-    """The port. Implementations: `SqlAlchemyEventStore` (SQLite, PostgreSQL)."""
+class Recorder(ABC):
+    """The learners' streams: append with the version last seen, read, and snapshots.
+
+    Everything a learner's life needs (the engine's commits, `resume`); the other ports
+    are views and tools beside it.
+    """
 
     @abstractmethod
     def append(
@@ -128,16 +138,6 @@ class EventStore(ABC):
         """Every stream's events with global position > `after`, in position order."""
 
     @abstractmethod
-    def read_records(
-        self, *, stream_id: str | None = None, session_id: str | None = None
-    ) -> list[StoredRecord]:
-        """Stored rows as written (for export), filtered by stream and/or session."""
-
-    @abstractmethod
-    def import_records(self, records: Sequence[StoredRecord]) -> list[int]:
-        """Write foreign rows as they are, in one transaction; each stream must continue."""
-
-    @abstractmethod
     def stream_version(self, stream_id: str) -> int:
         """The last version written to the stream (0: it does not exist)."""
 
@@ -151,6 +151,10 @@ class EventStore(ABC):
     ) -> None:
         """Store a snapshot (in format `state_version`) taken outside an append."""
 
+
+class SessionsView(ABC):
+    """The sessions projection, kept by every append: sessions listed without a fold."""
+
     @abstractmethod
     def sessions(self, *, learner: str | None = None) -> list[SessionSummary]:
         """The sessions projection, oldest first, optionally for one learner."""
@@ -162,6 +166,24 @@ class EventStore(ABC):
     @abstractmethod
     def session_events(self, session_id: str) -> list[RecordedEvent]:
         """The events of one session, in stream order."""
+
+
+class Archive(ABC):
+    """Rows as stored, out and in: what `export` writes and `import` reads back."""
+
+    @abstractmethod
+    def read_records(
+        self, *, stream_id: str | None = None, session_id: str | None = None
+    ) -> list[StoredRecord]:
+        """Stored rows as written (for export), filtered by stream and/or session."""
+
+    @abstractmethod
+    def import_records(self, records: Sequence[StoredRecord]) -> list[int]:
+        """Write foreign rows as they are, in one transaction; each stream must continue."""
+
+
+class Leases(ABC):
+    """Names held by one live process at a time (see `store.leases`)."""
 
     @abstractmethod
     def claim_lease(self, name: str, holder: str, ttl_s: float) -> str | None:
@@ -175,6 +197,12 @@ class EventStore(ABC):
     @abstractmethod
     def lease_holder(self, name: str) -> str | None:
         """Who holds the lease now (None: nobody alive)."""
+
+
+class EventStore(Recorder, SessionsView, Archive, Leases):
+    """What an adapter provides: every port on one database, and `close`. Implementations:
+    `SqlAlchemyEventStore` (SQLite, PostgreSQL) and `InMemoryEventStore`. Code that needs
+    one port asks for that port; whoever opens a store holds this and closes it."""
 
     @abstractmethod
     def close(self) -> None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Generic, TypeVar
 
 from showme.schema.events import Event
-from showme.service.store.port import EventStore, JsonObject
+from showme.service.store.port import JsonObject, Recorder
 
 S = TypeVar("S")
 
@@ -29,7 +29,7 @@ class Resumed(Generic[S]):
 
 
 def resume(
-    store: EventStore,
+    store: Recorder,
     stream_id: str,
     *,
     initial: S,

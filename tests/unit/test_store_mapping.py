@@ -12,6 +12,7 @@ from synthetic import exchange, session_started
 from showme.clients.cli.main import main
 from showme.schema.events import SessionFinished, TurnExchanged
 from showme.service.store import (
+    InvalidEventError,
     MissingUpcasterError,
     NewerSchemaVersionError,
     StoreError,
@@ -106,3 +107,22 @@ def test_the_memory_store_rows_are_the_fold_of_its_log() -> None:
                 )
             assert {row.session_id: row for row in store.sessions()} == folded
     assert [row.turns for row in store.sessions()] == [4, 4]
+
+
+def test_an_invalid_payload_is_refused_alike_from_a_dict_and_from_json_text() -> None:
+    """Import decodes dicts, every read decodes JSON text: one refusal for both."""
+    refusals = []
+    for decode in (
+        lambda: mapper.decode("SessionFinished", 1, "s1", {"reason": [1]}, where="row 3"),
+        lambda: mapper.decode_json(
+            "SessionFinished", 1, "s1", '{"reason":[1]}', where=lambda: "row 3"
+        ),
+    ):
+        with pytest.raises(InvalidEventError) as caught:
+            decode()
+        refusals.append(str(caught.value))
+    assert (
+        refusals[0]
+        == refusals[1]
+        == ("row 3: SessionFinished v1 invalid at reason: Input should be a valid string")
+    )

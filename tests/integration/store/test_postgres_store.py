@@ -1,4 +1,4 @@
-"""The store contract on PostgreSQL (`SHOWME_TEST_PG_URL`, started by `.ci/run`)."""
+"""The SQL adapter's contract on PostgreSQL (`SHOWME_TEST_PG_URL`, started by `.ci/run`)."""
 
 from __future__ import annotations
 
@@ -6,12 +6,11 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 import pytest
+from sql_contract import SqlContract
 from sqlalchemy import create_engine, text
-from store_contract import StoreContract
-from store_contract_io import IoContract
 
 
-class TestPostgresStore(StoreContract, IoContract):
+class TestPostgresStore(SqlContract):
     @pytest.fixture
     def url(self, postgres_url: str) -> str:
         return postgres_url

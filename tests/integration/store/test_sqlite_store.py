@@ -1,4 +1,4 @@
-"""The store contract on a SQLite file (WAL, BEGIN IMMEDIATE writers)."""
+"""The SQL adapter's contract on a SQLite file (WAL, BEGIN IMMEDIATE writers)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import pytest
-from store_contract import LEARNER, StoreContract, session_log
-from store_contract_io import IoContract
+from sql_contract import SqlContract
+from stores import LEARNER, session_log
 from synthetic import session_started
 
 from showme.schema.events import SessionFinished
@@ -30,7 +30,7 @@ def _dump(url: str) -> tuple[list[tuple[object, ...]], list[tuple[object, ...]]]
     return [(*row[:-1], json.loads(row[-1])) for row in rows], sessions
 
 
-class TestSqliteStore(StoreContract, IoContract):
+class TestSqliteStore(SqlContract):
     @pytest.fixture
     def url(self, sqlite_url: str) -> str:
         return sqlite_url

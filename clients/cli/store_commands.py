@@ -24,6 +24,7 @@ from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.report import belief_report
 from showme.service.sessions.checks import CONTROL
 from showme.service.sessions.learners import load_learner
+from showme.service.sessions.policy_file import shipped_policies
 from showme.service.sessions.writers import refuse_if_served
 from showme.service.store import open_store, resolve_db_url, upgrade_database
 from showme.service.store.jsonl import import_jsonl, parse_jsonl, record_to_line
@@ -224,7 +225,7 @@ def cmd_replay(args: argparse.Namespace) -> int:
         streams.setdefault(record.stream_id, []).append(decode_record(record))
     results = []
     for stream, events in streams.items():
-        divergence = check_log(events)
+        divergence = check_log(events, shipped_policies())
         results.append(
             {
                 "stream": stream,

@@ -23,14 +23,15 @@ threshold and its own turn cost, and two rules of how to check:
 
 The numbers (`Params`; all but the floor) are learned by direct policy search in
 simulation (`showme train-policy`, `clients/simulated/train_policy.py`) and ship in
-`learned_policy.json`.
+`learned_policy.json`, which the edge reads (`service/sessions/policy_file.py`) and hands
+in as `Params`: this module reads no file.
 `best` is the member of this family with prior_error 0.1, an infinite pseudo-count,
 threshold 0.01, turn cost 0.3, no floor and no grouping (`BEST`).
 
 The estimate is a posterior over error rates, not a count of contradictions: a teacher
 erring one answer in five contradicts themselves only where a question is asked twice, so
 a count would put such a teacher near 4 % and trust most the teacher it should trust
-least. A file written for a count is refused in one line (`read_params`). How the
+least. A file written for a count is refused in one line (`params_from_text`). How the
 numbers are trained: docs/design.md section 11.
 
 The decision is a pure function of the folded state, so replay draws the same questions.
@@ -41,18 +42,14 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import asdict, dataclass, fields
-from functools import cache
-from importlib import resources
-from pathlib import Path
 
 from showme.service.dialog.actions import Candidate
 from showme.service.dialog.evidence import error_posterior
-from showme.service.dialog.policies import TURN_COST, greedy
+from showme.service.dialog.policies import TURN_COST, Policy, greedy
 from showme.service.dialog.verification import ASSUMED_ERROR, VERIFY_VALUE, Doubt
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
 
-PARAMS_FILE = "learned_policy.json"
 #: The estimate never reaches certainty either way: a teacher is never taken for
 #: infallible, nor for a coin.
 ERROR_RANGE = (1e-4, 0.45)
@@ -116,15 +113,10 @@ def params_to_json(params: Params) -> dict[str, float]:
     return {k: round(v, 8) for k, v in asdict(params).items()}
 
 
-def read_params(path: Path | None = None) -> Params:
-    """The parameters of a policy file (the shipped one by default); a file of another
-    layout (linear weights over action slots, or counts of contradictions) is
-    refused in one line, not misread."""
-    name = str(path or PARAMS_FILE)
-    if path is None:
-        text = resources.files("showme.service.dialog").joinpath(PARAMS_FILE).read_text()
-    else:
-        text = path.read_text()
+def params_from_text(text: str, name: str) -> Params:
+    """The parameters of a policy file's text (`name` says which file in messages); a
+    file of another layout (linear weights over action slots, or counts of
+    contradictions) is refused in one line, not misread."""
     try:
         raw = json.loads(text)["params"]
         values = {k: float(raw[k]) for k in PARAM_NAMES}
@@ -141,10 +133,10 @@ def read_params(path: Path | None = None) -> Params:
     return Params(**values)
 
 
-@cache
-def shipped_params() -> Params:
-    return read_params()
+def learned_with(params: Params) -> Policy:
+    """The `learned` policy with these numbers, as the policy table holds it."""
 
+    def learned(state: LearnerState, rng: SeededDraws) -> Candidate | None:
+        return decide(state, params)
 
-def learned(state: LearnerState, rng: SeededDraws) -> Candidate | None:
-    return decide(state, shipped_params())
+    return learned

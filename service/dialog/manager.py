@@ -39,7 +39,7 @@ from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
 from showme.service.dialog.memo import DECIDED, PerQuestion
 from showme.service.dialog.nl import robot_says, teacher_says
-from showme.service.dialog.policies import policy_named
+from showme.service.dialog.policies import FIXED_POLICIES, Policy, policy_named
 from showme.service.dialog.verification import checks_several, is_grouped, outvoted
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.denotation import denote
@@ -97,18 +97,23 @@ def finish_reason(state: LearnerState) -> str:
     return "no question left is worth another turn"
 
 
-def decide_next_question(state: LearnerState) -> Question:
+def decide_next_question(state: LearnerState, policies: Mapping[str, Policy]) -> Question:
+    """The next question of the state's policy, found by its name in `policies` (the
+    table the edge built: `policies.policy_table`)."""
     if state.turn == 0:
         return Question(act=Start())
     max_turns = int(state.params.get("max_turns", DEFAULT_MAX_TURNS))
     if state.turn > max_turns:
         return Question(act=Finish())
-    return DECIDED.get(state, _policy_question)
+    policy = policy_named(state.policy, policies)
+    if policy is not FIXED_POLICIES.get(state.policy):  # not the policy `memo` knows by name
+        return _policy_question(state, policy)
+    return DECIDED.get(state, lambda s: _policy_question(s, policy))
 
 
-def _policy_question(state: LearnerState) -> Question:
+def _policy_question(state: LearnerState, policy: Policy) -> Question:
     """The policy's question (decided once per knowledge for some policies: `memo`)."""
-    candidate = policy_named(state.policy)(state, policy_rng(state))
+    candidate = policy(state, policy_rng(state))
     if candidate is None:
         return Question(act=Finish())
     boards, claim = denote(state, candidate.act)

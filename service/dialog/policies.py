@@ -15,7 +15,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import replace
 
 from showme.schema.acts import RequestInfo, RequestNewWinCondition
@@ -156,21 +156,22 @@ def greedy(state: LearnerState, turn_cost: float, doubt: Doubt) -> Candidate | N
     return worth
 
 
-def learned(state: LearnerState, rng: SeededDraws) -> Candidate | None:
-    """`learned_policy.learned`, imported on first use: that module builds on `best`'s."""
-    from showme.service.dialog.learned_policy import learned as decide
-
-    return decide(state, rng)
-
-
-POLICIES: dict[str, Policy] = {
+FIXED_POLICIES: dict[str, Policy] = {
     "scripted": scripted,
     "semi-random": semi_random,
     "visual": visual,
     "best": best,
     "play": from_play,
-    "learned": learned,
 }
+"""The policies that need nothing but the state; `learned` needs its numbers too."""
+POLICIES: tuple[str, ...] = (*FIXED_POLICIES, "learned")
+"""Every policy's name, as a session names it."""
+
+
+def policy_table(learned: Policy) -> dict[str, Policy]:
+    """Every policy by name, `learned` as given (`learned_policy.learned_with` of the
+    numbers the edge read from the policy file)."""
+    return {**FIXED_POLICIES, "learned": learned}
 
 
 class UnknownPolicyError(ValueError):
@@ -181,9 +182,9 @@ class PolicyCannotRunError(ValueError):
     """A policy asked to run a game it cannot: the message says which step and why."""
 
 
-def policy_named(name: str) -> Policy:
+def policy_named(name: str, table: Mapping[str, Policy]) -> Policy:
     try:
-        return POLICIES[name]
+        return table[name]
     except KeyError:
-        choices = ", ".join(POLICIES)
+        choices = ", ".join(table)
         raise UnknownPolicyError(f"unknown policy {name!r}: choose one of {choices}") from None

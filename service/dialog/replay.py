@@ -9,7 +9,7 @@ session, the turn, what the log expected and what the code gave.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -26,6 +26,7 @@ from showme.schema.events import (
 )
 from showme.schema.notation import format_board, parse_board
 from showme.service.dialog.manager import decide_answer, decide_next_question
+from showme.service.dialog.policies import Policy
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.play.decide import robot_move
 from showme.service.play.position import MoveRules
@@ -86,8 +87,10 @@ def field_differences(expected: Any, got: Any, path: str = "") -> list[FieldDiff
     return [] if expected == got else [FieldDifference(path or "(value)", expected, got)]
 
 
-def _check_question(state: LearnerState, exchange: TurnExchanged) -> Divergence | None:
-    asked = decide_next_question(state)
+def _check_question(
+    state: LearnerState, exchange: TurnExchanged, policies: Mapping[str, Policy]
+) -> Divergence | None:
+    asked = decide_next_question(state, policies)
     recorded: RobotAct = exchange.agent.act  # type: ignore[assignment]
     if asked.act != recorded:
         return Divergence(
@@ -211,8 +214,9 @@ def _check_move(state: LearnerState, event: MovePlayed) -> Divergence | None:
     )
 
 
-def check_log(events: Sequence[Event]) -> Divergence | None:
-    """None when the current code reproduces the log exactly; else the first difference."""
+def check_log(events: Sequence[Event], policies: Mapping[str, Policy]) -> Divergence | None:
+    """None when the current code reproduces the log exactly; else the first difference.
+    `policies`: the table the log's sessions name their policies in (the edge's)."""
     state = LearnerState()
     index = 0
     while index < len(events):
@@ -227,7 +231,7 @@ def check_log(events: Sequence[Event]) -> Divergence | None:
         while end < len(events) and isinstance(events[end], _CONSEQUENCES):
             end += 1
         consequences = list(events[index + 1 : end])
-        divergence = _check_question(state, event) or _check_consequences(
+        divergence = _check_question(state, event, policies) or _check_consequences(
             state, event, consequences
         )
         if divergence:

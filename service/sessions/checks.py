@@ -21,6 +21,7 @@ from showme.schema.wire import ErrorReply, PlayMove, SessionParams, StartSession
 from showme.service.dialog.policies import UnknownPolicyError, policy_named
 from showme.service.play.position import Move, MoveRules, Position
 from showme.service.sessions.games import AnyGame, GameNames
+from showme.service.sessions.policy_file import shipped_policies
 
 ANY_GAME = AnyGame()
 
@@ -96,7 +97,7 @@ def start_refusal(m: StartSession, games: GameNames = ANY_GAME) -> ErrorReply | 
         return refusal
     try:
         game_spec(games.resolve(m.game))
-        policy_named(m.policy)
+        policy_named(m.policy, shipped_policies())
     except (UnknownGameError, GameFileError) as error:
         return ErrorReply(code="unknown_game", message=str(error))
     except UnknownPolicyError as error:

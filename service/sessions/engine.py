@@ -60,6 +60,7 @@ from showme.service.sessions.games import GameNames
 from showme.service.sessions.games_hosted import HostedGames, RobotMoves
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.live import REASONS, Live, info_of_row
+from showme.service.sessions.policy_file import shipped_policies
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
 from showme.service.sessions.questions import RobotView, ask_for
 from showme.service.store import EventStore
@@ -161,7 +162,7 @@ class SessionEngine:
         if state.session_id != session_id or state.status not in ("running", "paused"):
             return None
         game_spec(state.game)
-        policy_named(state.policy)
+        policy_named(state.policy, shipped_policies())
         live = self.live[session_id] = Live(state)
         if state.status == "running":
             reason = "resumed after an interruption"
@@ -224,7 +225,7 @@ class SessionEngine:
     def prepare(self, live: Live) -> None:
         """Decide the next question and publish it; a robot that is away pauses instead."""
         started = self.clock()
-        question = decide_next_question(live.state)
+        question = decide_next_question(live.state, shipped_policies())
         live.decide_ms = (self.clock() - started) * 1e3
         try:
             live.ask = ask_for(live.state, question, self.view())

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from showme.schema.events import SessionResumed
 from showme.service.dialog.replay import check_log
+from showme.service.sessions.policy_file import shipped_policies
 from showme.service.store import open_store
 
 TEACH = [
@@ -79,7 +80,7 @@ def test_killed_teacher_sessions_lose_nothing_and_resume(tmp_path: Path) -> None
         kills += 1
         events = _stream(db)
         assert events[: len(before)] == before, "a committed event was lost"
-        assert check_log(events) is None, "a half exchange was committed"
+        assert check_log(events, shipped_policies()) is None, "a half exchange was committed"
         before = events
     assert kills >= 3
     done = subprocess.run([*TEACH, "--db", str(db)], capture_output=True, text=True, timeout=120)
@@ -87,7 +88,7 @@ def test_killed_teacher_sessions_lose_nothing_and_resume(tmp_path: Path) -> None
     assert json.loads(done.stdout)["turns"][-1]["agent"]["act"] == "Finish"
     events = _stream(db)
     assert events[: len(before)] == before
-    assert check_log(events) is None
+    assert check_log(events, shipped_policies()) is None
     assert any(isinstance(e, SessionResumed) for e in events)
 
 
@@ -143,7 +144,7 @@ def test_two_writers_on_one_learner_the_later_always_loses(tmp_path: Path) -> No
             assert len(second.stderr.strip().splitlines()) == 1
             events = _stream(db)
             assert sum(isinstance(e, SessionResumed) for e in events) == 0  # never taken over
-            assert check_log(events) is None
+            assert check_log(events, shipped_policies()) is None
 
 
 def test_two_teachers_on_one_learner_one_gets_a_clear_conflict(tmp_path: Path) -> None:
@@ -156,4 +157,5 @@ def test_two_teachers_on_one_learner_one_gets_a_clear_conflict(tmp_path: Path) -
     assert codes == [0, 2], errors
     message = next(e for e in errors if e.strip())
     assert "kim" in message and len(message.strip().splitlines()) == 1
-    assert check_log(_stream(db)) is None  # _stream checks the versions are contiguous
+    # _stream checks the versions are contiguous
+    assert check_log(_stream(db), shipped_policies()) is None

@@ -26,17 +26,11 @@ from showme.schema.events import BeliefValue, TurnExchanged
 from showme.schema.game import builtin_games
 from showme.service.dialog.actions import Candidate, prior_of
 from showme.service.dialog.evidence import error_posterior
-from showme.service.dialog.learned_policy import (
-    BEST,
-    Params,
-    PolicyFileError,
-    decide,
-    read_params,
-    shipped_params,
-)
+from showme.service.dialog.learned_policy import BEST, Params, PolicyFileError, decide
 from showme.service.dialog.observation import GLOBAL_FEATURES, OBS_SIZE, SLOT_FEATURES, SLOTS
 from showme.service.dialog.verification import verification
 from showme.service.knowledge.learner import LearnerState
+from showme.service.sessions.policy_file import read_params, shipped_params
 
 
 def best_slot(vector: Sequence[float]) -> int:

@@ -13,7 +13,13 @@ from showme.schema.acts import Question
 from showme.schema.events import TurnExchanged
 from showme.service.dialog.manager import _policy_question
 from showme.service.dialog.memo import DecidedQuestions, knowledge_key
+from showme.service.dialog.policies import FIXED_POLICIES, policy_named
 from showme.service.knowledge.learner import LearnerState, evolve
+
+
+def _decided(state: LearnerState) -> Question:
+    """The question the state's policy decides now, never kept."""
+    return _policy_question(state, policy_named(state.policy, FIXED_POLICIES))
 
 
 def _states_before_each_question(game: str, seed: int, noise: float) -> list[LearnerState]:
@@ -34,12 +40,12 @@ def test_a_kept_question_is_the_one_decided_now(game: str, noise: float) -> None
     memo = DecidedQuestions()
     for seed in range(4):
         for state in _states_before_each_question(game, seed, noise):
-            kept = memo.get(state, _policy_question)
-            assert kept == _policy_question(state)
+            kept = memo.get(state, _decided)
+            assert kept == _decided(state)
             # the same knowledge in another session of another learner: the same question
             other = replace(state, learner="other", session_id="x", seed=seed + 99, version=7)
             assert knowledge_key(other) == knowledge_key(state)
-            assert memo.get(other, _policy_question) is kept
+            assert memo.get(other, _decided) is kept
 
 
 def test_other_knowledge_is_another_key() -> None:
@@ -57,7 +63,7 @@ def test_policies_that_draw_are_never_kept_and_the_memory_is_bounded() -> None:
 
     def decide(state: LearnerState) -> Question:
         calls.append(state)
-        return _policy_question(state)
+        return _decided(state)
 
     states = _states_before_each_question("connect4", 2, 0.0)
     memo = DecidedQuestions(size=2)
@@ -117,11 +123,12 @@ def test_kept_verdicts_and_words_are_the_ones_worked_out_now(game: str) -> None:
     sessions of several learners (kept questions among them)."""
     from showme.clients.simulated.teacher import SimulatedTeacher, true_answer
     from showme.service.dialog.manager import _spoken_robot, decide_next_question, spoken_question
+    from showme.service.sessions.policy_file import shipped_policies
 
     judged = 0
     for seed in range(3):
         for state in _states_before_each_question(game, seed, 0.0):
-            question = decide_next_question(state)
+            question = decide_next_question(state, shipped_policies())
             assert spoken_question(state, question) == _spoken_robot(state, question.act)
             if question.act.type not in ("RequestInfo", "RequestOtherPlayer"):
                 continue

@@ -18,6 +18,7 @@ from showme.schema.board import Board
 from showme.schema.functions import Permute
 from showme.schema.game import GameSpec, game_spec
 from showme.service.dialog.manager import decide_next_question
+from showme.service.dialog.policies import FIXED_POLICIES
 from showme.service.knowledge.learner import LearnerState, replay
 
 
@@ -38,7 +39,7 @@ def _order_question(game: str, seed: int = 1) -> tuple[LearnerState, Question]:
         state = replay(events[:end])
         if state.status != "running" or not state.rules:
             continue
-        question = decide_next_question(state)
+        question = decide_next_question(state, FIXED_POLICIES)
         act = question.act
         if isinstance(act, RequestInfo) and any(isinstance(f, Permute) for f in act.functions):
             return state, question

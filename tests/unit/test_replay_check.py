@@ -3,6 +3,7 @@ from showme.schema.events import BeliefUpdated, BeliefValue, TurnExchanged
 from showme.service.dialog.replay import check_log
 from showme.service.knowledge.learner import replay
 from showme.service.knowledge.snapshot import state_from_json, state_to_json
+from showme.service.sessions.policy_file import shipped_policies
 
 
 def test_a_fresh_log_replays_without_divergence() -> None:
@@ -13,7 +14,7 @@ def test_a_fresh_log_replays_without_divergence() -> None:
     ]:
         script = PAPER_DEMONSTRATIONS if policy == "scripted" else ()
         result = run_session(game, policy, 5, script=script)
-        assert check_log(result.events) is None
+        assert check_log(result.events, shipped_policies()) is None
 
 
 def test_a_changed_question_is_the_first_divergence() -> None:
@@ -23,7 +24,7 @@ def test_a_changed_question_is_the_first_divergence() -> None:
     assert isinstance(exchange, TurnExchanged)
     swapped = exchange.agent.model_copy(update={"act": events[1].agent.act})  # type: ignore[union-attr]
     events[index] = exchange.model_copy(update={"agent": swapped})
-    divergence = check_log(events)
+    divergence = check_log(events, shipped_policies())
     assert divergence is not None and divergence.turn == 3
     assert "Translate(All)" in divergence.got
 
@@ -38,7 +39,7 @@ def test_a_tampered_belief_is_caught() -> None:
     event = events[index]
     assert isinstance(event, BeliefUpdated)
     events[index] = event.model_copy(update={"after": BeliefValue(p=0.25, confidence=1.0, yes=1)})
-    divergence = check_log(events)
+    divergence = check_log(events, shipped_policies())
     assert divergence is not None and "translate[All]" in divergence.expected
 
 

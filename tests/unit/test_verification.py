@@ -17,8 +17,9 @@ from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.acts import Question, RequestInfo
 from showme.schema.board import board_problems
 from showme.schema.game import game_spec
-from showme.service.dialog.policies import POLICIES, TURN_COST, greedy
+from showme.service.dialog.policies import TURN_COST, greedy
 from showme.service.dialog.verification import Doubt, verification
+from showme.service.sessions.policy_file import shipped_policies
 
 
 class LiesOnce(SimulatedTeacher):
@@ -95,7 +96,7 @@ def _grouping(state, rng):  # type: ignore[no-untyped-def]
 
 @pytest.fixture
 def grouping(monkeypatch: pytest.MonkeyPatch) -> str:
-    monkeypatch.setitem(POLICIES, "grouping", _grouping)
+    monkeypatch.setitem(shipped_policies(), "grouping", _grouping)
     return "grouping"
 
 

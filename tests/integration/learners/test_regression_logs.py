@@ -10,6 +10,7 @@ import pytest
 from regressions import CASES
 
 from showme.service.dialog.replay import check_log
+from showme.service.sessions.policy_file import shipped_policies
 from showme.service.store import open_store
 from showme.service.store.jsonl import import_jsonl, parse_jsonl
 from showme.service.store.rows import decode_record
@@ -22,7 +23,7 @@ def test_recorded_log_replays_exactly(case: str) -> None:
     path = DATA / f"{case}.jsonl"
     records = parse_jsonl(path.read_text().splitlines(), str(path))
     events = [decode_record(r) for r in records]
-    divergence = check_log(events)
+    divergence = check_log(events, shipped_policies())
     assert divergence is None, f"{path.name}: {divergence}"
 
 

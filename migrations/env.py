@@ -1,14 +1,18 @@
-"""Alembic's environment: migrate the connection handed in, or one made from the URL."""
+"""Alembic's environment: migrate the connection handed in, or one made from the URL.
+
+The tables to compare with (`target_metadata`, for autogenerating a revision) are handed
+in too (`alembic_config(metadata=...)`, with `service/store/tables.py`'s), so that the
+migrations never import the store that runs them.
+"""
 
 from __future__ import annotations
 
 from alembic import context
 from sqlalchemy import Connection, create_engine
 
-from showme.service.store.tables import metadata
-
 
 def _migrate(connection: Connection) -> None:
+    metadata = context.config.attributes.get("target_metadata")
     context.configure(connection=connection, target_metadata=metadata, render_as_batch=True)
     with context.begin_transaction():
         context.run_migrations()

@@ -26,11 +26,11 @@ from pathlib import Path
 from typing import Any
 
 from showme.bus import Bus, BusError, wait_alive, zenoh_config
-from showme.clients.cli.stack import endpoint, free_port
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.wire import ListSessions, StartGame, StartSession, decode
 from showme.service.sessions.ports import CountingSessionIds
 from showme.service.store import open_store
+from showme.stack import endpoint, free_port
 
 WAIT_S = 120.0
 

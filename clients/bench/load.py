@@ -28,8 +28,8 @@ from typing import Any
 
 from showme.bus import Bus, BusError, wait_alive, zenoh_config
 from showme.clients.bench.memory import rss_mib
-from showme.clients.cli.stack import Stack, running_stack, showme_cmd
 from showme.schema.wire import GetPending, ListSessions, SessionList
+from showme.stack import Stack, running_stack, showme_cmd
 
 WORK_STEPS = ("observe_ms", "decide_ms", "commit_ms", "next_question_ms", "publish_ms")
 PEER_CONFIG = '{ mode: "peer", listen: { endpoints: ["tcp/127.0.0.1:0"] }, ' + (

@@ -14,7 +14,6 @@ from pathlib import Path
 from rich.progress import Progress
 
 from showme.bus import Bus, wait_alive, zenoh_config
-from showme.clients.cli.stack import running_stack
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import CONNECT4
 from showme.schema.wire import (
@@ -24,6 +23,7 @@ from showme.schema.wire import (
     SessionInfo,
     StartSession,
 )
+from showme.stack import running_stack
 
 
 def rss_mib(pid: int) -> float:

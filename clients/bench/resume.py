@@ -16,10 +16,10 @@ import time
 from typing import Any
 
 from showme.bus import Bus, zenoh_config
-from showme.clients.cli.stack import endpoint, free_port
 from showme.schema.wire import SessionInfo, StartSession
 from showme.service.daemon.dialogd import bootstrap
 from showme.service.store import open_store
+from showme.stack import endpoint, free_port
 
 REPEATS = 5
 

@@ -20,11 +20,11 @@ from rich.console import Console
 from rich.progress import Progress
 
 from showme.bus import Bus, wait_alive, zenoh_config
-from showme.clients.cli.stack import running_stack, showme_cmd
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.clients.teachers.link import TeacherLink
 from showme.schema.game import CONNECT4
 from showme.schema.wire import Observe, Observed, StartSession
+from showme.stack import running_stack, showme_cmd
 
 
 def _round_trips(

@@ -20,7 +20,7 @@ import urllib.request
 from typing import Any
 
 from showme.clients.bench.web_page import PageTeacher, browser, start_session
-from showme.clients.cli.stack import free_port, running_stack, showme_cmd
+from showme.stack import free_port, running_stack, showme_cmd
 
 WAIT_S = 120.0
 

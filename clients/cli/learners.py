@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 
-from showme.clients.presentation.session_report import SessionResult
+from showme.clients.simulated.result import SessionResult
 from showme.clients.simulated.sessions import run_session
 from showme.service.sessions.ports import RandomSessionIds
 from showme.service.sessions.writers import LearnerLease

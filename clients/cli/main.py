@@ -400,7 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
     from showme.clients.web.command import register as register_web
 
     register_web(sub)
-    from showme.clients.plots.command import register as register_plot
+    from showme.clients.cli.plot_commands import register as register_plot
 
     register_plot(sub)
     from showme.clients.study.command import register as register_study

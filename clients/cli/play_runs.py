@@ -128,9 +128,9 @@ def _at_the_robot(
 ) -> int:
     """The games on robotd's board: robotd (PyBullet Baxter, camera) as its own process."""
     from showme.bus import Bus, wait_alive, zenoh_config
-    from showme.clients.cli.stack import running_stack
     from showme.clients.teachers.robot_table import BoardMismatch, RobotTable
     from showme.service.daemon.robot_remote import RemoteRobot
+    from showme.stack import running_stack
 
     with running_stack(dialogd_args=["--db", "memory:"]) as stack:
         bus = Bus.open(zenoh_config(connect=[stack.endpoint]))

@@ -18,8 +18,8 @@ from showme.bus import (
     wait_alive,
 )
 from showme.clients.cli.router import add_router_command
-from showme.clients.cli.stack import running_stack, showme_cmd
-from showme.clients.presentation.session_report import SessionResult, print_session
+from showme.clients.presentation.session_report import print_session
+from showme.clients.simulated.result import SessionResult
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
 from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
 from showme.clients.teachers.dialogd_calls import (
@@ -35,6 +35,7 @@ from showme.schema.game import builtin_games, game_path, game_spec
 from showme.schema.ports import Teacher
 from showme.schema.wire import AskQuestion, SessionParams, StartSession
 from showme.service.knowledge.learner import replay
+from showme.stack import running_stack, showme_cmd
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
 

@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -13,26 +12,11 @@ from rich.console import Console
 from showme.clients.presentation.display import belief_table, knowledge_summary, print_transcript
 from showme.clients.presentation.pictures import tree_svg
 from showme.clients.simulated.measure import knowledge_report
-from showme.schema.events import DemonstrationObserved, Event, SpokenAct, TurnExchanged
+from showme.clients.simulated.result import SessionResult
+from showme.schema.events import DemonstrationObserved, SpokenAct
 from showme.schema.game import game_spec
-from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.report import belief_report, empty_vector
 from showme.service.knowledge.tree import knowledge_tree, tree_text
-
-
-@dataclass
-class SessionResult:
-    state: LearnerState
-    events: list[Event] = field(default_factory=list)
-
-    @property
-    def exchanges(self) -> list[TurnExchanged]:
-        return [e for e in self.events if isinstance(e, TurnExchanged)]
-
-    @property
-    def question_turns(self) -> int:
-        """Question exchanges: every exchange but Start and Finish."""
-        return sum(1 for e in self.exchanges if e.agent.act.type not in ("Start", "Finish"))
 
 
 def spoken_side(spoken: SpokenAct) -> dict[str, str]:

@@ -16,7 +16,6 @@ from typing import Any, TypeVar
 import pytest
 
 from showme.bus import Bus, zenoh_config
-from showme.clients.cli.stack import Stack, dialogd_cmd, free_port, robotd_cmd, showme_cmd
 from showme.clients.simulated.games import RecordedPlay
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.game import CONNECT4
@@ -25,6 +24,7 @@ from showme.service.play.players import RandomPlayer
 from showme.service.play.position import MoveRules
 from showme.service.sessions.learners import load_learner
 from showme.service.store import open_store
+from showme.stack import Stack, dialogd_cmd, free_port, robotd_cmd, showme_cmd
 
 T = TypeVar("T")
 WAIT_S = 20.0

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from showme.clients.cli.stack import showme_cmd
+from showme.stack import showme_cmd
 
 COMMANDS = {
     "dialogd": [sys.executable, "-m", "showme.service.daemon.dialogd", "--db", "memory:"],

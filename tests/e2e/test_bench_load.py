@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import subprocess
 
-from showme.clients.cli.stack import showme_cmd
+from showme.stack import showme_cmd
 
 TEACHERS = 3
 

@@ -19,9 +19,9 @@ from conftest import Processes, export_and_replay, until
 
 from showme.bus import Bus, wait_alive
 from showme.clients.bench.load import established_sockets
-from showme.clients.cli.stack import showme_cmd
 from showme.schema.events import SessionFinished, SessionStarted
 from showme.schema.wire import ReadStream, StreamEvents
+from showme.stack import showme_cmd
 
 TEACHERS = 3
 

@@ -26,7 +26,6 @@ from deployment import (
 )
 
 from showme.bus import Bus, wait_alive, zenoh_config
-from showme.clients.cli.stack import showme_cmd
 from showme.clients.web.answering import Refused
 from showme.clients.web.bridge import WebBridge
 from showme.schema.keys import Keys
@@ -35,6 +34,7 @@ from showme.schema.wire import (
     Place,
     Reset,
 )
+from showme.stack import showme_cmd
 
 
 @NEEDS_OPENSSL

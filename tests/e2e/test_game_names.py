@@ -15,10 +15,10 @@ import pexpect
 from conftest import Processes
 
 from showme.bus import Bus, wait_alive
-from showme.clients.cli.stack import showme_cmd
 from showme.schema.events import GameStarted, MovePlayed
 from showme.schema.wire import ErrorReply, ReadStream, SessionInfo, StreamEvents, decode
 from showme.service.store import open_store
+from showme.stack import showme_cmd
 
 GAME = """
 name = "three-straight"

@@ -9,8 +9,8 @@ from pathlib import Path
 from conftest import Processes
 
 from showme.bus import Bus, wait_alive
-from showme.clients.cli.stack import dialogd_cmd, showme_cmd
 from showme.service.store import open_store
+from showme.stack import dialogd_cmd, showme_cmd
 
 
 def _one_line_refusal(cmd: list[str]) -> str:

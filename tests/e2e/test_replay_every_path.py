@@ -12,7 +12,7 @@ from pathlib import Path
 
 from conftest import export_and_replay
 
-from showme.clients.cli.stack import showme_cmd
+from showme.stack import showme_cmd
 
 
 def test_a_session_taught_through_the_daemons_and_the_camera_replays(tmp_path: Path) -> None:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pexpect
 
-from showme.clients.cli.stack import showme_cmd
+from showme.stack import showme_cmd
 
 DEMO, CONFIRM = "demo > ", r"Is that the win you mean\? \(yes / no\) > "
 

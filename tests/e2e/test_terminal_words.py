@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pexpect
 
-from showme.clients.cli.stack import free_port, showme_cmd
+from showme.stack import free_port, showme_cmd
 
 ENV = {"NO_COLOR": "1", "TERM": "dumb"}
 

@@ -29,11 +29,11 @@ from showme.clients.bench.web_page import (
     start_session,
     wait_for_question,
 )
-from showme.clients.cli.stack import free_port, robotd_cmd, showme_cmd
 from showme.clients.simulated.measure import knowledge_report
 from showme.schema.game import game_spec
 from showme.schema.wire import GetPending, PendingQuestion, ReadStream, StreamEvents
 from showme.service.knowledge.learner import replay
+from showme.stack import free_port, robotd_cmd, showme_cmd
 
 STEP_MS = 60_000
 

@@ -8,7 +8,6 @@ import subprocess
 from conftest import Processes, until
 
 from showme.bus import Bus, wait_alive
-from showme.clients.cli.stack import showme_cmd
 from showme.clients.presentation.session_report import describe
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.acts import TeacherStart
@@ -24,6 +23,7 @@ from showme.schema.wire import (
     StreamEvents,
     decode,
 )
+from showme.stack import showme_cmd
 
 
 def _events(bus: Bus, learner: str) -> tuple[object, ...]:

@@ -8,7 +8,6 @@ from __future__ import annotations
 import pytest
 
 from showme.bus import Bus, wait_alive, zenoh_config
-from showme.clients.cli.stack import running_stack
 from showme.clients.simulated.games import RecordedPlay
 from showme.clients.simulated.sessions import run_session
 from showme.clients.teachers.robot_table import RobotTable
@@ -19,6 +18,7 @@ from showme.service.daemon.robot_remote import RemoteRobot
 from showme.service.play.players import RandomPlayer
 from showme.service.play.position import MoveRules
 from showme.service.store.memory import InMemoryEventStore
+from showme.stack import running_stack
 
 
 def _replayed_tops(moves: list[int]) -> dict[int, str]:

@@ -1,7 +1,9 @@
 """Start the daemons as separate processes on loopback, and stop them cleanly.
 
 `showme demo` and `showme teach` use this when nothing is running yet: dialogd listens on
-a free loopback port, the others connect to it, multicast scouting stays off.
+a free loopback port, the others connect to it, multicast scouting stays off. It sits
+in the top `showme` package, beside `bus.py`, because the command line and the benchmarks
+both start the stack, and the benchmarks must not import the command line that runs them.
 """
 
 from __future__ import annotations

@@ -12,6 +12,7 @@ from rich.text import Text
 
 from showme.schema.board import Board
 from showme.schema.game import GameSpec
+from showme.service.kinds.registry import meaning
 
 _COLOURS = {
     "Y": "bold yellow",
@@ -107,20 +108,6 @@ def compact_beliefs(rules: list[dict[str, Any]]) -> str:
     return ", ".join(parts) or "(nothing yet)"
 
 
-#: What a belief position means when it is believed (eq. 1's vectors, in words).
-MEANINGS = {
-    ("property", "quantity"): "every one of its pieces is needed",
-    ("property", "pattern"): "the shape matters",
-    ("property", "longer"): "a longer line wins too",
-    ("property", "shared"): "another shared feature wins too",
-    ("property", "as_before"): "features count as in the first rule",
-    ("permute", "any_order"): "any order wins",
-    ("translate", "All"): "wins anywhere it fits",
-    ("rotate", "All"): "wins turned to any angle that fits",
-    ("other_player", "no_effect"): "the other player's pieces elsewhere do not spoil it",
-}
-
-
 def belief_meaning(component: str, vector: dict[str, float]) -> str:
     """A component's vector in words: what is believed (p >= 0.5), or that nothing is."""
     if component == "coordinate":
@@ -132,12 +119,7 @@ def belief_meaning(component: str, vector: dict[str, float]) -> str:
         return "not so: " + ", ".join(k for k in vector if k != "None")
     words = []
     for position in held:
-        meaning = MEANINGS.get((component, position))
-        if meaning is None and component == "translate":
-            meaning = f"wins moved by {position} (rows, columns)"
-        if meaning is None and component == "rotate":
-            meaning = f"wins turned {position} degrees"
-        words.append(meaning or f"{component} {position}")
+        words.append(meaning(component, position) or f"{component} {position}")
     return "; ".join(words)
 
 

@@ -16,40 +16,23 @@ from itertools import combinations
 
 from showme.schema.acts import RequestInfo, RequestNewWinCondition, RequestOtherPlayer, RobotAct
 from showme.schema.events import BeliefValue
-from showme.schema.functions import (
-    ANGLES,
-    AddPiece,
-    Function,
-    Permute,
-    RemovePiece,
-    ReplacePieces,
-    Rotate,
-    Translate,
-    WinProperty,
-)
-from showme.service.knowledge.beliefs import believed, resolved
-from showme.service.knowledge.denotation import FREE_FEATURES, denote, free_features_of
-from showme.service.knowledge.extension import Moves, closure
-from showme.service.knowledge.geometry import Pattern, offsets, rotate
+from showme.schema.functions import Function
+from showme.service.kinds.add_piece import ANYWHERE
+from showme.service.kinds.base import Effect
+from showme.service.kinds.registry import kind_of, kinds, prior_family
+from showme.service.knowledge.beliefs import resolved
+from showme.service.knowledge.denotation import denote, free_features_of, pictures
+from showme.service.knowledge.geometry import Pattern
 from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.rules import GAME_LEVEL, Recognised, Rule
 from showme.service.knowledge.showing import shows_a_board
 
-#: How far one concrete confirmation moves the general belief (visual induction): two
-#: agreeing boards are needed before the robot generalises.
-INDUCTION = 0.35
-SINGLE_BOARD = 0.6
-#: The functions every turn weighs, built (validated) once: they are values.
-PERMUTE, TRANSLATE, ROTATE, ADD_PIECE = Permute(), Translate(), Rotate(), AddPiece()
+#: The function every compound with the other player's piece adds, built once: a value.
+ADD_PIECE = ANYWHERE
+#: Where the compounds stand among the verbal questions: after every single one.
+COMPOUNDS = 1000
 
-
-@dataclass(frozen=True)
-class Effect:
-    rule: int
-    component: str
-    position: str
-    weight: float = 1.0
-    sign: int = 1  # +1: a yes raises the position; -1: a yes lowers it
+__all__ = ["Candidate", "Effect"]
 
 
 @dataclass(frozen=True)
@@ -61,20 +44,7 @@ class Candidate:
 
 
 def _component(f: Function) -> tuple[str, str]:
-    if isinstance(f, Translate):
-        return "translate", "All" if f.offset is None else f"{f.offset[0]},{f.offset[1]}"
-    if isinstance(f, Rotate):
-        return "rotate", "All" if f.angle is None else str(f.angle)
-    if isinstance(f, Permute):
-        return "permute", "any_order"
-    if isinstance(f, AddPiece):
-        return "other_player", "no_effect"
-    if isinstance(f, RemovePiece):
-        return "property", "quantity"
-    if isinstance(f, ReplacePieces):
-        return "property", f"{f.feature}:either"
-    assert isinstance(f, WinProperty)
-    return "property", f.feature
+    return kind_of(f).key(f)
 
 
 def effects_of(state: LearnerState, act: RobotAct) -> tuple[Effect, ...]:
@@ -86,40 +56,24 @@ def effects_of(state: LearnerState, act: RobotAct) -> tuple[Effect, ...]:
         return ()
     if not act.visual:
         return tuple(Effect(act.rule, *_component(f)) for f in act.functions)
-    f = act.functions[0]
-    if len(act.functions) > 1 or isinstance(f, WinProperty | ReplacePieces):
+    if pictures(act):
         return _pictured_effects(state, act)
-    if isinstance(f, Translate):
-        return (Effect(act.rule, *_component(f)), Effect(act.rule, "translate", "All", INDUCTION))
-    if isinstance(f, Rotate):
-        return (Effect(act.rule, *_component(f)), Effect(act.rule, "rotate", "All", INDUCTION))
-    if isinstance(f, RemovePiece):
-        return (Effect(act.rule, "property", "quantity", SINGLE_BOARD, sign=-1),)
-    return (Effect(act.rule, "other_player", "no_effect", SINGLE_BOARD),)
+    f = act.functions[0]
+    return kind_of(f).visual_effects(f, act.rule)
 
 
 def _pictured_effects(state: LearnerState, act: RequestInfo) -> tuple[Effect, ...]:
     """A picture that checks beliefs (`verification`): "yes, that is a win" says yes to
     each, except to a free feature (a changed feature that still wins is a free one)."""
-    found: list[Effect] = []
-    for f in act.functions:
-        if isinstance(f, WinProperty) and f.feature == FREE_FEATURES:
-            free = sorted(free_features_of(state, act))
-            found += [Effect(act.rule, "property", name, sign=-1) for name in free]
-        elif isinstance(f, AddPiece):
-            found.append(Effect(act.rule, "other_player", "no_effect"))
-        else:
-            component, _ = _component(f)
-            position = "All" if component in ("translate", "rotate") else _component(f)[1]
-            found.append(Effect(act.rule, component, position))
-    return tuple(found)
+    free = free_features_of(state, act)
+    return tuple(e for f in act.functions for e in kind_of(f).picture_effects(f, act.rule, free))
 
 
 def prior_of(state: LearnerState, component: str, position: str) -> float:
     """What the robot expects before it asks (`GameSpec.priors`, by function family)."""
     named = ("quantity", "pattern", "longer")
     family = {"property": position if position in named else "feature"}.get(component, component)
-    return state.spec.prior(family)
+    return state.spec.prior(prior_family(component) or family)
 
 
 def doubtful(state: LearnerState, key: tuple[str, str], value: BeliefValue | None) -> bool:
@@ -185,11 +139,11 @@ def _shows_something_new(state: LearnerState, rule: Rule, functions: tuple[Funct
     about the order of placing the very same board). A compound with AddPiece shows
     something when its shift does and the other player has somewhere to play, which spares
     building every one of its boards just to ask whether there are any."""
-    shifts = tuple(f for f in functions if not isinstance(f, AddPiece))
+    shifts = tuple(f for f in functions if not kind_of(f).adds_other_piece)
     if len(shifts) < len(functions) and shifts:
         other = _other_player(rule.player, rule.id)
         return _shows_something_new(state, rule, shifts) and bool(denote(state, other)[0])
-    permute_alone = len(functions) == 1 and isinstance(functions[0], Permute)
+    permute_alone = len(functions) == 1 and kind_of(functions[0]).about_the_base
     act = _request(rule.player, rule.id, functions)
     return shows_a_board(state, act, other_than_base=not permute_alone)
 
@@ -204,65 +158,13 @@ def _generalising(state: LearnerState, rule: Rule) -> tuple[Function, ...]:
 @lru_cache(maxsize=1 << 12)
 def _shift_functions(base: Pattern, rows: int, cols: int) -> tuple[Function, ...]:
     """`_generalising` of a base, which is all it depends on: asked every turn, worked out
-    once per demonstration."""
-    found: list[Function] = [PERMUTE]
-    moved = closure(base, Moves(translate_all=True), rows, cols)
-    turns = any(rotate(m, a, rows, cols) for m in moved for a in ANGLES)
-    if turns or len(moved) > 1:
-        found.append(TRANSLATE)
-    if turns:
-        found.append(ROTATE)
-    return tuple(found)
-
-
-@lru_cache(maxsize=256)
-def _win_property(feature: str) -> WinProperty:
-    return WinProperty(feature=feature)
-
-
-@lru_cache(maxsize=256)
-def _replace_pieces(feature: str) -> ReplacePieces:
-    return ReplacePieces(feature=feature)
+    once per demonstration (each ShiftBoard kind says whether it can show something)."""
+    return tuple(f for kind in kinds() if (f := kind.generalising(base, rows, cols)) is not None)
 
 
 @lru_cache(maxsize=1 << 10)
 def _other_player(player: int, rule: int) -> RequestOtherPlayer:
     return RequestOtherPlayer(player=player, rule=rule)
-
-
-def _shared_relevant(state: LearnerState, rule: Rule) -> list[str]:
-    """Features that matter for this rule and that all its pieces share: the ones whose
-    other value is worth asking about."""
-    spec = state.spec
-    names = []
-    for feature in spec.piece_features():
-        index = spec.feature_index(feature.name)
-        shared = len({code[index] for _, code in rule.base.pieces}) == 1
-        if shared and believed(rule.belief("property", feature.name)):
-            names.append(feature.name)
-    return names
-
-
-def _one_feature_settled(state: LearnerState, rule: Rule) -> bool:
-    """Every feature of this rule is settled and exactly one of them matters: then it is
-    worth asking whether any other shared feature wins the same way (shared pieces only)."""
-    spec = state.spec
-    if spec.owner_feature is not None or rule.carries_features():
-        return False
-    values = [rule.belief("property", f.name) for f in spec.piece_features()]
-    return all(resolved(v) for v in values) and sum(believed(v) for v in values) == 1
-
-
-def _may_carry_features(state: LearnerState, rule: Rule) -> bool:
-    """A later rule may take the first rule's features in one question ("does that go
-    for this way to win too?") before any feature of its own is asked."""
-    features = state.spec.piece_features()
-    if rule.id == 1 or not features:
-        return False
-    first = state.rules[0]
-    return all(resolved(first.belief("property", f.name)) for f in features) and not any(
-        resolved(rule.belief("property", f.name)) for f in features
-    )
 
 
 @lru_cache(maxsize=256)
@@ -286,16 +188,11 @@ def verbal_candidates(state: LearnerState) -> list[Candidate]:
     other = _other_player(rule.player, rule.id)
     if is_open(state, rule, ("other_player", "no_effect")) and denote(state, other)[0]:
         found.append(Candidate(other, "other_player", effects_of(state, other)))
-    groups: list[tuple[Function, ...]] = [(f,) for f in shifts if not isinstance(f, Permute)]
-    groups.append((PERMUTE,))
-    groups += [(_win_property(name),) for name in state.spec.property_features]
-    groups += [(_replace_pieces(name),) for name in _shared_relevant(state, rule)]
-    if _one_feature_settled(state, rule):
-        groups.append((_win_property("shared"),))
-    if _may_carry_features(state, rule):
-        groups.append((_win_property("as_before"),))
-    groups += list(combinations(shifts, 2))
-    groups += [(ADD_PIECE, f) for f in shifts]
+    ranked = [group for kind in kinds() for group in kind.verbal(state, rule, shifts)]
+    # Table 5's compounds: two ShiftBoard functions, or the other player's piece and one.
+    ranked += [(COMPOUNDS, pair) for pair in combinations(shifts, 2)]
+    ranked += [(COMPOUNDS, (ADD_PIECE, f)) for f in shifts]
+    groups = [functions for _, functions in sorted(ranked, key=lambda group: group[0])]
     opened: dict[tuple[str, str], bool] = {}
     for functions in groups:
         candidate = _question(state, rule, functions, opened)
@@ -316,19 +213,12 @@ def visual_candidates(state: LearnerState) -> list[Candidate]:
     rule = state.current_rule
     if rule is None:
         return [Candidate(RequestNewWinCondition(), "new_rule")]
-    spec = state.spec
-    found = []
-    if is_open(state, rule, ("translate", "All")):
-        for shift in sorted(
-            offsets(rule.base, spec.rows, spec.cols), key=lambda o: (abs(o[0]) + abs(o[1]), o)
-        ):
-            found.append(_visual(state, rule, Translate(offset=shift)))
-    if is_open(state, rule, ("property", "quantity")):
-        for cell in rule.base.cells:
-            found.append(_visual(state, rule, RemovePiece(position=cell)))
-    if is_open(state, rule, ("other_player", "no_effect")):
-        for cell in range(spec.cells):
-            found.append(_visual(state, rule, AddPiece(position=cell)))
+    found = [
+        _visual(state, rule, f)
+        for kind in kinds()
+        if kind.visual_gate is not None and is_open(state, rule, kind.visual_gate)
+        for f in kind.visual(state, rule)
+    ]
     return [
         c for c in found if (rule.id, c.act.formal()) not in state.asked and denote(state, c.act)[0]
     ]

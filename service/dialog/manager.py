@@ -33,7 +33,6 @@ from showme.schema.events import (
     SpokenAct,
     TurnExchanged,
 )
-from showme.schema.functions import Permute
 from showme.schema.game import game_spec
 from showme.schema.notation import format_board
 from showme.service.dialog.actions import effects_of
@@ -41,6 +40,7 @@ from showme.service.dialog.memo import DECIDED, PerQuestion
 from showme.service.dialog.nl import robot_says, teacher_says
 from showme.service.dialog.policies import policy_named
 from showme.service.dialog.verification import checks_several, is_grouped, outvoted
+from showme.service.kinds.registry import kind_of
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.draws import SeededDraws
@@ -121,7 +121,7 @@ def _orders(state: LearnerState, act: RobotAct) -> tuple[PlaySequence, ...]:
     """A question about order shows the legal games that end in the rule's pattern."""
     if not isinstance(act, RequestInfo) or act.visual:
         return ()
-    if not any(isinstance(f, Permute) for f in act.functions):
+    if not any(kind_of(f).shows_orders for f in act.functions):
         return ()
     rule = state.rule(act.rule)
     return order_sequences(state.game, rule.base, rule.player)

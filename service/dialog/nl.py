@@ -1,13 +1,14 @@
 """Natural-language templates for every act, robot side and teacher side.
 
 Sentences are built from the act's structure (its functions, player and win value), so a
-new combination of functions gets a sentence without a new template. The wording is ours;
-the paper's example only shows the kind of sentence meant.
+new combination of functions gets a sentence without a new template: each function's
+clause, and the words of a question it leads, are its kind's (`service/kinds/`). The
+wording is ours; the paper's example only shows the kind of sentence meant.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from showme.schema.acts import (
     AnswerChoice,
@@ -25,125 +26,11 @@ from showme.schema.acts import (
     TeacherStart,
     answer_value,
 )
-from showme.schema.functions import (
-    AddPiece,
-    Function,
-    Permute,
-    RemovePiece,
-    ReplacePieces,
-    Rotate,
-    Translate,
-    WinProperty,
-)
 from showme.schema.game import GameSpec
+from showme.service.kinds.registry import kind_of
+from showme.service.kinds.words import Sentence, mine
 
-_NUMBERS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine")
-
-
-def _mine(spec: GameSpec, count: int | None) -> str:
-    """What moves, named: "my four discs" (shared pieces: "these four pieces")."""
-    number = "" if count is None else f"{_NUMBERS[count] if count < 10 else count} "
-    owner = "my" if spec.owner_feature is not None else "these"
-    return f"{owner} {number}{spec.piece_word}{'' if count == 1 else 's'}"
-
-
-def _steps(count: int, unit: str, forward: str, back: str) -> str:
-    many = "" if abs(count) == 1 else "s"
-    return f"{abs(count)} {unit}{many} {forward if count > 0 else back}"
-
-
-def _clause(spec: GameSpec, f: Function, count: int | None) -> str:
-    pieces, mine = spec.piece_word + "s", _mine(spec, count)
-    if isinstance(f, Permute):
-        if spec.owner_feature is None:
-            return f"{mine} are placed in any order"
-        return f"I place {mine} in any order"
-    if isinstance(f, Translate):
-        if f.offset is None:
-            return f"I move {mine} to any row and column where they fit"
-        rows, cols = f.offset
-        moves = [_steps(rows, "row", "up", "down")] if rows else []
-        moves += [_steps(cols, "column", "to the right", "to the left")] if cols else []
-        return f"I move {mine} {' and '.join(moves)}"
-    if isinstance(f, Rotate):
-        if f.angle is None:
-            return f"I turn {mine} to every angle that fits on the board"
-        way = "anticlockwise" if f.angle > 0 else "clockwise"
-        return f"I turn {mine} {abs(f.angle)} degrees {way}"
-    if isinstance(f, AddPiece):
-        where = "anywhere" if f.position is None else f"on cell {f.position}"
-        if spec.owner_feature is None:  # shared pieces: nobody's own
-            return f"another piece is added {where}"
-        return f"one of the other player's {pieces} is added {where}"
-    if isinstance(f, RemovePiece):
-        return f"I take one of {mine} away"
-    if isinstance(f, ReplacePieces):
-        return f"{mine} all had another {f.feature}, the same for all of them"
-    return f"the {f.feature} changes"
-
-
-@dataclass(frozen=True)
-class Sentence:
-    """A yes/no question in words, and what its natural answers say.
-
-    `yes_means_win`: a plain "yes" to these words says that the boards the question is about
-    are wins ("do I still win?"); False where "yes" says that something *matters*, i.e. that
-    some of those boards are not ("does the order matter?"). With the question's claim this
-    fixes which answer affirms it (`choices`), for every kind alike."""
-
-    text: str
-    yes_says: str
-    no_says: str
-    yes_means_win: bool
-
-
-def _property_sentence(spec: GameSpec, feature: str, count: int | None) -> Sentence:
-    pieces, mine = spec.piece_word + "s", _mine(spec, count)
-    if feature == "quantity":
-        # Asked as a need, not as a cause: "is it a win because of the number?" can be
-        # answered "no, because of the shape" by someone who agrees that all are needed.
-        return Sentence(
-            f"Do I need every one of these {pieces} to win?",
-            "Yes, every one of them is needed.",
-            f"No, fewer {pieces} would win too.",
-            yes_means_win=False,
-        )
-    if feature == "pattern":
-        return Sentence(
-            f"Does the shape {mine} make matter for this win?",
-            "Yes, the shape matters.",
-            f"No, these {pieces} win however they are placed.",
-            yes_means_win=False,
-        )
-    if feature == "as_before":
-        return Sentence(
-            f"Do the {pieces}' features count here as they did in my first way to win: "
-            "what they share matters, the rest does not?",
-            "Yes, just as before.",
-            "No, not here.",
-            yes_means_win=True,
-        )
-    if feature == "shared":
-        return Sentence(
-            f"If {mine} shared another feature instead, the same for all of them, "
-            "would it still be a win?",
-            "Yes, sharing another feature wins too.",
-            "No, it has to be this one.",
-            yes_means_win=True,
-        )
-    if feature == "longer":
-        return Sentence(
-            f"If I make the line longer with one more of my {pieces}, is it still a win?",
-            "Yes, a longer line wins too.",
-            "No, then it is no win.",
-            yes_means_win=True,
-        )
-    return Sentence(
-        f"Does the {feature} of the {pieces} matter for this win?",
-        f"Yes, the {feature} matters.",
-        f"No, the {feature} does not matter.",
-        yes_means_win=False,
-    )
+__all__ = ["Sentence"]
 
 
 _STILL_WINS = ("Yes, that is still a win.", "No, that is no win.")
@@ -158,28 +45,16 @@ def _request_info(spec: GameSpec, act: RequestInfo, count: int | None) -> Senten
             "No, that is not a win.",
             yes_means_win=True,
         )
-    first = act.functions[0]
-    if isinstance(first, WinProperty):
-        return _property_sentence(spec, first.feature, count)
-    if len(act.functions) == 1 and isinstance(first, Permute):
-        return Sentence(
-            f"Does it matter in which order I put {_mine(spec, count)} on the board?",
-            "Yes, the order matters.",
-            "No, any order ends in a win.",
-            yes_means_win=False,
-        )
-    if len(act.functions) == 1 and isinstance(first, Translate) and first.offset is None:
-        return Sentence(
-            f"Do {_mine(spec, count)} still win in any row and any column where they fit?",
-            "Yes, anywhere they fit.",
-            "No, not everywhere.",
-            yes_means_win=True,
-        )
+    first, moving = act.functions[0], mine(spec, count)
+    own = kind_of(first).sentence(spec, first, moving, len(act.functions) == 1)
+    if own is not None:
+        return own
     # What moves is named once, then "them": "If I move my four discs ... and turn them".
-    mine, said = _mine(spec, count), list[str]()
-    for clause in (_clause(spec, f, count) for f in act.functions):
-        if any(mine in before for before in said):
-            clause = clause.replace(mine, "them").replace("I turn", "turn")
+    said = list[str]()
+    for f in act.functions:
+        clause = kind_of(f).clause(spec, f, moving)
+        if any(moving in before for before in said):
+            clause = kind_of(f).joined(clause.replace(moving, "them"))
         said.append(clause)
     clauses = " and ".join(said)
     if act.win_value is True:
@@ -190,7 +65,7 @@ def _request_info(spec: GameSpec, act: RequestInfo, count: int | None) -> Senten
 def _other_player(spec: GameSpec, count: int | None) -> Sentence:
     return Sentence(
         f"If the other player has {spec.piece_word}s elsewhere on the board, "
-        f"do {_mine(spec, count)} still win?",
+        f"do {mine(spec, count)} still win?",
         "Yes, they have no effect on it.",
         "No, they can spoil it.",
         yes_means_win=True,

@@ -27,6 +27,7 @@ from showme.service.dialog.actions import (
 from showme.service.dialog.evidence import evidence
 from showme.service.dialog.policies import TURN_COST, expected_knowledge
 from showme.service.dialog.verification import revisit, verification
+from showme.service.kinds.registry import kind_of
 from showme.service.knowledge.beliefs import resolved
 from showme.service.knowledge.learner import LearnerState
 
@@ -96,21 +97,10 @@ def slot_of(candidate: Candidate) -> str:
         return "other_player"
     assert isinstance(act, RequestInfo)
     if candidate.compound:
-        kinds = {f.kind for f in act.functions}
-        return "compound:other_player" if "AddPiece" in kinds else "compound:shift"
+        adds = any(kind_of(f).adds_other_piece for f in act.functions)
+        return "compound:other_player" if adds else "compound:shift"
     f = act.functions[0]
-    if f.kind == "Translate":
-        return "translate"
-    if f.kind == "Rotate":
-        return "rotate"
-    if f.kind == "Permute":
-        return "permute"
-    if f.kind == "ReplacePieces":
-        return "property:either"
-    assert isinstance(f, WinProperty)
-    if f.feature in ("quantity", "longer", "pattern", "shared", "as_before"):
-        return f"property:{f.feature}"
-    return "property:feature"
+    return kind_of(f).slot(f)
 
 
 def _heard(candidate: Candidate, state: LearnerState) -> int:

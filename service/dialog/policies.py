@@ -29,6 +29,7 @@ from showme.service.dialog.actions import (
 )
 from showme.service.dialog.lessons import from_play
 from showme.service.dialog.verification import Doubt, revisit, verification
+from showme.service.kinds.registry import kind_of
 from showme.service.knowledge.beliefs import update
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.knowledge.learner import LearnerState
@@ -55,9 +56,7 @@ def _kinds(candidate: Candidate) -> tuple[str, ...]:
     act = candidate.act
     if not isinstance(act, RequestInfo):
         return ()
-    return tuple(
-        f"WinProperty:{f.feature}" if f.kind == "WinProperty" else f.kind for f in act.functions
-    )
+    return tuple(kind_of(f).label(f) for f in act.functions)
 
 
 def scripted(state: LearnerState, rng: SeededDraws) -> Candidate | None:

@@ -32,8 +32,9 @@ from showme.schema.functions import (
     WinProperty,
 )
 from showme.service.dialog.actions import Candidate, Effect, doubtful, effects_of, prior_of
+from showme.service.kinds.win_property import FREE_FEATURES
 from showme.service.knowledge.beliefs import believed, conflicting, denied, resolved, update
-from showme.service.knowledge.denotation import FREE_FEATURES, denote
+from showme.service.knowledge.denotation import denote, pictures
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import Pattern, offsets, rotate, translate
 from showme.service.knowledge.learner import LearnerState
@@ -433,7 +434,7 @@ def checks_several(act: RobotAct, effects: tuple[Effect, ...]) -> bool:
     visual policy's single boards are not pictures: their answer is about one shift)."""
     if not isinstance(act, RequestInfo) or not act.visual or len(effects) < 2:
         return False
-    return len(act.functions) > 1 or isinstance(act.functions[0], WinProperty | ReplacePieces)
+    return pictures(act)
 
 
 def outvoted(

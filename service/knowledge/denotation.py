@@ -1,70 +1,29 @@
 """What a question is about: the set of concrete boards it denotes and the claim it makes.
 
 Every question is answered by judging boards, so the same teacher works for every game and
-a person can be shown exactly what is being asked. Every board here is physically valid
-for its game (see `realize`); a variation that cannot stand on the table is never shown.
+a person can be shown exactly what is being asked. Each function's part is its kind's
+(`service/kinds/`): here the kinds are put together as Table 5 joins functions, the
+ShiftBoard ones moving the pattern and the ChangeDisk ones changing its boards. Every
+board is physically valid for its game (`realize`, `variations`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from functools import lru_cache
-from itertools import combinations, product
 
 from showme.schema.acts import Claim, RequestInfo, RequestOtherPlayer, RobotAct
-from showme.schema.board import Board
-from showme.schema.functions import (
-    AddPiece,
-    Function,
-    Permute,
-    RemovePiece,
-    ReplacePieces,
-    Rotate,
-    Translate,
-    WinProperty,
-)
-from showme.schema.game import GameSpec, game_spec, spec_key, spec_of
+from showme.schema.functions import Function
+from showme.schema.game import GameSpec, game_spec
+from showme.service.kinds.registry import kind_of
 from showme.service.knowledge.extension import Moves, closure
-from showme.service.knowledge.geometry import (
-    Pattern,
-    Placement,
-    continuation,
-    rotate,
-    translate,
-)
+from showme.service.knowledge.geometry import Pattern, Placement
 from showme.service.knowledge.learner import LearnerState
-from showme.service.knowledge.realize import realize, stack_onto
+from showme.service.knowledge.realize import realize
 from showme.service.knowledge.rules import Rule, carried_features, rule_features
+from showme.service.knowledge.variations import Denotation, additions, boards_of
 
-Denotation = tuple[tuple[Board, ...], Claim]
 NO_MOVES = Moves()
-#: `WinProperty(free)`, asked only as a picture: the demonstration with every feature the
-#: rule believes free changed at one piece ("is this still a win?", `verification`).
-FREE_FEATURES = "free"
-
-
-def other_pieces(spec: GameSpec, board: Board, player: int) -> list[str]:
-    """Pieces the other side could add: the opponent's, or any unused piece in Quarto."""
-    used = board.piece_count()
-    if spec.owner_feature is None:
-        return [code for code, n in spec.supply if used[code] < n]
-    owner = spec.opponent(player).owns or ""
-    index = spec.feature_index(spec.owner_feature)
-    return [code for code, n in spec.supply if code[index] == owner and used[code] < n]
-
-
-def additions(spec: GameSpec, board: Board, player: int, cell: int | None = None) -> list[Board]:
-    cells = range(spec.cells) if cell is None else [cell]
-    codes = other_pieces(spec, board, player)
-    found = []
-    for target in cells:
-        if board.cells[target]:
-            continue  # elsewhere: a win once made is not covered over
-        for code in codes:
-            added = stack_onto(spec, board, target, code)
-            if added is not None:
-                found.append(added)
-    return found
 
 
 def shifted_patterns(
@@ -82,21 +41,15 @@ def each_shifted(
 ) -> Iterator[Pattern]:
     """`shifted_patterns` one at a time, in order: a search for the first board of a
     question (`showing`) reads two or three of a closure of dozens."""
+    moves = NO_MOVES
     for f in shifts:
-        if isinstance(f, Translate) and f.offset is not None:
-            moved = translate(base, f.offset, spec.rows, spec.cols)
+        kind = kind_of(f)
+        if kind.concrete(f):
+            moved = kind.place(f, base, spec.rows, spec.cols)
             if moved:
                 yield moved
             return
-        if isinstance(f, Rotate) and f.angle is not None:
-            turned = rotate(base, f.angle, spec.rows, spec.cols)
-            if turned:
-                yield turned
-            return
-    moves = Moves(
-        translate_all=any(isinstance(f, Translate) for f in shifts),
-        rotate_all=any(isinstance(f, Rotate) for f in shifts),
-    )
+        moves = moves.union(kind.moves(f))
     if moves.any():
         moves = moves.union(held)
     members = closure(base, moves, spec.rows, spec.cols)
@@ -114,190 +67,6 @@ def _by_key(members: frozenset[Pattern]) -> tuple[Pattern, ...]:
     return tuple(sorted(members, key=Pattern.key))
 
 
-def reduced(base: Pattern, position: int | None = None) -> list[list[Placement]]:
-    pieces = sorted(base.pieces)
-    return [[p for p in pieces if p[0] != cell] for cell, _ in pieces if position in (None, cell)]
-
-
-def _neighbourhood(spec: GameSpec, cells: set[int]) -> set[int]:
-    found = set()
-    for cell in cells:
-        row, col = divmod(cell, spec.cols)
-        for d_row in (-1, 0, 1):
-            for d_col in (-1, 0, 1):
-                r, c = row + d_row, col + d_col
-                if 0 <= r < spec.rows and 0 <= c < spec.cols:
-                    found.add(r * spec.cols + c)
-    return found
-
-
-def rearranged(spec: GameSpec, base: Pattern) -> tuple[tuple[Placement, ...], ...]:
-    """The same pieces with one moved next to the others, into a shape no rotation or shift
-    makes: the smallest change that keeps the count and breaks the shape. Asked of a new
-    rule by both the search for a board and the question, so kept per base."""
-    return _rearranged(spec_key(spec), base)
-
-
-@lru_cache(maxsize=1 << 12)
-def _cell_sets(members: frozenset[Pattern]) -> frozenset[tuple[int, ...]]:
-    return frozenset(m.cells for m in members)
-
-
-@lru_cache(maxsize=1 << 12)
-def _rearranged(game: str | GameSpec, base: Pattern) -> tuple[tuple[Placement, ...], ...]:
-    spec = spec_of(game)
-    congruent = _cell_sets(
-        closure(base, Moves(translate_all=True, rotate_all=True), spec.rows, spec.cols)
-    )
-    pieces = sorted(base.pieces)
-    occupied = {cell for cell, _ in pieces}
-    near = sorted(_neighbourhood(spec, occupied) - occupied)
-    found = []
-    for moved_cell, code in pieces:
-        for target in near:
-            candidate = [p for p in pieces if p[0] != moved_cell] + [(target, code)]
-            if tuple(sorted(c for c, _ in candidate)) not in congruent:
-                found.append(tuple(candidate))
-    return tuple(found)
-
-
-def varied(
-    spec: GameSpec, base: Pattern, free: frozenset[str], feature: str
-) -> list[list[Placement]]:
-    """The pattern with `feature` (and every feature already believed free) changed: at one
-    cell at a time, and at all cells alike. Judging single-cell changes is what tells a
-    shared feature from a coincidence."""
-    names = sorted({feature} | free)
-    indices = [spec.feature_index(n) for n in names]
-    combos = list(product(*(spec.feature(n).values for n in names)))
-    pieces = sorted(base.pieces)
-
-    def with_values(code: str, values: tuple[str, ...]) -> str:
-        chars = list(code)
-        for index, value in zip(indices, values, strict=True):
-            chars[index] = value
-        return "".join(chars)
-
-    found = []
-    for at, (cell, code) in enumerate(pieces):
-        for values in combos:
-            changed = with_values(code, values)
-            if changed != code:
-                found.append([*pieces[:at], (cell, changed), *pieces[at + 1 :]])
-    for values in combos:
-        found.append([(cell, with_values(code, values)) for cell, code in pieces])
-    return found
-
-
-def replaced(spec: GameSpec, base: Pattern, feature: str) -> list[list[Placement]]:
-    """The pattern with every piece's `feature` set to each other shared value."""
-    index = spec.feature_index(feature)
-    pieces = sorted(base.pieces)
-    current = {code[index] for _, code in pieces}
-    return [
-        [(cell, code[:index] + value + code[index + 1 :]) for cell, code in pieces]
-        for value in spec.feature(feature).values
-        if {value} != current
-    ]
-
-
-def _boards(
-    spec: GameSpec, candidates: Iterable[Sequence[Placement]], spare: int = 0
-) -> list[Board]:
-    """The distinct legal boards showing these candidates, in order (`spare`: pieces of
-    the other player the question adds to each)."""
-    boards: dict[Board, None] = {}
-    for pieces in candidates:
-        board = realize(spec, pieces, spare)
-        if board is not None:
-            boards.setdefault(board)
-    return list(boards)
-
-
-def lengthened(spec: GameSpec, base: Pattern) -> tuple[tuple[tuple[Placement, ...], ...], ...]:
-    """The line made one longer at either end with one more of the player's pieces, for
-    every place it may stand, lowest first (under gravity the fewest supports to fill):
-    a line reaching the edge at both ends is shown moved (an anti-diagonal corner to
-    corner), and a place whose board cannot be set up gives way to the next. Kept per
-    base, as `rearranged`."""
-    return _lengthened(spec_key(spec), base)
-
-
-@lru_cache(maxsize=1 << 12)
-def _lengthened(
-    game: str | GameSpec, base: Pattern
-) -> tuple[tuple[tuple[Placement, ...], ...], ...]:
-    spec = spec_of(game)
-    moved = closure(base, Moves(translate_all=True), spec.rows, spec.cols)
-
-    def height(member: Pattern) -> int:
-        return sum(cell // spec.cols for cell in member.cells) if spec.gravity else 0
-
-    def order(m: Pattern) -> tuple[int, bool, int, tuple[Placement, ...]]:
-        return height(m), m != base, abs(m.pivot - base.pivot), m.key()
-
-    options = []
-    for member in sorted(moved, key=order):
-        ends = continuation(member, spec.rows, spec.cols)
-        if ends:
-            pieces = sorted(member.pieces)
-            options.append(tuple((*pieces, (end, pieces[0][1])) for end in ends))
-    return tuple(options)
-
-
-def reshared(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[list[Placement]]:
-    """The pattern's cells holding pieces that share one value of another feature and
-    nothing else: what "does that go for every feature?" shows, one board per value."""
-    kept = [f.name for f in spec.piece_features() if f.name not in free]
-    cells = sorted(base.cells)
-    codes = [code for code, _ in spec.supply]
-    found = []
-    for feature in spec.piece_features():
-        if feature.name in kept:
-            continue
-        index = spec.feature_index(feature.name)
-        for value in feature.values:
-            options = [c for c in codes if c[index] == value]
-            for combo in combinations(options, len(cells)):
-                shared = [i for i in range(len(spec.features)) if len({c[i] for c in combo}) == 1]
-                if shared == [index]:
-                    found.append(list(zip(cells, combo, strict=True)))
-                    break
-    return found
-
-
-def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:
-    if feature == "as_before":  # `free`: what the first rule's features say is free here
-        changed = [c for name in sorted(free) for c in varied(spec, base, frozenset(), name)]
-        return tuple(_boards(spec, changed)), "all"
-    if feature == "shared":
-        return tuple(_boards(spec, reshared(spec, base, free))), "all"
-    if feature == "longer":
-        if spec.owner_feature is None:
-            return (), "all"
-        for candidates in lengthened(spec, base):
-            boards = _boards(spec, candidates)
-            if boards:
-                return tuple(boards), "all"
-        return (), "all"
-    if feature == "quantity":
-        return tuple(_boards(spec, reduced(base))), "none"
-    if feature == "pattern":
-        return tuple(_boards(spec, rearranged(spec, base))), "none"
-    return tuple(_boards(spec, varied(spec, base, free, feature))), "not_all"
-
-
-def _all_free_changed(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[Placement]:
-    """The pattern with every free feature of its first piece set to another value."""
-    pieces = sorted(base.pieces)
-    cell, code = pieces[0]
-    chars = list(code)
-    for name in sorted(free):
-        index = spec.feature_index(name)
-        chars[index] = next(v for v in spec.feature(name).values if v != code[index])
-    return [(cell, "".join(chars)), *pieces[1:]]
-
-
 def _pictured(
     spec: GameSpec, base: Pattern, free: frozenset[str], player: int, act: RequestInfo
 ) -> Denotation:
@@ -308,36 +77,29 @@ def _pictured(
     there. One board, claimed to be a win."""
     placed: Pattern | None = base
     for f in act.functions:
-        if placed is not None and isinstance(f, Rotate) and f.angle is not None:
-            placed = rotate(placed, f.angle, spec.rows, spec.cols)
-        elif placed is not None and isinstance(f, Translate) and f.offset is not None:
-            placed = translate(placed, f.offset, spec.rows, spec.cols)
+        if placed is not None:
+            placed = kind_of(f).place(f, placed, spec.rows, spec.cols)
     if placed is None:
         return (), "all"
-    adds = [f for f in act.functions if isinstance(f, AddPiece)]
+    adds = [f for f in act.functions if kind_of(f).adds_other_piece]
     spare = 1 if adds else 0
     groups: Sequence[Sequence[Sequence[Placement]]] = [[sorted(placed.pieces)]]
     for f in act.functions:
-        if isinstance(f, WinProperty) and f.feature == FREE_FEATURES:
-            groups = [[_all_free_changed(spec, placed, free)]] if free else []
-        elif isinstance(f, WinProperty) and f.feature == "longer":
-            groups = lengthened(spec, placed) if spec.owner_feature is not None else []
-        elif isinstance(f, WinProperty) and f.feature == "shared":
-            groups = [reshared(spec, placed, free)]
-        elif isinstance(f, ReplacePieces):
-            groups = [replaced(spec, placed, f.feature)]
+        instead = kind_of(f).picture_groups(f, spec, placed, free)
+        if instead is not None:
+            groups = instead
     for group in groups:
-        boards = _boards(spec, group, spare)
+        boards = boards_of(spec, group, spare)
         for add in adds:
-            boards = [a for b in boards[:1] for a in additions(spec, b, player, add.position)]
+            boards = [a for b in boards[:1] for a in kind_of(add).added(add, spec, b, player)]
         if boards:
             return (boards[0],), "all"
     return (), "all"
 
 
-def _pictures(act: RequestInfo) -> bool:
+def pictures(act: RequestInfo) -> bool:
     """Whether a visual question is a verification picture (not the visual policy's)."""
-    return len(act.functions) > 1 or isinstance(act.functions[0], WinProperty | ReplacePieces)
+    return len(act.functions) > 1 or kind_of(act.functions[0]).pictured
 
 
 def _request_info(
@@ -348,25 +110,19 @@ def _request_info(
     act: RequestInfo,
     held: Moves,
 ) -> Denotation:
-    if act.visual and _pictures(act):
+    if act.visual and pictures(act):
         return _pictured(spec, base, free, player, act)
     for f in act.functions:
-        if f.kind == "WinProperty":
-            return _property(spec, base, free, f.feature)
-        if f.kind == "ReplacePieces":
-            return tuple(_boards(spec, replaced(spec, base, f.feature))), "all"
-    shifts = [f for f in act.functions if isinstance(f, Translate | Rotate | Permute)]
+        own = kind_of(f).own_denotation(f, spec, base, free)
+        if own is not None:
+            return own
+    shifts = [f for f in act.functions if f.family == "shift"]
     patterns = shifted_patterns(spec, base, shifts, held)
     claim: Claim = "all"
-    adds = any(isinstance(f, AddPiece) for f in act.functions)
-    boards = _boards(spec, [sorted(p.pieces) for p in patterns], 1 if adds else 0)
+    adds = any(kind_of(f).adds_other_piece for f in act.functions)
+    boards = boards_of(spec, [sorted(p.pieces) for p in patterns], 1 if adds else 0)
     for f in act.functions:
-        if isinstance(f, RemovePiece):
-            candidates = [r for p in patterns for r in reduced(p, f.position)]
-            boards = _boards(spec, candidates)
-            claim = "all" if act.visual else "none"
-        elif isinstance(f, AddPiece):
-            boards = [a for b in boards for a in additions(spec, b, player, f.position)]
+        boards, claim = kind_of(f).change(f, spec, patterns, boards, claim, player, act.visual)
     return tuple(boards), claim
 
 
@@ -391,7 +147,7 @@ def free_features_of(state: LearnerState, act: RequestInfo | RequestOtherPlayer)
     "as in my first way to win?", what the first rule's features say is free here."""
     rule = state.rule(act.rule)
     asks_transfer = isinstance(act, RequestInfo) and any(
-        isinstance(f, WinProperty) and f.feature == "as_before" for f in act.functions
+        kind_of(f).carries_features(f) for f in act.functions
     )
     free, _ = (
         carried_features(state.spec, state.rules, rule)
@@ -404,12 +160,7 @@ def free_features_of(state: LearnerState, act: RequestInfo | RequestOtherPlayer)
 def held_moves(rule: Rule, act: RequestInfo) -> Moves:
     """The moves of `rule` a question takes for granted besides its own `All` shifts
     (`Rule.assumed_moves`: only those heard before the shifts it asks about)."""
-    asked = [
-        (f.kind.lower(), "All")
-        for f in act.functions
-        if (isinstance(f, Translate) and f.offset is None)
-        or (isinstance(f, Rotate) and f.angle is None)
-    ]
+    asked = [kind_of(f).key(f) for f in act.functions if kind_of(f).asks_all(f)]
     return rule.assumed_moves(asked)
 
 

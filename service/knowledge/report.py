@@ -27,7 +27,8 @@ def rule_vector(rule: Rule) -> dict[str, Any]:
         return component, int(position) if position.isdigit() else -1, position
 
     for (component, position), value in sorted(rule.beliefs.items(), key=order):
-        vector = vectors[component]
+        # A kind's own component beyond eq. 1's (the mirror image) is shown once heard.
+        vector = vectors.setdefault(component, {"None": 1.0})
         vector[position] = round(value.p, 6)
         if component != "coordinate":
             vector["None"] = round(min(vector["None"], 1 - value.confidence), 6)

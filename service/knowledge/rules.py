@@ -22,6 +22,7 @@ from functools import lru_cache
 
 from showme.schema.events import BeliefValue
 from showme.schema.game import WILDCARD, GameSpec, game_spec, spec_key, spec_of
+from showme.service.kinds.registry import kinds
 from showme.service.knowledge.beliefs import believed, denied
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import Pattern, continuation
@@ -59,12 +60,16 @@ RuleKey = tuple[int, int, Pattern, tuple[tuple[BeliefKey, tuple[float, float, in
 """A rule as a value: id, player, base, and every belief as (p, confidence, yes, no), in
 the order first heard (`assumed_moves` reads it)."""
 
+#: The components whose believed positions move the pattern, and the kind of each.
+MOVE_KINDS = {kind.component: kind for kind in kinds() if kind.moves_from("All") is not None}
+NO_MOVES = Moves()
+
 _DERIVED_FROM: dict[str, frozenset[str]] = {
-    "_moves": frozenset({"translate", "rotate"}),
+    "_moves": frozenset(MOVE_KINDS),
     # per length of the beliefs heard first: a belief heard anew goes last, one heard
     # again keeps its place, so only a move belief changes what such a prefix holds
-    "_assumed": frozenset({"translate", "rotate"}),
-    "_recognised": frozenset({"translate", "rotate"}),  # per (terms, features): base, moves
+    "_assumed": frozenset(MOVE_KINDS),
+    "_recognised": frozenset(MOVE_KINDS),  # per (terms, features): base, moves
     "_free": frozenset({"property"}),
     "_either": frozenset({"property"}),
 }
@@ -148,23 +153,13 @@ class Rule:
 
     def _believed_moves(self, keys: Collection[BeliefKey]) -> Moves:
         """The moves believed among the components `keys`."""
-        beliefs = {key: self.beliefs[key] for key in keys}
-        offsets = set()
-        angles = set()
-        for (component, position), value in beliefs.items():
-            if not believed(value) or position == "All":
-                continue
-            if component == "translate":
-                d_row, d_col = (int(v) for v in position.split(","))
-                offsets.add((d_row, d_col))
-            elif component == "rotate":
-                angles.add(int(position))
-        return Moves(
-            translate_all=believed(beliefs.get(("translate", "All"))),
-            offsets=frozenset(offsets),
-            rotate_all=believed(beliefs.get(("rotate", "All"))),
-            angles=frozenset(angles),
-        )
+        found = NO_MOVES
+        for key in keys:
+            kind = MOVE_KINDS.get(key[0])
+            if kind is not None and believed(self.beliefs[key]):
+                moved = kind.moves_from(key[1])
+                found = found if moved is None else found.union(moved)
+        return found
 
     def _derived(self, spec: GameSpec, name: str) -> frozenset[str] | None:
         kept = self.__dict__.get(name)

@@ -13,10 +13,10 @@ from __future__ import annotations
 import itertools
 from typing import Any
 
-from showme.schema.functions import ANGLES
 from showme.schema.game import GameSpec
+from showme.service.kinds.registry import kinds
 from showme.service.knowledge.beliefs import believed
-from showme.service.knowledge.geometry import Pattern, rotate
+from showme.service.knowledge.geometry import Pattern
 from showme.service.knowledge.learner import LearnerState
 from showme.service.knowledge.rules import Rule
 
@@ -64,11 +64,13 @@ def _path(cells: tuple[int, ...]) -> list[int | str]:
 
 
 def _how(rule: Rule, member: Pattern, spec: GameSpec) -> str:
+    """The move that makes `member` of the base, as the kinds name it (`Kind.how`)."""
     if member == rule.base:
         return "demonstrated"
-    for angle in ANGLES:
-        if rotate(rule.base, angle, spec.rows, spec.cols) == member:
-            return f"Rotate({angle})"
+    for kind in kinds():
+        how = kind.how(rule.base, member, spec.rows, spec.cols)
+        if how is not None:
+            return how
     return "generalised"
 
 

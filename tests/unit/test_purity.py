@@ -1,4 +1,5 @@
-"""The domain stays pure: knowledge, dialog and play import no I/O, clock or global randomness."""
+"""The domain stays pure: knowledge, dialog, play and the question kinds import no I/O, clock or
+global randomness."""
 
 import ast
 from pathlib import Path
@@ -34,7 +35,7 @@ def _imports(path: Path) -> set[str]:
 def test_domain_modules_import_nothing_impure() -> None:
     files = [
         path
-        for folder in ("knowledge", "dialog", "play")
+        for folder in ("knowledge", "dialog", "play", "kinds")
         for path in sorted((ROOT / "service" / folder).glob("*.py"))
     ]
     assert files

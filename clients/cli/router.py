@@ -12,12 +12,12 @@ alone, plain TCP is what one trusted host needs and is accepted as it is.
 from __future__ import annotations
 
 import argparse
-import ipaddress
 import json
 import sys
 from typing import Any
 
 from showme.bus import Bus, first_line, wait_for_signal, zenoh_config
+from showme.clients.web.guard import is_loopback_host
 from showme.schema.keys import Keys
 
 DEFAULT_LISTEN = "tcp/127.0.0.1:7447"
@@ -36,13 +36,7 @@ def on_loopback(endpoint: str) -> bool:
     protocol = endpoint.split("/", 1)[0]
     if protocol in LOCAL_PROTOCOLS:
         return True
-    host = host_of(endpoint).strip("[]")
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:  # a DNS name: it may resolve anywhere
-        return False
+    return is_loopback_host(host_of(endpoint))
 
 
 def router_refusal(endpoints: list[str], mtls: bool, acl: bool) -> str | None:

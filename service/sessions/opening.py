@@ -1,7 +1,8 @@
-"""Opening and pausing sessions: start one (superseding the learner's unfinished one),
-resume one, pause one. Each command is checked in full before anything is written
-(`checks.py`), then committed through the engine (`SessionEngine.commit`), which asks
-the session's first question (`SessionEngine.prepare`).
+"""Opening and pausing sessions: start one (superseding the learner's unfinished one,
+unless another participant of a study teaches it), resume one, pause one. Each command is
+checked in full before anything is written (`checks.py`), then committed through the
+engine (`SessionEngine.commit`), which asks the session's first question
+(`SessionEngine.prepare`).
 """
 
 from __future__ import annotations
@@ -48,7 +49,24 @@ def start(engine: SessionEngine, m: StartSession, caller: str) -> BaseModel:
     if state.game and state.game != m.game:
         message = f"learner {m.learner!r} learns {state.game}, not {m.game}: pick another name"
         return ErrorReply(code="learner_mismatch", message=message)
+    if refusal := _other_participant(m, state):
+        return refusal
     return _start(engine, m, caller, session_id, state, current)
+
+
+def _other_participant(m: StartSession, state: LearnerState) -> ErrorReply | None:
+    """A study's participants all reach dialogd through one web server, so one identity:
+    a learner taught by one participant is never started (and its session never
+    superseded) by another, or by a start that names no participant."""
+    if not state.session_id:
+        return None
+    held = state.params.get("participant")
+    asked = m.params.get("participant")
+    if held == asked:
+        return None
+    whose = f"participant {held}" if held else "a teacher outside the study"
+    message = f"learner {m.learner!r} is taught by {whose}: pick another name"
+    return ErrorReply(code="conflict", message=message)
 
 
 def _start(

@@ -261,7 +261,15 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     benches = bench.add_subparsers(dest="bench_command", required=True)
     turn = benches.add_parser("turn", help="turn round trips over Zenoh, and the demo's wall time")
     turn.add_argument("--json", action="store_true", help="print one JSON object")
-    turn.add_argument("--sessions", type=int, default=12, help="sessions per kind of turn")
+    turn.add_argument(
+        "--sessions", type=int, default=12, help="plain sessions, the floor between them (12)"
+    )
+    turn.add_argument(
+        "--visual-sessions", type=int, default=3, help="sessions of visual questions (3)"
+    )
+    turn.add_argument(
+        "--demo", action="store_true", help="also time showme demo as a user runs it (demo_s)"
+    )
     turn.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
     turn.add_argument(
         "--policy",
@@ -314,7 +322,15 @@ def cmd_bench_memory(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     from showme.clients.bench.turn import bench_turn
 
-    return int(bench_turn(args.json, args.sessions, args.symbolic, args.policy))
+    if args.sessions < 1 or args.visual_sessions < 0:
+        print("showme bench turn: --sessions must be 1 or more, --visual-sessions 0 or more",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    return int(
+        bench_turn(
+            args.json, args.sessions, args.symbolic, args.policy, args.visual_sessions, args.demo
+        )
+    )
 
 
 def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int:

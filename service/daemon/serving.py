@@ -201,9 +201,10 @@ class Dialogd:
             return
         steps = self.engine.turn_steps
         before = len(steps) if steps is not None else 0
+        began = time.perf_counter()  # receiving ends here: the wait in the inbox, decoding
         self._apply(Parked(query, message, caller))
         if steps is not None and len(steps) > before:
-            steps[-1]["receive_ms"] = (time.perf_counter() - arrived) * 1e3
+            steps[-1]["receive_ms"] = (began - arrived) * 1e3
 
     def _searching_for(self, message: BaseModel) -> str | None:
         """The learner `message` acts on, when its move is being searched."""

@@ -1,0 +1,51 @@
+"""The floor `showme bench turn` measures its turns against: a real second process on
+Zenoh and real commits in a WAL file at synchronous=FULL, of the bench's own dialog."""
+
+from __future__ import annotations
+
+import sqlite3
+import subprocess
+from pathlib import Path
+
+from showme.clients.bench.floor import Floor
+from showme.clients.cli.stack import showme_cmd
+from showme.clients.simulated.sessions import local_engine
+from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.schema.game import CONNECT4
+from showme.schema.wire import StartSession
+from showme.service.sessions.local import open_locally, teach_locally
+
+START = StartSession(learner="bench-best-1", game="connect4", policy="best", seed=1)
+
+
+def test_the_floor_times_a_round_trip_and_commits_the_sessions_rows() -> None:
+    engine = local_engine()
+    info = open_locally(engine, START)
+    teach_locally(engine, info.session_id, SimulatedTeacher(CONNECT4, seed=1, noise=0.0))
+    taught = len(list(engine.store.read(START.learner)))
+    with Floor(START) as floor:
+        exchanges = floor.dialog.exchanges
+        assert 1 + sum(len(e.events) for e in exchanges) == taught  # the very dialog
+        floor.chunk(trips=5, commits=len(exchanges))
+        db = Path(floor._scratch.name) / "floor.db"
+        with sqlite3.connect(db) as conn:
+            (rows,) = conn.execute("SELECT count(*) FROM events").fetchone()
+            (mode,) = conn.execute("PRAGMA journal_mode").fetchone()
+            (turns,) = conn.execute("SELECT turns FROM sessions").fetchone()
+        assert rows == taught and mode == "wal"
+        assert turns == sum(e.turns for e in exchanges)  # the session's row advanced too
+        figures = floor.figures()
+    assert figures["floor_samples"] == 5
+    assert figures["floor_ms"] == round(figures["floor_zenoh_ms"] + figures["floor_sqlite_ms"], 3)
+    assert figures["floor_zenoh_ms"] > 0 and figures["floor_sqlite_ms"] > 0
+    assert figures["question_bytes"] > figures["answer_bytes"] > 0
+
+
+def test_bench_turn_refuses_no_sessions_in_one_line() -> None:
+    done = subprocess.run(
+        showme_cmd("bench", "turn", "--sessions", "0"), capture_output=True, text=True
+    )
+    assert done.returncode == 2
+    assert done.stderr.strip().splitlines() == [
+        "showme bench turn: --sessions must be 1 or more, --visual-sessions 0 or more"
+    ]

@@ -15,7 +15,7 @@ import socket
 import sys
 from collections.abc import Iterator
 
-from showme.clients.cli.stack import running_stack
+from showme.stack import running_stack
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
 ROBOTS = ("pybullet", "symbolic", "none")

@@ -3,7 +3,7 @@
 `showme web` and `showme study serve` are one command: with `--connect` or `--config` they
 attach to what those name; with neither they attach to a dialogd on the default loopback
 endpoint when one listens there, and otherwise start dialogd (on `--db`) and robotd
-themselves on a free loopback port, as `showme teach` does (`clients/cli/stack.py`), and
+themselves on a free loopback port, as `showme teach` does (`showme/stack.py`), and
 stop them when the page stops.
 """
 

@@ -37,7 +37,6 @@ from typing import Any
 
 from showme.bus import Bus, wait_alive, wait_for_signal, zenoh_config
 from showme.clients.bench.plain_writer import PlainWriter, PreparedExchange
-from showme.stack import endpoint, free_port
 from showme.clients.simulated.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import CONNECT4
@@ -46,6 +45,7 @@ from showme.service.knowledge.snapshot import SNAPSHOT_VERSION, state_to_json
 from showme.service.sessions.learners import load_learner
 from showme.service.sessions.local import open_locally
 from showme.service.store import StateSource
+from showme.stack import endpoint, free_port
 
 ANSWER_KEY = "showme-floor/answer"
 QUESTION_KEY = "showme-floor/question"

@@ -8,12 +8,12 @@ import subprocess
 from pathlib import Path
 
 from showme.clients.bench.floor import Floor
-from showme.stack import showme_cmd
 from showme.clients.simulated.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import CONNECT4
 from showme.schema.wire import StartSession
 from showme.service.sessions.local import open_locally, teach_locally
+from showme.stack import showme_cmd
 
 START = StartSession(learner="bench-best-1", game="connect4", policy="best", seed=1)
 

@@ -21,8 +21,8 @@ from test_web_teacher import chromium, open_page, start_web  # noqa: F401  (the 
 from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
 
-from showme.stack import free_port, showme_cmd
 from showme.service.store import open_store
+from showme.stack import free_port, showme_cmd
 
 EVIL_PAGE = """<!doctype html><html lang="en"><head><title>evil</title></head><body><script>
 window.result = {opened: false, messages: [], closed: false};

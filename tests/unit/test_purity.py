@@ -1,6 +1,6 @@
-"""The domain stays pure: knowledge, dialog, play and the question kinds import no I/O, clock or global
-randomness, and touch no file and no import machinery: what they need from a file (the
-learned policy's numbers) the edge reads and hands in."""
+"""The domain stays pure: knowledge, dialog, play and the question kinds import no I/O,
+clock or global randomness, and touch no file and no import machinery: what they need from
+a file (the learned policy's numbers) the edge reads and hands in."""
 
 import ast
 from pathlib import Path

@@ -16,6 +16,15 @@ def win_words(win: WinShape) -> str:
     """One way to win, in words: "4 in a line (horizontal, vertical), one owner"."""
     if win.shape == "square":
         shape = f"{win.length}x{win.length} square"
+    elif win.shape == "cells":
+        cells = " ".join(f"({r},{c})" for r, c in win.cells)
+        turns = {"quarter": ", turned", "half": ", turned halfway", "none": ""}[win.rotate]
+        shape = f"the shape {cells}{turns}{', mirrored' if win.mirror else ''}"
+    elif win.shape == "count":
+        lines = {"horizontal": "row", "vertical": "column", "diagonal": "diagonal"}
+        lines["antidiagonal"] = "antidiagonal"
+        where = " or ".join(dict.fromkeys(lines[d] for d in win.directions))
+        shape = f"{win.length} anywhere in one {where}"
     else:
         every = len(set(win.directions)) == 4
         where = "any direction" if every else " or ".join(win.directions)

@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cache, lru_cache
+from itertools import combinations
 
 from showme.clients.simulated.true_rules import STEPS, WinShape, true_rules
 from showme.schema.acts import Claim
@@ -38,30 +39,63 @@ def _cell(rows: int, cols: int, row: int, col: int) -> int | None:
 
 @cache
 def places(rows: int, cols: int, win: WinShape) -> tuple[Place, ...]:
+    """Every placement of one way to win on a `rows` x `cols` board, each once."""
+    if win.shape == "cells":
+        return _form_places(rows, cols, win)
+    if win.shape == "count":
+        return _count_places(rows, cols, win)
     found: list[Place] = []
     for row in range(rows):
         for col in range(cols):
             if win.shape == "square":
-                block = [
-                    _cell(rows, cols, row + r, col + c)
-                    for r in range(win.length)
-                    for c in range(win.length)
-                ]
+                side = range(win.length or 0)
+                block = [_cell(rows, cols, row + r, col + c) for r in side for c in side]
                 if all(b is not None for b in block):
                     found.append(Place(tuple(sorted(b for b in block if b is not None))))
                 continue
             for direction in win.directions:
                 d_row, d_col = STEPS[direction]
-                run = [
-                    _cell(rows, cols, row + i * d_row, col + i * d_col) for i in range(win.length)
-                ]
+                length = win.length or 0
+                run = [_cell(rows, cols, row + i * d_row, col + i * d_col) for i in range(length)]
                 if any(c is None for c in run):
                     continue
                 before = _cell(rows, cols, row - d_row, col - d_col)
-                after = _cell(rows, cols, row + win.length * d_row, col + win.length * d_col)
+                after = _cell(rows, cols, row + length * d_row, col + length * d_col)
                 cells = tuple(sorted(c for c in run if c is not None))
                 found.append(Place(cells, (before, after)))
     return tuple(sorted(set(found), key=lambda p: p.cells))
+
+
+def _form_places(rows: int, cols: int, win: WinShape) -> tuple[Place, ...]:
+    """A shape of cells in each orientation it wins in, at every translation that keeps
+    it on the board."""
+    found: set[tuple[int, ...]] = set()
+    for form in win.forms():
+        height = max(r for r, _ in form) + 1
+        width = max(c for _, c in form) + 1
+        for row in range(rows - height + 1):
+            for col in range(cols - width + 1):
+                found.add(tuple(sorted((row + r) * cols + col + c for r, c in form)))
+    return tuple(Place(cells) for cells in sorted(found))
+
+
+def _count_places(rows: int, cols: int, win: WinShape) -> tuple[Place, ...]:
+    """Any `length` cells of one whole row, column or diagonal (of the rule's
+    directions), touching or not."""
+    found: set[tuple[int, ...]] = set()
+    for direction in win.directions:
+        d_row, d_col = STEPS[direction]
+        for row in range(rows):
+            for col in range(cols):
+                if _cell(rows, cols, row - d_row, col - d_col) is not None:
+                    continue  # not where a whole line of the board starts
+                line = []
+                r, c = row, col
+                while (cell := _cell(rows, cols, r, c)) is not None:
+                    line.append(cell)
+                    r, c = r + d_row, c + d_col
+                found.update(combinations(line, win.length or 0))
+    return tuple(Place(cells) for cells in sorted(found))
 
 
 def game_places(spec: GameSpec) -> tuple[tuple[WinShape, Place], ...]:

@@ -2,12 +2,13 @@
 
 Only the simulated teacher and its scoring read this part of a game file; the robot's
 side (`showme.schema.game_file`) keeps it opaque. A win is one of `wins`: a shape (a line
-of `length` cells along chosen directions, or a `length` x `length` square) whose visible
-pieces either all belong to the player (`share = "owner"`) or all share one value of a
-feature (`share = "feature"`, Quarto, for whoever completes it). `exact` makes a longer
-line of the same not a win (Gomoku's "exactly five"); `blocked` makes a line closed at
-both ends by the other player's pieces not a win; `covering` says which piece of a stack
-counts.
+of `length` cells along chosen directions, a `length` x `length` square, any set of
+`cells` moved by the symmetries it declares, or a `count` of `length` cells anywhere in
+one row, column or diagonal) whose visible pieces either all belong to the player
+(`share = "owner"`) or all share one value of a feature (`share = "feature"`, Quarto,
+for whoever completes it). `exact` makes a longer line of the same not a win (Gomoku's
+"exactly five"); `blocked` makes a line closed at both ends by the other player's pieces
+not a win; `covering` says which piece of a stack counts.
 """
 
 from __future__ import annotations
@@ -37,14 +38,27 @@ STEPS: dict[str, tuple[int, int]] = {
 }
 
 
+Offset = tuple[int, int]
+#: A shape's cells as (row, column) offsets from its lowest row and leftmost column.
+Form = frozenset[Offset]
+
+
 class WinShape(BaseModel):
     """One way to win."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    shape: Literal["line", "square"] = "line"
-    length: int = Field(ge=1, le=30)
+    shape: Literal["line", "square", "cells", "count"] = "line"
+    #: Cells of a line, a square's side, or how many pieces a count rule takes.
+    length: int | None = Field(default=None, ge=1, le=30)
+    #: A line's directions, or the lines (rows, columns, diagonals) a count rule counts in.
     directions: tuple[Direction, ...] = ("horizontal", "vertical", "diagonal", "antidiagonal")
+    #: With shape = "cells": the shape's cells as (row, column) offsets, row 0 the lowest.
+    cells: tuple[Offset, ...] = ()
+    #: With shape = "cells": the turns under which the shape still wins.
+    rotate: Literal["quarter", "half", "none"] = "none"
+    #: With shape = "cells": its mirror image (flipped left to right) wins too.
+    mirror: bool = False
     share: Literal["owner", "feature"] = "owner"
     #: With share = "feature": the features that may be shared (default: all of them).
     features: tuple[str, ...] = ()
@@ -55,9 +69,62 @@ class WinShape(BaseModel):
     def _fits(self) -> WinShape:
         if (self.exact or self.blocked) and (self.shape != "line" or self.share != "owner"):
             raise ValueError("exact and blocked apply to lines of one player's pieces")
-        if self.shape == "line" and not self.directions:
-            raise ValueError("a line needs at least one direction")
+        if self.shape in ("line", "count") and not self.directions:
+            raise ValueError(f"a {self.shape} needs at least one direction")
+        if self.shape == "cells":
+            if not self.cells:
+                raise ValueError('shape = "cells" needs cells = [[row, column], ...]')
+            if len(set(self.cells)) != len(self.cells):
+                raise ValueError("a cell of the shape is written twice")
+            if self.length is not None:
+                raise ValueError('shape = "cells" takes its size from cells, not length')
+        else:
+            if self.length is None:
+                raise ValueError(f'shape = "{self.shape}" needs a length')
+            if self.cells or self.rotate != "none" or self.mirror:
+                raise ValueError('cells, rotate and mirror apply to shape = "cells"')
+        if self.shape == "count" and self.length is not None and self.length < 2:
+            raise ValueError("a count rule counts at least 2 pieces")
         return self
+
+    @property
+    def size(self) -> int:
+        """How many pieces one placement of this win takes."""
+        if self.shape == "cells":
+            return len(self.cells)
+        length = self.length or 0
+        return length * length if self.shape == "square" else length
+
+    def forms(self) -> tuple[Form, ...]:
+        """The shape in every orientation it wins in, each once, each moved to row 0 and
+        column 0: placed on the board by translation, these are its placements. A count
+        rule's forms are its most compact placements (its pieces side by side), the ones
+        that say whether it fits and what it costs under gravity."""
+        if self.shape == "square":
+            side = range(self.length or 0)
+            return (frozenset((r, c) for r in side for c in side),)
+        if self.shape in ("line", "count"):
+            run = range(self.length or 0)
+            last = (self.length or 0) - 1
+            offsets = {
+                "horizontal": [(0, i) for i in run],
+                "vertical": [(i, 0) for i in run],
+                "diagonal": [(i, i) for i in run],
+                "antidiagonal": [(i, last - i) for i in run],
+            }
+            return tuple(sorted({frozenset(offsets[d]) for d in self.directions}, key=sorted))
+        turns = {"none": 1, "half": 2, "quarter": 4}[self.rotate]
+        found: set[Form] = set()
+        for flip in (False, True) if self.mirror else (False,):
+            start = [(r, -c) if flip else (r, c) for r, c in self.cells]
+            for quarter in range(0, 4, 4 // turns):
+                turned = start
+                for _ in range(quarter):  # a quarter turn anticlockwise: (row, col) -> (col, -row)
+                    turned = [(c, -r) for r, c in turned]
+                low_r = min(r for r, _ in turned)
+                low_c = min(c for _, c in turned)
+                found.add(frozenset((r - low_r, c - low_c) for r, c in turned))
+        return tuple(sorted(found, key=sorted))
 
 
 class TrueRules(BaseModel):
@@ -89,21 +156,51 @@ def read_true_rules(path: Path, spec: GameSpec) -> TrueRules:
             problem = f"features {unknown} are none of {names}"
         elif win.share == "owner" and spec.owner_feature is None:
             problem = 'share = "owner" needs players who own pieces (an owner_feature)'
-        elif win.length > max(spec.rows, spec.cols):
-            problem = f"length {win.length} does not fit a {spec.rows}x{spec.cols} board"
         else:
-            problem = _unwinnable(spec, win)
+            problem = _unplaceable(spec, win) or _unwinnable(spec, win)
         if problem:
             line = field_line(text, ("rules", "wins", index))
             raise GameFileError(f"{path}, line {line}, field rules.wins.{index}: {problem}")
     return rules
 
 
+def _unplaceable(spec: GameSpec, win: WinShape) -> str | None:
+    """Why this shape never stands on the board, or None: no orientation of it fits, or,
+    with gravity, every placement needs more pieces than the supply holds, counting those
+    that must stand under it (a piece rests on the one below it)."""
+    fitting = [
+        form
+        for form in win.forms()
+        if max(r for r, _ in form) < spec.rows and max(c for _, c in form) < spec.cols
+    ]
+    if not fitting:
+        return f"this shape cannot be placed on this {spec.rows}x{spec.cols} board"
+    if not spec.gravity:
+        return None
+    total = sum(n for _, n in spec.supply)
+    needed = min(_stacked(form) for form in fitting)
+    if needed <= total:
+        return None
+    return (
+        "this shape cannot be placed on this board with this gravity: it takes at least "
+        f"{needed} pieces, counting those under it, and the supply gives {total}"
+    )
+
+
+def _stacked(form: Form) -> int:
+    """The pieces a form takes on the bottom row under gravity: in each of its columns,
+    every cell up to its highest."""
+    highest: dict[int, int] = {}
+    for row, col in form:
+        highest[col] = max(row, highest.get(col, -1))
+    return sum(row + 1 for row in highest.values())
+
+
 def _unwinnable(spec: GameSpec, win: WinShape) -> str | None:
     """Why the supply cannot make this win at all, or None. Checked when the file is read,
     so that a game nobody can win is refused in one line before any session starts,
     rather than met halfway through one when the teacher cannot set its win up."""
-    cells = win.length * win.length if win.shape == "square" else win.length
+    cells = win.size
     if win.share == "owner":
         index = spec.feature_index(spec.owner_feature or "")
         have = {

@@ -202,13 +202,17 @@ def replaced(spec: GameSpec, base: Pattern, feature: str) -> list[list[Placement
 
 
 def _boards(
-    spec: GameSpec, candidates: Iterable[Sequence[Placement]], spare: int = 0
+    spec: GameSpec,
+    candidates: Iterable[Sequence[Placement]],
+    spare: int = 0,
+    like: Pattern | None = None,
 ) -> list[Board]:
     """The distinct legal boards showing these candidates, in order (`spare`: pieces of
-    the other player the question adds to each)."""
+    the other player the question adds to each; `like`: the rule's pattern when the
+    candidates change it, whose shape no filler may copy, `realize`)."""
     boards: dict[Board, None] = {}
     for pieces in candidates:
-        board = realize(spec, pieces, spare)
+        board = realize(spec, pieces, spare, like)
         if board is not None:
             boards.setdefault(board)
     return list(boards)
@@ -269,22 +273,22 @@ def reshared(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[list[P
 def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:
     if feature == "as_before":  # `free`: what the first rule's features say is free here
         changed = [c for name in sorted(free) for c in varied(spec, base, frozenset(), name)]
-        return tuple(_boards(spec, changed)), "all"
+        return tuple(_boards(spec, changed, like=base)), "all"
     if feature == "shared":
-        return tuple(_boards(spec, reshared(spec, base, free))), "all"
+        return tuple(_boards(spec, reshared(spec, base, free), like=base)), "all"
     if feature == "longer":
         if spec.owner_feature is None:
             return (), "all"
         for candidates in lengthened(spec, base):
-            boards = _boards(spec, candidates)
+            boards = _boards(spec, candidates, like=base)
             if boards:
                 return tuple(boards), "all"
         return (), "all"
     if feature == "quantity":
-        return tuple(_boards(spec, reduced(base))), "none"
+        return tuple(_boards(spec, reduced(base), like=base)), "none"
     if feature == "pattern":
-        return tuple(_boards(spec, rearranged(spec, base))), "none"
-    return tuple(_boards(spec, varied(spec, base, free, feature))), "not_all"
+        return tuple(_boards(spec, rearranged(spec, base), like=base)), "none"
+    return tuple(_boards(spec, varied(spec, base, free, feature), like=base)), "not_all"
 
 
 def _all_free_changed(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[Placement]:
@@ -363,7 +367,7 @@ def _request_info(
     for f in act.functions:
         if isinstance(f, RemovePiece):
             candidates = [r for p in patterns for r in reduced(p, f.position)]
-            boards = _boards(spec, candidates)
+            boards = _boards(spec, candidates, like=base)
             claim = "all" if act.visual else "none"
         elif isinstance(f, AddPiece):
             boards = [a for b in boards for a in additions(spec, b, player, f.position)]

@@ -7,6 +7,12 @@ offset along its Chebyshev ring (the square of cells at the same king distance),
 cell per ring step, so a 45 degree turn maps each king direction to the next one and a
 straight line stays a straight line. A result is valid only when every cell stays on
 the board.
+
+A turn by 45 degrees keeps a straight line a line and is the paper's turn of a row to a
+diagonal (its 2x2 square turned by 45 degrees is the false generalisation a teacher
+denies); any other shape, an L or the corners of a square, comes out of it no copy of
+itself at all, so it is turned by quarter turns only (`angles_for`), which on the
+Chebyshev rings are the rigid quarter turns.
 """
 
 from __future__ import annotations
@@ -14,6 +20,8 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass
 from functools import lru_cache
+
+from showme.schema.functions import ANGLES
 
 Placement = tuple[int, str]
 
@@ -93,7 +101,35 @@ def rotate_offset(d_row: int, d_col: int, angle: int) -> tuple[int, int]:
     return y, x
 
 
+#: The turns that keep every shape a rigid copy of itself.
+QUARTER_TURNS = tuple(a for a in ANGLES if a % 90 == 0)
+
+
+def angles_for(pattern: Pattern, cols: int) -> tuple[int, ...]:
+    """The angles a pattern may be turned by: every eighth of a turn for a straight line
+    (its cells on one row, column or diagonal, touching or not), a single piece and the
+    2x2 square; quarter turns for every other shape."""
+    return _angles_for(pattern.pieces, cols)
+
+
+@lru_cache(maxsize=1 << 14)
+def _angles_for(pieces: frozenset[Placement], cols: int) -> tuple[int, ...]:
+    coords = sorted(divmod(cell, cols) for cell, _ in pieces)
+    row0, col0 = coords[0]
+    steps = [(row - row0, col - col0) for row, col in coords[1:]]
+    for d_row, d_col in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        if all(r * d_col == c * d_row for r, c in steps):  # every step along this direction
+            return ANGLES
+    if set(steps) == {(0, 1), (1, 0), (1, 1)}:
+        return ANGLES
+    return QUARTER_TURNS
+
+
 def rotate(pattern: Pattern, angle: int, rows: int, cols: int) -> Pattern | None:
+    """The pattern turned about its pivot, or None: off the board, or an angle that does
+    not keep this pattern's shape (`angles_for`)."""
+    if angle % 90 and angle not in angles_for(pattern, cols):
+        return None
     cells = rows * cols
     pivot = pattern.pivot
     if not 0 <= pivot < cells or any(not 0 <= cell < cells for cell, _ in pattern.pieces):

@@ -4,9 +4,11 @@ In Connect Four no disc floats, so every empty cell under a pattern disc gets a 
 The robot cannot know every win in advance, so it colours fillers so that nothing new
 looks like one: each filler takes the colour that makes the shorter run of equal pieces
 through its cell (the other player's on a tie), and a board where fillers still line up
-three of a kind is not shown at all. Then fillers are added until the move counts
-alternate as in play (`_balanced`), placed far from the pattern and never on top of it.
-The teacher judges the board exactly as shown.
+three of a kind is not shown at all. A pattern of any other shape than a straight line
+(a square, an L) is also kept from being copied: no filler completes, with the pieces of
+its colour, the pattern's shape turned or mirrored anywhere else. Then fillers are added
+until the move counts alternate as in play (`_balanced`), placed far from the pattern
+and never on top of it. The teacher judges the board exactly as shown.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from functools import lru_cache
 
 from showme.schema.board import Board, is_possible
 from showme.schema.game import GameSpec, spec_key, spec_of
-from showme.service.knowledge.geometry import Placement
+from showme.service.knowledge.geometry import Pattern, Placement
 
 _DIRECTIONS = ((0, 1), (1, 0), (1, 1), (1, -1))
 FILLER_RUN_LIMIT = 3
@@ -72,13 +74,80 @@ def _runs_through(
     return longest, longest_among
 
 
+Copies = tuple[tuple[tuple[int, ...], ...], ...]
+"""Per cell, the cells of every copy of a shape through it."""
+
+
 def _fits(
-    spec: GameSpec, tops: dict[int, str], cell: int, piece: str, fillers: set[int], limit: int
+    spec: GameSpec,
+    tops: dict[int, str],
+    cell: int,
+    piece: str,
+    fillers: set[int],
+    limit: int,
+    copies: Copies | None = None,
 ) -> tuple[bool, int]:
     """Whether a filler `piece` may stand at `cell`: it lines up fewer than `limit` in all
-    and fewer than FILLER_RUN_LIMIT fillers; and the longest line it makes."""
+    and fewer than FILLER_RUN_LIMIT fillers, and completes no copy of the pattern's shape
+    (`copies`); and the longest line it makes."""
     run, among = _runs_through(spec, tops, cell, piece, fillers)
-    return run < limit and among < FILLER_RUN_LIMIT, run
+    fits = run < limit and among < FILLER_RUN_LIMIT
+    if fits and copies is not None:
+        owner = spec.feature_index(spec.owner_feature or "")
+        mine = piece[owner]
+        for cells in copies[cell]:
+            if all(c == cell or (c in tops and tops[c][owner] == mine) for c in cells):
+                return False, run
+    return fits, run
+
+
+Shape = frozenset[tuple[int, int]]
+"""Cells as (row, column) offsets from the lowest row and the leftmost column."""
+
+
+def shape_of(spec: GameSpec, cells: Iterable[int]) -> Shape | None:
+    """The shape whose copies a board of these cells keeps fillers from making (None: a
+    straight line, which the run limits keep from being copied, or pieces that nobody
+    owns)."""
+    coords = [divmod(cell, spec.cols) for cell in cells]
+    if spec.owner_feature is None or not coords:
+        return None
+    row0 = min(r for r, _ in coords)
+    col0 = min(c for _, c in coords)
+    shape = frozenset((r - row0, c - col0) for r, c in coords)
+    return None if _straight(shape) else shape
+
+
+def _shape_copies(spec: GameSpec, shape: Shape | None) -> Copies | None:
+    """Every copy of the shape, turned by quarter turns and mirrored, through each cell."""
+    return None if shape is None else _copies(spec.rows, spec.cols, shape)
+
+
+def _straight(shape: frozenset[tuple[int, int]]) -> bool:
+    first = min(shape)
+    steps = [(r - first[0], c - first[1]) for r, c in shape if (r, c) != first]
+    return any(all(r * dc == c * dr for r, c in steps) for dr, dc in _DIRECTIONS)
+
+
+@lru_cache(maxsize=1 << 10)
+def _copies(rows: int, cols: int, shape: frozenset[tuple[int, int]]) -> Copies:
+    forms = set()
+    for flip in (False, True):
+        turned = [(r, -c) if flip else (r, c) for r, c in shape]
+        for _ in range(4):
+            turned = [(c, -r) for r, c in turned]
+            low_r, low_c = min(r for r, _ in turned), min(c for _, c in turned)
+            forms.add(frozenset((r - low_r, c - low_c) for r, c in turned))
+    through: list[list[tuple[int, ...]]] = [[] for _ in range(rows * cols)]
+    for form in forms:
+        height = max(r for r, _ in form) + 1
+        width = max(c for _, c in form) + 1
+        for row in range(rows - height + 1):
+            for col in range(cols - width + 1):
+                cells = tuple(sorted((row + r) * cols + col + c for r, c in form))
+                for cell in cells:
+                    through[cell].append(cells)
+    return tuple(tuple(found) for found in through)
 
 
 def _filler_codes(spec: GameSpec, player_piece: str) -> tuple[str, str]:
@@ -88,7 +157,7 @@ def _filler_codes(spec: GameSpec, player_piece: str) -> tuple[str, str]:
     return other + player_piece[1:], player_piece
 
 
-def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
+def _support(spec: GameSpec, pieces: dict[int, str], shape: Shape | None) -> dict[int, str] | None:
     """Fill every cell under a pattern piece; a filler may neither line up three fillers
     of one colour nor reach, with the pattern's pieces, as many in a line as the pattern
     has. Small backtracking search, since a greedy choice can paint itself into a corner."""
@@ -107,6 +176,7 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
     )
     tops = dict(pieces)
     filled: set[int] = set()
+    copies = _shape_copies(spec, shape)
 
     # The recursion is handed itself (`again`) rather than reading its own name: a closure
     # that refers to itself is a cycle, left to the cycle collector after every search.
@@ -117,7 +187,7 @@ def _support(spec: GameSpec, pieces: dict[int, str]) -> dict[int, str] | None:
         options = []
         for rank, code in enumerate(fillers):
             # `filled`, not `filled | {cell}`: a run counts the cell itself, never looks it up
-            fits, run = _fits(spec, tops, cell, code, filled, limit)
+            fits, run = _fits(spec, tops, cell, code, filled, limit, copies)
             if fits:
                 options.append((run, rank, code))
         for _, _, code in sorted(options):
@@ -181,7 +251,7 @@ def _open_cells(
 
 
 def _balanced(
-    spec: GameSpec, tops: dict[int, str], pattern: set[int], spare: int
+    spec: GameSpec, tops: dict[int, str], pattern: set[int], spare: int, shape: Shape | None
 ) -> dict[int, str] | None:
     """Fillers until the move counts alternate as in play: the pattern's player made the
     last move, so the first player leads by one, the second by none, once the other
@@ -198,6 +268,7 @@ def _balanced(
     fillers = set(placed) - pattern
     order = _by_distance(spec.rows, spec.cols, frozenset(pattern))
     limit = max(FILLER_RUN_LIMIT, len(pattern))
+    copies = _shape_copies(spec, shape)
     for _ in range(spec.cells):
         lead = sum(1 if p[index] == own else -1 for p in placed.values())
         if lead == target:
@@ -210,7 +281,7 @@ def _balanced(
                 (cell, code)
                 for cell in _open_cells(spec, placed, frozenset(pattern), order, owner == own)
                 for code in codes[:1]
-                if _fits(spec, placed, cell, code, fillers, limit)[0]
+                if _fits(spec, placed, cell, code, fillers, limit, copies)[0]
             ),
             None,
         )
@@ -222,26 +293,34 @@ def _balanced(
 
 
 @lru_cache(maxsize=1 << 16)
-def _realize(game: str | GameSpec, pieces: tuple[Placement, ...], spare: int) -> Board | None:
+def _realize(
+    game: str | GameSpec, pieces: tuple[Placement, ...], spare: int, shape: Shape | None
+) -> Board | None:
     spec = spec_of(game)
     placed: dict[int, str] = dict(pieces)
     if spec.gravity and placed:
-        supported = _support(spec, placed)
+        supported = _support(spec, placed, shape)
         if supported is None:
             return None
         placed = supported
-    balanced = _balanced(spec, placed, {cell for cell, _ in pieces}, spare)
+    balanced = _balanced(spec, placed, {cell for cell, _ in pieces}, spare, shape)
     if balanced is None:
         return None
     board = Board.from_pieces(spec, sorted(balanced.items()))
     return board if is_possible(spec, board) else None
 
 
-def realize(spec: GameSpec, pieces: Iterable[Placement], spare: int = 0) -> Board | None:
+def realize(
+    spec: GameSpec, pieces: Iterable[Placement], spare: int = 0, like: Pattern | None = None
+) -> Board | None:
     """The board showing these pieces as a position of play: supported where needed, the
     move counts alternating (`spare`: pieces of the other player still to be added by the
-    question); None when none can be shown."""
-    return _realize(spec_key(spec), tuple(sorted(pieces)), spare)
+    question), no filler completing a copy of the shape of `like` (the rule a changed
+    pattern is asked about; the pieces themselves when None); None when none can be
+    shown."""
+    placed = tuple(sorted(pieces))
+    shape = shape_of(spec, like.cells if like is not None else [cell for cell, _ in placed])
+    return _realize(spec_key(spec), placed, spare, shape)
 
 
 def stack_onto(spec: GameSpec, board: Board, cell: int, piece: str) -> Board | None:

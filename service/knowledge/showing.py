@@ -45,10 +45,13 @@ from showme.service.knowledge.realize import realize
 
 
 def _realized(
-    spec: GameSpec, candidates: Iterable[Sequence[Placement]], spare: int = 0
+    spec: GameSpec,
+    candidates: Iterable[Sequence[Placement]],
+    spare: int = 0,
+    like: Pattern | None = None,
 ) -> Iterator[Board]:
     for pieces in candidates:
-        board = realize(spec, pieces, spare)
+        board = realize(spec, pieces, spare, like)
         if board is not None:
             yield board
 
@@ -65,7 +68,7 @@ def _property_shows(
         if spec.owner_feature is None:
             return False
         for group in lengthened(spec, base):
-            boards = _realized(spec, group)
+            boards = _realized(spec, group, like=base)
             first = next(boards, None)
             if first is not None:  # the denotation is this group's boards
                 return first != shown or _any_other(boards, shown)
@@ -83,7 +86,7 @@ def _property_shows(
         candidates = rearranged(spec, base)
     else:
         candidates = varied(spec, base, free, feature)
-    return _any_other(_realized(spec, candidates), shown)
+    return _any_other(_realized(spec, candidates, like=base), shown)
 
 
 @lru_cache(maxsize=1 << 14)
@@ -108,7 +111,7 @@ def _shows(
     if removals:
         position = removals[-1].position
         candidates = (r for p in patterns for r in reduced(p, position))
-        return _any_other(_realized(spec, candidates), shown)
+        return _any_other(_realized(spec, candidates, like=base), shown)
     return _any_other(_realized(spec, (sorted(p.pieces) for p in patterns)), shown)
 
 

@@ -5,6 +5,8 @@ import pytest
 from showme.schema.game import CONNECT4, TICTACTOE
 from showme.service.knowledge.extension import Moves, _fixpoint, closure
 from showme.service.knowledge.geometry import (
+    Pattern,
+    angles_for,
     offsets,
     pattern_from,
     rotate,
@@ -99,3 +101,41 @@ def test_the_turned_only_closure_is_the_fixpoint_of_its_turns() -> None:
                 assert found == _fixpoint(base, moves, spec.rows, spec.cols)
                 turned += len(found) > 2
     assert turned > 100  # many patterns turn more than once on the board
+
+
+def _shape(*cells: tuple[int, int]) -> Pattern:
+    return pattern_from([(r * COLS + c, "Y") for r, c in cells])
+
+
+def test_a_shape_turns_by_the_turns_that_keep_it_a_rigid_copy() -> None:
+    """Lines (touching or not), one piece and the 2x2 square turn by eighths, as the
+    paper's lines do; an L, an S and the corners of a square by quarter turns only, and
+    each quarter turn is the rigid one: the same cells at the same distances."""
+    eighths = {45, 90, 135, 180, -45, -90, -135}
+    for straight in (
+        _shape((0, 0), (0, 1), (0, 2), (0, 3)),
+        _shape((0, 0), (2, 0), (3, 0)),
+        _shape((0, 3), (1, 2), (2, 1)),
+        _shape((2, 2)),
+        _shape((0, 0), (0, 1), (1, 0), (1, 1)),
+    ):
+        assert set(angles_for(straight, COLS)) == eighths
+    el = _shape((2, 2), (3, 2), (4, 2), (2, 3))
+    s_shape = _shape((2, 2), (2, 3), (3, 3), (3, 4))
+    corners = _shape((2, 2), (2, 4), (4, 2), (4, 4))
+    for shape in (el, s_shape, corners):
+        assert set(angles_for(shape, COLS)) == {90, 180, -90}
+        assert rotate(shape, 45, ROWS, COLS) is None
+        assert rotate(shape, -135, ROWS, COLS) is None
+
+        def gaps(cells: tuple[int, ...]) -> list[int]:
+            coords = [divmod(c, COLS) for c in cells]
+            return sorted((a - c) ** 2 + (b - d) ** 2 for a, b in coords for c, d in coords)
+
+        for angle in (90, 180, -90):
+            turned = rotate(shape, angle, ROWS, COLS)
+            assert turned is not None and gaps(turned.cells) == gaps(shape.cells)
+    # An L turned a quarter anticlockwise about its corner: the foot points up.
+    turned_el = rotate(el, 90, ROWS, COLS)
+    assert turned_el is not None
+    assert {divmod(c, COLS) for c in turned_el.cells} == {(2, 2), (2, 1), (2, 0), (3, 2)}

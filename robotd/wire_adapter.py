@@ -76,6 +76,19 @@ def diagram_png(spec: GameSpec, board: Board, cell_px: int = 60) -> bytes:
     return bytes(data.tobytes())
 
 
+def on_connect4_board(spec: GameSpec) -> bool:
+    """The game is played with Connect Four's discs on its board, the one in the scene:
+    6 x 7, gravity, yellow and red discs."""
+    four = game_spec("connect4")
+    return (spec.rows, spec.cols, spec.gravity, spec.stacking, spec.features) == (
+        four.rows,
+        four.cols,
+        four.gravity,
+        four.stacking,
+        four.features,
+    )
+
+
 class SymbolicBackend:
     """A board in memory: discs fall to the lowest free row, observe returns the board."""
 
@@ -147,9 +160,10 @@ class PyBulletBackend:
         return None if placement.landed is None else int(placement.landed[0])
 
     def render(self, board: Board, game: str = "connect4") -> bytes:
-        """The camera's picture of a Connect Four board set up in the scene; a flat
-        diagram for the games that have no board in front of Baxter."""
-        if game != "connect4":
+        """The camera's picture of a board of any game played on Connect Four's board (its
+        variants: lines, squares, Ls, columns) set up in the scene; a flat diagram for the
+        games that have no board in front of Baxter."""
+        if game != "connect4" and not on_connect4_board(game_spec(game)):
             spec = game_spec(game)
             return diagram_png(spec, require_valid(spec, board))
         from showme.robotd.synthesis import encode_png, render_board

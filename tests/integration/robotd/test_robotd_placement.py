@@ -6,16 +6,22 @@ import cv2
 import numpy as np
 import pytest
 
+from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.robotd import baxter
 from showme.robotd.arm import ColumnFullError, drop_by_hand, joint_limits, place_by_arm
 from showme.robotd.bench import bench_placements
 from showme.robotd.camera import capture, head_camera_pose
 from showme.robotd.perception import detect_board
 from showme.robotd.scene import Scene
-from showme.robotd.wire_adapter import PyBulletBackend
-from showme.schema.board import Board
-from showme.schema.game import CONNECT4
+from showme.robotd.wire_adapter import PyBulletBackend, on_connect4_board
+from showme.schema.acts import Inform, Question, RequestNewWinCondition
+from showme.schema.board import Board, board_problems
+from showme.schema.game import CONNECT4, builtin_games, game_spec
 from showme.schema.notation import parse_board
+from showme.service.knowledge.denotation import reduced
+from showme.service.knowledge.extension import Moves, closure
+from showme.service.knowledge.geometry import pattern_from, rotate
+from showme.service.knowledge.realize import realize
 
 
 @pytest.mark.slow
@@ -69,3 +75,34 @@ def test_a_hypothetical_render_leaves_the_game_on_the_table(scene: Scene) -> Non
     )
     assert scene.true_board() == game
     assert robot.observe() == game
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "game", [g for g in builtin_games() if on_connect4_board(game_spec(g)) and g != "connect4"]
+)
+def test_every_variant_on_the_table_is_photographed_as_its_board(scene: Scene, game: str) -> None:
+    """The simulated teacher's demonstration of a game played on Connect Four's board (an
+    L, an S, a square, a column with a gap: supports and all) and the pictures the robot
+    synthesises about it (turned a quarter somewhere, one disc taken away) are legal boards the
+    scene sets up and perception reads back as they are."""
+    spec = game_spec(game)
+    robot = PyBulletBackend(scene)
+    robot.reset()
+    teacher = SimulatedTeacher(spec, seed=0)
+    shown = teacher.reply(Question(act=RequestNewWinCondition(), boards=()))
+    assert isinstance(shown, Inform) and shown.demonstration is not None
+    demonstration = shown.demonstration
+    base = pattern_from([(c, demonstration.board.top(c) or "") for c in demonstration.pattern])
+    moved = sorted(closure(base, Moves(translate_all=True), spec.rows, spec.cols), key=str)
+    turned = next(
+        t for m in moved for a in (90, -90, 180) if (t := rotate(m, a, spec.rows, spec.cols))
+    )
+    boards = [demonstration.board, realize(spec, turned.pieces)]
+    boards += [realize(spec, pieces, like=base) for pieces in reduced(base)[:1]]
+    for board in boards:
+        assert board is not None and not board_problems(spec, board)
+        png = robot.render(board, game)
+        seen = detect_board(cv2.imdecode(np.frombuffer(png, np.uint8), cv2.IMREAD_COLOR)).board
+        assert seen == board, game
+    assert robot.observe() == Board.empty(CONNECT4)

@@ -52,22 +52,22 @@ def win_property(feature: str) -> WinProperty:
 def _property(spec: GameSpec, base: Pattern, free: frozenset[str], feature: str) -> Denotation:
     if feature == "as_before":  # `free`: what the first rule's features say is free here
         changed = [c for name in sorted(free) for c in varied(spec, base, frozenset(), name)]
-        return tuple(boards_of(spec, changed)), "all"
+        return tuple(boards_of(spec, changed, like=base)), "all"
     if feature == "shared":
-        return tuple(boards_of(spec, reshared(spec, base, free))), "all"
+        return tuple(boards_of(spec, reshared(spec, base, free), like=base)), "all"
     if feature == "longer":
         if spec.owner_feature is None:
             return (), "all"
         for candidates in lengthened(spec, base):
-            boards = boards_of(spec, candidates)
+            boards = boards_of(spec, candidates, like=base)
             if boards:
                 return tuple(boards), "all"
         return (), "all"
     if feature == "quantity":
-        return tuple(boards_of(spec, reduced(base))), "none"
+        return tuple(boards_of(spec, reduced(base), like=base)), "none"
     if feature == "pattern":
-        return tuple(boards_of(spec, rearranged(spec, base))), "none"
-    return tuple(boards_of(spec, varied(spec, base, free, feature))), "not_all"
+        return tuple(boards_of(spec, rearranged(spec, base), like=base)), "none"
+    return tuple(boards_of(spec, varied(spec, base, free, feature), like=base)), "not_all"
 
 
 def _property_shows(
@@ -78,7 +78,7 @@ def _property_shows(
         if spec.owner_feature is None:
             return False
         for group in lengthened(spec, base):
-            boards = realized(spec, group)
+            boards = realized(spec, group, like=base)
             first = next(boards, None)
             if first is not None:  # the denotation is this group's boards
                 return first != shown or any_other(boards, shown)
@@ -96,7 +96,7 @@ def _property_shows(
         candidates = rearranged(spec, base)
     else:
         candidates = varied(spec, base, free, feature)
-    return any_other(realized(spec, candidates), shown)
+    return any_other(realized(spec, candidates, like=base), shown)
 
 
 def _all_free_changed(spec: GameSpec, base: Pattern, free: frozenset[str]) -> list[Placement]:

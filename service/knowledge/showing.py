@@ -51,7 +51,7 @@ def _shows(
         change for f in act.functions if (change := kind_of(f).lazy_change(f, patterns)) is not None
     ]
     if changes:
-        return any_other(realized(spec, changes[-1]), shown)
+        return any_other(realized(spec, changes[-1], like=base), shown)
     return any_other(realized(spec, (sorted(p.pieces) for p in patterns)), shown)
 
 

@@ -134,25 +134,32 @@ def replaced(spec: GameSpec, base: Pattern, feature: str) -> list[list[Placement
 
 
 def boards_of(
-    spec: GameSpec, candidates: Iterable[Sequence[Placement]], spare: int = 0
+    spec: GameSpec,
+    candidates: Iterable[Sequence[Placement]],
+    spare: int = 0,
+    like: Pattern | None = None,
 ) -> list[Board]:
     """The distinct legal boards showing these candidates, in order (`spare`: pieces of
-    the other player the question adds to each)."""
+    the other player the question adds to each; `like`: the rule's pattern when the
+    candidates change it, whose shape no filler may copy, `realize`)."""
     boards: dict[Board, None] = {}
     for pieces in candidates:
-        board = realize(spec, pieces, spare)
+        board = realize(spec, pieces, spare, like)
         if board is not None:
             boards.setdefault(board)
     return list(boards)
 
 
 def realized(
-    spec: GameSpec, candidates: Iterable[Sequence[Placement]], spare: int = 0
+    spec: GameSpec,
+    candidates: Iterable[Sequence[Placement]],
+    spare: int = 0,
+    like: Pattern | None = None,
 ) -> Iterator[Board]:
     """`boards_of` one at a time (repeats included): a search for a question's first
     board (`showing`) stops at the first that answers."""
     for pieces in candidates:
-        board = realize(spec, pieces, spare)
+        board = realize(spec, pieces, spare, like)
         if board is not None:
             yield board
 

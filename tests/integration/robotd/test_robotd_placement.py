@@ -18,10 +18,10 @@ from showme.schema.acts import Inform, Question, RequestNewWinCondition
 from showme.schema.board import Board, board_problems
 from showme.schema.game import CONNECT4, builtin_games, game_spec
 from showme.schema.notation import parse_board
-from showme.service.knowledge.denotation import reduced
 from showme.service.knowledge.extension import Moves, closure
 from showme.service.knowledge.geometry import pattern_from, rotate
 from showme.service.knowledge.realize import realize
+from showme.service.knowledge.variations import reduced
 
 
 @pytest.mark.slow

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from showme.bus import Bus, BusError, wait_alive, zenoh_config
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.wire import ListSessions, StartGame, StartSession, decode
 from showme.service.sessions.ports import CountingSessionIds
 from showme.service.store import open_store

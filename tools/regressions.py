@@ -16,7 +16,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
 from showme.schema.acts import TeacherAct
 from showme.schema.game import game_spec

@@ -11,7 +11,7 @@ import statistics
 import time
 from typing import Any
 
-from showme.clients.simulated.reference import reference_predicate
+from showme.clients.referee.reference import reference_predicate
 from showme.schema.game import game_spec
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.play.position import MoveRules, Position

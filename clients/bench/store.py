@@ -16,7 +16,7 @@ from typing import Any
 from showme.clients.bench.resume import dialogd_resume_ms
 from showme.clients.bench.store_figures import run_store_bench
 from showme.clients.bench.store_logs import LearnerFold
-from showme.clients.simulated.sessions import local_engine
+from showme.clients.evaluation.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, SessionStarted
 from showme.schema.game import CONNECT4

@@ -10,8 +10,8 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 
-from showme.clients.simulated.result import SessionResult
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.result import SessionResult
+from showme.clients.evaluation.sessions import run_session
 from showme.service.sessions.ports import RandomSessionIds
 from showme.service.sessions.writers import LearnerLease
 from showme.service.store import open_store, resolve_db_url

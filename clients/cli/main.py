@@ -21,11 +21,11 @@ from showme.clients.cli.learners import teach_learner
 from showme.clients.cli.policy_args import EVAL_POLICIES, policy_list
 from showme.clients.cli.policy_args import HELP as POLICY_HELP
 from showme.clients.cli.values import at_least, confidence, probability
+from showme.clients.evaluation.evaluate import evaluate
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.workers import machine_cores, worker_count
 from showme.clients.presentation.session_report import print_session
-from showme.clients.simulated.evaluate import evaluate
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.simulated.teacher import DemonstrationError
-from showme.clients.simulated.workers import machine_cores, worker_count
 from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.schema.game_file import GameFileError
 from showme.schema.jsonschema import json_schemas
@@ -172,7 +172,7 @@ EVAL_PLAY_LEGEND = "; play: score against the reference player (play_score)"
 
 
 def cmd_games(args: argparse.Namespace) -> int:
-    from showme.clients.simulated.catalogue import describe_file, describe_games, games_table
+    from showme.clients.cli.catalogue import describe_file, describe_games, games_table
 
     rows = describe_games([args.file] if args.file else builtin_games())
     if args.json:

@@ -15,9 +15,9 @@ from collections.abc import Callable
 from pydantic import BaseModel
 
 from showme.clients.cli.play_commands import PlayError
-from showme.clients.simulated.match import MatchResult
-from showme.clients.simulated.referee import GameRecord
-from showme.clients.simulated.sessions import local_engine, run_session
+from showme.clients.evaluation.sessions import local_engine, run_session
+from showme.clients.referee.match import MatchResult
+from showme.clients.referee.referee import GameRecord
 from showme.clients.teachers.game_link import GameLeft, Send, bus_sender, play_one
 from showme.clients.teachers.terminal import TerminalTeacher
 from showme.clients.teachers.terminal_player import TerminalPlayer, typed_as_one_number

@@ -12,11 +12,11 @@ from rich.progress import Progress
 from rich.table import Table
 
 from showme.clients.cli.play_commands import OPPONENTS, PlayError
-from showme.clients.simulated.games import RecordedPlay
-from showme.clients.simulated.match import MatchResult
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.reference import reference_player
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.games import RecordedPlay
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.referee.match import MatchResult
+from showme.clients.referee.reference import reference_player
 from showme.schema.game import GameSpec, game_spec
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate

@@ -80,7 +80,7 @@ def cmd_plot(args: argparse.Namespace) -> int:
         if args.figure == "training":
             figure = _training(args.policy_file)
         elif args.figure == "learning":
-            from showme.clients.simulated.curves import learning_curve
+            from showme.clients.evaluation.curves import learning_curve
 
             game_spec(args.game)
             policies = args.policy

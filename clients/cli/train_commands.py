@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from showme.clients.simulated.workers import machine_cores, worker_count
+from showme.clients.evaluation.workers import machine_cores, worker_count
 
 DEFAULT_EPISODES = 200
 DEFAULT_ROUNDS = 10
@@ -21,7 +21,7 @@ DEFAULT_REFINE = 2000
 def cmd_train_policy(args: argparse.Namespace) -> int:
     from rich.progress import Progress
 
-    from showme.clients.simulated.train_policy import steps_of, train
+    from showme.clients.training.train_policy import steps_of, train
 
     if min(args.episodes, args.rounds, args.validation, args.population, args.refine) < 1:
         raise SystemExit(

@@ -18,9 +18,9 @@ from showme.bus import (
     wait_alive,
 )
 from showme.clients.cli.router import add_router_command
+from showme.clients.evaluation.result import SessionResult
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS
 from showme.clients.presentation.session_report import print_session
-from showme.clients.simulated.result import SessionResult
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
 from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
 from showme.clients.teachers.dialogd_calls import (
     ATTEMPT_S,

@@ -1,2 +1,3 @@
 """`showme plot`: the paper's figures as files, drawn by matplotlib (`figures.py`) from a
-stored session or from in-process sessions (`command.py`)."""
+stored session or from in-process sessions, for `showme plot`
+(`clients/cli/plot_commands.py`)."""

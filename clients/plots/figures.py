@@ -16,7 +16,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyBboxPatch
 
-from showme.clients.simulated.curves import Curve
+from showme.clients.evaluation.curves import Curve
 from showme.schema.game import GameSpec
 
 COMPONENT_COLOURS = {

@@ -9,10 +9,10 @@ from typing import Any
 
 from rich.console import Console
 
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.result import SessionResult
 from showme.clients.presentation.display import belief_table, knowledge_summary, print_transcript
 from showme.clients.presentation.pictures import tree_svg
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.result import SessionResult
 from showme.schema.events import DemonstrationObserved, SpokenAct
 from showme.schema.game import game_spec
 from showme.service.knowledge.report import belief_report, empty_vector

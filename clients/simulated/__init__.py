@@ -1,2 +1,3 @@
-"""The simulated teacher: the true rules (only here), the oracle that answers by them, and
-the scoring of what a learner knows."""
+"""The simulated world: the true rules (only here), the facts and positions they decide,
+the legality of a move, and the simulated teacher that answers by them: the oracle that
+refereeing, evaluation and training judge a learner against."""

@@ -2,7 +2,7 @@
 
 Columns are documented in docs/study.md. Every value is a plain scalar (str, int, float,
 bool or None), so CSV, Parquet and pandas read the rows without a custom parser. The
-knowledge columns are `clients.simulated.measure` on the learner as it stood at the
+knowledge columns are `clients.evaluation.measure` on the learner as it stood at the
 session's last event: the true rules of the game, never the robot's own beliefs.
 """
 
@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from typing import Any
 
-from showme.clients.simulated.measure import knowledge_report
+from showme.clients.evaluation.measure import knowledge_report
 from showme.schema.acts import Affirm, Inform, Negate, answer_value
 from showme.schema.events import (
     BeliefUpdated,

@@ -22,7 +22,7 @@ threshold and its own turn cost, and two rules of how to check:
   reliable one gets one picture where `best` shows two.
 
 The numbers (`Params`; all but the floor) are learned by direct policy search in
-simulation (`showme train-policy`, `clients/simulated/train_policy.py`) and ship in
+simulation (`showme train-policy`, `clients/training/train_policy.py`) and ship in
 `learned_policy.json`, which the edge reads (`service/sessions/policy_file.py`) and hands
 in as `Params`: this module reads no file.
 `best` is the member of this family with prior_error 0.1, an infinite pseudo-count,

@@ -2,7 +2,7 @@
 question kind x component per slot, finish first) and an observation vector over it.
 
 This is the interface of the Gymnasium environment the learned policy is trained in
-(`clients/simulated/dialog_env.py`): the observation is the belief state and the dialog
+(`clients/training/dialog_env.py`): the observation is the belief state and the dialog
 so far as features, the action a slot, masked where no such question can be asked. It is
 a pure function of the folded state, so the same state always shows the same vector.
 Slots hold `best`'s own candidates (its pick marked, its verification picture in a slot

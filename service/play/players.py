@@ -1,7 +1,7 @@
 """Players the match asks for a move: the searching robot (or reference), and a random one.
 
 A player sees only a `Position` and its own knowledge; who won is for the referee, which
-lives with the true rules (`clients/simulated/referee.py`).
+lives with the true rules (`clients/referee/referee.py`).
 """
 
 from __future__ import annotations

@@ -16,8 +16,8 @@ from typing import Any, TypeVar
 import pytest
 
 from showme.bus import Bus, zenoh_config
-from showme.clients.simulated.games import RecordedPlay
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.games import RecordedPlay
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.game import CONNECT4
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.players import RandomPlayer

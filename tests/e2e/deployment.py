@@ -15,8 +15,8 @@ import pytest
 from conftest import Processes, until
 
 from showme.bus import Bus, BusError, zenoh_config
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.presentation.session_report import describe
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.keys import Keys
 from showme.schema.wire import Message
 from showme.stack import showme_cmd

@@ -14,7 +14,7 @@ from pathlib import Path
 from sqlalchemy import update
 
 from showme.bus import Bus, BusError, wait_alive
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.events import MovePlayed
 from showme.schema.wire import (
     GameView,

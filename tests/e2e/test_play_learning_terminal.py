@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pexpect
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.acts import RequestInfo, RequestNewWinCondition
 from showme.schema.events import (
     DemonstrationObserved,

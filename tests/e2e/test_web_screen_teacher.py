@@ -18,7 +18,7 @@ from test_web_teacher import chromium, open_page, reading, start_web
 
 from showme.bus import Bus
 from showme.clients.bench.web_page import start_session
-from showme.clients.simulated.measure import knowledge_report
+from showme.clients.evaluation.measure import knowledge_report
 from showme.schema.wire import ReadStream, StreamEvents
 from showme.service.knowledge.learner import replay
 from showme.stack import showme_cmd

@@ -29,7 +29,7 @@ from showme.clients.bench.web_page import (
     start_session,
     wait_for_question,
 )
-from showme.clients.simulated.measure import knowledge_report
+from showme.clients.evaluation.measure import knowledge_report
 from showme.schema.game import game_spec
 from showme.schema.wire import GetPending, PendingQuestion, ReadStream, StreamEvents
 from showme.service.knowledge.learner import replay

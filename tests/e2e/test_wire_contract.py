@@ -8,8 +8,8 @@ import subprocess
 from conftest import Processes, until
 
 from showme.bus import Bus, wait_alive
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.presentation.session_report import describe
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.acts import TeacherStart
 from showme.schema.wire import (
     AnswerAccepted,

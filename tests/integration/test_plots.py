@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.simulated.curves import learning_curve
-from showme.clients.simulated.evaluate import evaluate
+from showme.clients.evaluation.curves import learning_curve
+from showme.clients.evaluation.evaluate import evaluate
 
 
 @pytest.fixture(scope="module")

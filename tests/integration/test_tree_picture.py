@@ -11,8 +11,8 @@ import pytest
 from matplotlib.font_manager import FontProperties
 from matplotlib.textpath import TextPath
 
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.presentation.pictures import tree_svg
-from showme.clients.simulated.sessions import run_session
 from showme.service.knowledge.tree import knowledge_tree
 
 FONT = FontProperties(family="DejaVu Sans")

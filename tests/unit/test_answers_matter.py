@@ -4,7 +4,7 @@ teacher, who answers by the true rules, gets it to full knowledge."""
 
 import pytest
 
-from showme.clients.simulated.evaluate import evaluate
+from showme.clients.evaluation.evaluate import evaluate
 
 FALSE_GENERALISATION = {
     "connect4-straight": "a diagonal is no win",

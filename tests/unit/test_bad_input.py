@@ -3,7 +3,7 @@ from dataclasses import replace
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.simulated.teacher import DemonstrationError, SimulatedTeacher
 from showme.schema.acts import Demonstration, Inform, Question, RequestNewWinCondition
 from showme.schema.board import Board

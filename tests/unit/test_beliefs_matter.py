@@ -3,7 +3,7 @@ what the robot recognises as a win, or the play sequences of its tree."""
 
 from dataclasses import replace
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.events import BeliefValue
 from showme.schema.game import game_spec
 from showme.service.knowledge.learner import LearnerState

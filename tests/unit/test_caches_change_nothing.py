@@ -17,7 +17,7 @@ from typing import Any
 
 import pytest
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.events import Event
 from showme.service.dialog.memo import DecidedQuestions, PerQuestion
 

@@ -3,8 +3,8 @@
 import json
 
 from showme.clients.cli import main
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.clients.presentation.session_report import describe
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 
 PAPER_ACTS = [
     "Start()",
@@ -106,7 +106,7 @@ def test_teach_in_process_shows_the_scripted_demonstrations(tmp_path, capsys) ->
     """`--script paper` holds in this process as over the wire: the teacher shows the
     paper's two demonstrations (a bottom row from column 1, then column 6 upwards), in a
     fresh session (what it says) and for a learner in a store (what the store holds)."""
-    from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
+    from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS
     from showme.schema.events import DemonstrationObserved
     from showme.service.store import open_store
 

@@ -6,7 +6,7 @@ from typing import Any
 
 from learn_table import seed_by_seed, sign_test, verdict
 
-from showme.clients.simulated.evaluate import evaluate
+from showme.clients.evaluation.evaluate import evaluate
 
 
 def _row(episodes: list[tuple[int, int, float, float]]) -> dict[str, Any]:

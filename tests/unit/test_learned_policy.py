@@ -10,10 +10,10 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from showme.clients.cli.main import main
-from showme.clients.simulated.dialog_env import HELD_OUT, TRAINING_GAMES, DialogEnv, TeacherDraw
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import run_session
-from showme.clients.simulated.train_policy import (
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
+from showme.clients.training.dialog_env import HELD_OUT, TRAINING_GAMES, DialogEnv, TeacherDraw
+from showme.clients.training.train_policy import (
     GROUP_GRID,
     batch_return,
     losing_conditions,

@@ -8,7 +8,7 @@ from dataclasses import replace
 
 import pytest
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.acts import Question
 from showme.schema.events import TurnExchanged
 from showme.service.dialog.manager import _policy_question

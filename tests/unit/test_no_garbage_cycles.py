@@ -9,7 +9,7 @@ import gc
 
 import pytest
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 
 
 @pytest.mark.slow

@@ -11,8 +11,8 @@ counted against both, it wore the right "moved" down while the wrong "turned" wa
 
 from __future__ import annotations
 
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.acts import Question, RequestInfo
 from showme.schema.events import BeliefValue

@@ -9,9 +9,9 @@ from itertools import permutations
 
 import pytest
 
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.simulated.legality import move_problem
 from showme.clients.simulated.rules import is_win, sequence_holds
-from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.acts import Question, RequestInfo
 from showme.schema.board import Board

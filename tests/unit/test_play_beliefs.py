@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.events import BeliefValue
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.acts import RequestInfo
 from showme.schema.board import Board
 from showme.schema.functions import Translate, WinProperty

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
+from showme.clients.referee.referee import play_game
+from showme.clients.referee.reference import reference_predicate
 from showme.clients.simulated.legality import move_problem
-from showme.clients.simulated.referee import play_game
-from showme.clients.simulated.reference import reference_predicate
 from showme.schema.board import Board
 from showme.schema.game import builtin_games, game_spec
 from showme.service.knowledge.draws import SeededDraws

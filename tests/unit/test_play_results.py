@@ -8,8 +8,8 @@ import json
 import pytest
 
 from showme.clients.cli.main import main
-from showme.clients.simulated.reference import reference_predicate
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.referee.reference import reference_predicate
 from showme.schema.game import game_spec
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.play.learned import learned_predicate

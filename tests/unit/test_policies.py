@@ -1,8 +1,8 @@
 import pytest
 
-from showme.clients.simulated.evaluate import evaluate
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.evaluate import evaluate
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
 from showme.service.knowledge.report import belief_report
 
 

@@ -5,9 +5,9 @@ import random
 
 import pytest
 
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.simulated.positions import _only_win, _still_only_win
 from showme.clients.simulated.rules import held_cells, true_patterns, winning_lines
-from showme.clients.simulated.sessions import run_session
 from showme.schema.board import Board, board_problems
 from showme.schema.events import DemonstrationObserved
 from showme.schema.game import builtin_games, game_spec

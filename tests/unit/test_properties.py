@@ -5,8 +5,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.board import board_problems
 from showme.schema.events import DemonstrationObserved, TurnExchanged
 from showme.schema.game import game_spec

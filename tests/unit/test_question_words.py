@@ -9,7 +9,7 @@ import re
 
 import pytest
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.game import builtin_games, game_spec
 
 NUMBERS = {"two": 2, "three": 3, "four": 4, "five": 5}

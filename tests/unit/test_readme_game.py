@@ -5,7 +5,7 @@ and not by the yes-sayer (its diagonals are no wins)."""
 import re
 from pathlib import Path
 
-from showme.clients.simulated.evaluate import evaluate
+from showme.clients.evaluation.evaluate import evaluate
 
 README = Path(__file__).resolve().parents[2] / "README.md"
 

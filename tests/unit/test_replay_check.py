@@ -1,4 +1,4 @@
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.events import BeliefUpdated, BeliefValue, TurnExchanged
 from showme.service.dialog.replay import check_log
 from showme.service.knowledge.learner import replay

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import pytest
 
-from showme.clients.simulated.measure import knowledge_report
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.simulated.rules import coverage_counts
-from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.acts import Question, RequestInfo
 from showme.schema.events import BeliefValue

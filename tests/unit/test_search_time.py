@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from showme.clients.simulated.reference import reference_predicate
+from showme.clients.referee.reference import reference_predicate
 from showme.schema.game import game_spec
 from showme.service.knowledge.draws import SeededDraws
 from showme.service.play.position import MoveRules

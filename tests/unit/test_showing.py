@@ -13,7 +13,7 @@ from itertools import combinations
 
 import pytest
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.acts import RequestInfo
 from showme.schema.functions import (
     AddPiece,

@@ -8,7 +8,7 @@ from collections import Counter
 
 import pytest
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.service.knowledge.tree import knowledge_tree
 
 STEPS = {(0, 1): "horizontal", (1, 0): "vertical", (1, 1): "diagonal", (1, -1): "anti-diagonal"}

@@ -10,9 +10,9 @@ from collections.abc import Callable
 
 import pytest
 
-from showme.clients.simulated.measure import knowledge_report
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.simulated.rules import claim_holds
-from showme.clients.simulated.sessions import run_session
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.acts import Question, RequestInfo
 from showme.schema.board import board_problems

@@ -2,7 +2,7 @@
 a copy of an event already read is skipped, a missed one is noticed (the bridge then reads
 the stream again). Judged against `replay`, the learner's own fold."""
 
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.web.knowledge_view import LearnerView
 from showme.service.knowledge.learner import replay
 

@@ -12,7 +12,7 @@ import json
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.simulated.evaluate import evaluate
+from showme.clients.evaluation.evaluate import evaluate
 
 
 @pytest.mark.slow

@@ -7,8 +7,8 @@ import pytest
 
 from showme.clients.cli import main
 from showme.clients.cli.learners import teach_learner
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import local_engine, run_session
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import local_engine, run_session
 from showme.schema.events import SessionPaused, SessionStarted
 from showme.schema.keys import DEFAULT_IDENTITY
 from showme.schema.wire import SessionInfo, StartSession

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from showme.clients.bench.store import PARAMS, start_command
-from showme.clients.simulated.sessions import local_engine
+from showme.clients.evaluation.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import CONNECT4
 from showme.schema.wire import AnswerQuestion

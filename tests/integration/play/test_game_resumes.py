@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.events import GameEnded, GameStarted, MovePlayed
 from showme.service.store import open_store
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, local_engine, run_session
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, local_engine, run_session
 from showme.schema.events import GameEnded, MovePlayed
 from showme.schema.game import CONNECT4
 from showme.schema.wire import ErrorReply, GameView, GetGame, JudgeClaim, PlayMove, StartGame

@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 
 from showme.clients.cli import main
-from showme.clients.simulated.games import RecordedPlay
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.reference import reference_player
-from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.evaluation.games import RecordedPlay
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import PAPER_DEMONSTRATIONS, run_session
+from showme.clients.referee.reference import reference_player
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.acts import Affirm, Inform, RequestInfo, RequestNewWinCondition, TeacherAct
 from showme.schema.events import GameEnded, RuleInitialized, SessionStarted, TurnExchanged

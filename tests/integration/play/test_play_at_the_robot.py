@@ -8,8 +8,8 @@ from __future__ import annotations
 import pytest
 
 from showme.bus import Bus, wait_alive, zenoh_config
-from showme.clients.simulated.games import RecordedPlay
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.games import RecordedPlay
+from showme.clients.evaluation.sessions import run_session
 from showme.clients.teachers.robot_table import RobotTable
 from showme.robotd.wire_adapter import SymbolicBackend
 from showme.schema.events import MovePlayed

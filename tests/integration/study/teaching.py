@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from showme.clients.simulated.sessions import local_engine
+from showme.clients.evaluation.sessions import local_engine
 from showme.clients.simulated.teacher import simulated_teacher
 from showme.clients.study.assignment import Plan
 from showme.clients.study.starts import start_request

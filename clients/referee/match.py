@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 from statistics import median
 from typing import Any
 
-from showme.clients.simulated.referee import GameRecord, play_game
-from showme.clients.simulated.reference import reference_player
+from showme.clients.referee.referee import GameRecord, play_game
+from showme.clients.referee.reference import reference_player
 from showme.schema.game import GameSpec
 from showme.service.knowledge.learner import LearnerState
 from showme.service.play.learned import learned_predicate

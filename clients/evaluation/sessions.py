@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 
-from showme.clients.simulated.result import SessionResult
+from showme.clients.evaluation.result import SessionResult
 from showme.clients.simulated.teacher import simulated_teacher
 from showme.schema.game import game_spec
 from showme.schema.ports import Teacher

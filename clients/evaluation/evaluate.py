@@ -8,9 +8,9 @@ from dataclasses import dataclass
 from statistics import mean, median
 from typing import Any
 
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import run_session
-from showme.clients.simulated.workers import run_all
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
+from showme.clients.evaluation.workers import run_all
 from showme.schema.events import TurnExchanged
 from showme.schema.game import game_spec
 from showme.service.knowledge.learner import LearnerState
@@ -126,7 +126,7 @@ def evaluate(
         "per_episode": per_episode,
     }
     if play:
-        from showme.clients.simulated.match import play_score  # only when asked: it is heavy
+        from showme.clients.referee.match import play_score  # only when asked: it is heavy
 
         learners = [d.state for d in done if d.state is not None]
         row["play_score"] = play_score(game_spec(game), learners, play, play_depth, seed)

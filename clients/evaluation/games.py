@@ -16,10 +16,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from showme.clients.simulated.match import MatchResult
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.referee import BoardSide, GameRecord, Played, play_game
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
+from showme.clients.referee.match import MatchResult
+from showme.clients.referee.referee import BoardSide, GameRecord, Played, play_game
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.events import Event, GameEnded, MovePlayed
 from showme.schema.game import GameSpec

@@ -27,7 +27,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from showme.clients.simulated.measure import knowledge_report
+from showme.clients.evaluation.measure import knowledge_report
 from showme.clients.simulated.teacher import SimulatedTeacher, YesTeacher
 from showme.schema.acts import (
     Finish,

@@ -55,14 +55,14 @@ from typing import Any
 
 import numpy as np
 
-from showme.clients.simulated.dialog_env import (
+from showme.clients.evaluation.workers import run_all
+from showme.clients.training.dialog_env import (
     HELD_OUT,
     TRAINING_GAMES,
     TURN_PENALTY,
     DialogEnv,
     TeacherDraw,
 )
-from showme.clients.simulated.workers import run_all
 from showme.service.dialog.learned_policy import (
     BEST,
     PARAM_NAMES,

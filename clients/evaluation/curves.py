@@ -11,8 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from statistics import mean
 
-from showme.clients.simulated.measure import knowledge_report
-from showme.clients.simulated.sessions import run_session
+from showme.clients.evaluation.measure import knowledge_report
+from showme.clients.evaluation.sessions import run_session
 from showme.schema.events import TurnExchanged
 from showme.service.knowledge.learner import LearnerState, evolve
 

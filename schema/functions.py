@@ -5,9 +5,10 @@ angle. Angles are multiples of 45 degrees, positive counter-clockwise (row up, c
 right), so a vertical line turned by 45 leans up-left: the anti-diagonal. The paper's
 Table 1 prints "125" where 135 is meant.
 
-Families: ShiftBoard functions (Permute, Translate, Rotate) re-arrange the pieces,
-ChangeDisk functions (AddPiece, RemovePiece) change how many there are, and WinProperty
-asks about a feature. Table 5 builds questions from at most one of each of the first two.
+Families: ShiftBoard functions (Permute, Translate, Rotate, and Mirror, the mirror image
+the paper's tables lack) re-arrange the pieces, ChangeDisk functions (AddPiece,
+RemovePiece) change how many there are, and WinProperty asks about a feature. Table 5
+builds questions from at most one of each of the first two.
 """
 
 from __future__ import annotations
@@ -47,6 +48,18 @@ class Rotate(_Function):
 
     def formal(self) -> str:
         return "Rotate(All)" if self.angle is None else f"Rotate(angle={self.angle})"
+
+
+class Mirror(_Function):
+    """The pattern flipped over: its mirror image, reflected in the column of its pivot
+    (the pivot stays, as under Rotate). Asked of a shape whose mirror image is none of
+    its turns (an L, an S): "If I flip it over, do I still win?"."""
+
+    kind: Literal["Mirror"] = "Mirror"
+    family: Literal["shift"] = "shift"
+
+    def formal(self) -> str:
+        return "Mirror()"
 
 
 class AddPiece(_Function):
@@ -94,6 +107,6 @@ class WinProperty(_Function):
 
 
 Function = Annotated[
-    Permute | Translate | Rotate | AddPiece | RemovePiece | ReplacePieces | WinProperty,
+    Permute | Translate | Rotate | Mirror | AddPiece | RemovePiece | ReplacePieces | WinProperty,
     Field(discriminator="kind"),
 ]

@@ -32,6 +32,7 @@ from showme.schema.functions import (
     WinProperty,
 )
 from showme.service.dialog.actions import Candidate, Effect, doubtful, effects_of, prior_of
+from showme.service.kinds.registry import kinds
 from showme.service.kinds.win_property import FREE_FEATURES
 from showme.service.knowledge.beliefs import believed, conflicting, denied, resolved, update
 from showme.service.knowledge.denotation import denote, pictures
@@ -397,9 +398,10 @@ def _longer_and_other(
 
 def _own_pictures(state: LearnerState, rule: Rule, doubt: Doubt) -> Iterator[Candidate | None]:
     """The beliefs with a picture of their own: "one fewer wins too", "any shared
-    feature", "the other value wins too". A game's belief is shown on the rule that
-    holds it, so that every answer about it counts on the one belief (asked on the
-    current rule, a "no" there would outweigh two yeses on an earlier one)."""
+    feature", "the other value wins too", "flipped over wins too". A game's belief is
+    shown on the rule that holds it, so that every answer about it counts on the one
+    belief (asked on the current rule, a "no" there would outweigh two yeses on an
+    earlier one)."""
     quantity = state.game_belief_rule("property", "quantity")
     if quantity is not None and _worth_checking(state, quantity, ("property", "quantity"), doubt):
         yield _ask(state, quantity, (RemovePiece(position=min(quantity.base.cells)),))
@@ -409,6 +411,11 @@ def _own_pictures(state: LearnerState, rule: Rule, doubt: Doubt) -> Iterator[Can
     for f in state.spec.piece_features():
         if _worth_checking(state, rule, ("property", f"{f.name}:either"), doubt):
             yield _ask(state, rule, (ReplacePieces(feature=f.name),))
+    for kind in kinds():  # a kind's own picture: the rule flipped over
+        if kind.picture is not None and _worth_checking(
+            state, rule, (kind.component, "All"), doubt
+        ):
+            yield _ask(state, rule, (kind.picture,))
 
 
 def verification(state: LearnerState, doubt: Doubt = Doubt()) -> Candidate | None:

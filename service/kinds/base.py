@@ -63,6 +63,9 @@ class Kind(Generic[F]):
     about_the_base: ClassVar[bool] = False
     #: The question shows the legal games that end in the pattern (`order_sequences`).
     shows_orders: ClassVar[bool] = False
+    #: The picture that checks this kind's `All` belief by itself before the robot leaves
+    #: a rule (`verification`), for a kind whose belief no other picture checks.
+    picture: ClassVar[Function | None] = None
     #: What a believed position means, in the knowledge summary's words.
     meanings: ClassVar[dict[str, str]] = {}
     #: The family of `GameSpec.priors` the robot's expectation of this component is read

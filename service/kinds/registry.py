@@ -1,5 +1,6 @@
 """The one table of question kinds, keyed by the schema's `kind`, in the order the
-ShiftBoard functions are joined into compound questions (Permute, Translate, Rotate)."""
+ShiftBoard functions are joined into compound questions (Permute, Translate, Rotate,
+Mirror)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from typing import Any
 from showme.schema.functions import Function
 from showme.service.kinds.add_piece import AddPieceKind
 from showme.service.kinds.base import Kind
+from showme.service.kinds.mirror import MirrorKind
 from showme.service.kinds.permute import PermuteKind
 from showme.service.kinds.remove_piece import RemovePieceKind
 from showme.service.kinds.replace_pieces import ReplacePiecesKind
@@ -21,6 +23,7 @@ KINDS: dict[str, Kind[Any]] = {
         PermuteKind(),
         TranslateKind(),
         RotateKind(),
+        MirrorKind(),
         RemovePieceKind(),
         AddPieceKind(),
         ReplacePiecesKind(),

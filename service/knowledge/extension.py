@@ -1,4 +1,5 @@
-"""A rule's extension: the closure of its base under the transformations it believes.
+"""A rule's extension: the closure of its base under the ShiftBoard functions it believes
+(moved, turned, flipped over).
 
 Closure is iterated to a fixpoint and every member keeps its own pivot, so a line that is
 believed both to rotate and to translate covers every orientation everywhere, while the
@@ -13,7 +14,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from showme.schema.functions import ANGLES
-from showme.service.knowledge.geometry import Pattern, offsets, rotate, translate
+from showme.service.knowledge.geometry import Pattern, mirror, offsets, rotate, translate
 
 
 @dataclass(frozen=True, slots=True)
@@ -24,9 +25,15 @@ class Moves:
     offsets: frozenset[tuple[int, int]] = frozenset()
     rotate_all: bool = False
     angles: frozenset[int] = frozenset()
+    mirror: bool = False  # flipped over (`geometry.mirror`)
 
     def any(self) -> bool:
-        return self.translate_all or self.rotate_all or bool(self.offsets or self.angles)
+        return (
+            self.translate_all
+            or self.rotate_all
+            or self.mirror
+            or bool(self.offsets or self.angles)
+        )
 
     def union(self, other: Moves) -> Moves:
         return Moves(
@@ -34,6 +41,7 @@ class Moves:
             offsets=self.offsets | other.offsets,
             rotate_all=self.rotate_all or other.rotate_all,
             angles=self.angles | other.angles,
+            mirror=self.mirror or other.mirror,
         )
 
 
@@ -57,8 +65,17 @@ def _rotations(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Patt
     return [m for angle in angles if (m := rotate(member, angle, rows, cols)) is not None]
 
 
+def _mirrors(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
+    flipped = mirror(member, rows, cols) if moves.mirror else None
+    return [flipped] if flipped is not None else []
+
+
 def _neighbours(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
-    return _translations(member, moves, rows, cols) + _rotations(member, moves, rows, cols)
+    return (
+        _translations(member, moves, rows, cols)
+        + _rotations(member, moves, rows, cols)
+        + _mirrors(member, moves, rows, cols)
+    )
 
 
 @lru_cache(maxsize=1 << 16)
@@ -73,7 +90,7 @@ def closure(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Patt
     line in another place costs a lookup."""
     if moves.translate_all:
         return _shape_closure(_shape(base, cols), moves, rows, cols)
-    if moves.rotate_all and not moves.offsets:
+    if moves.rotate_all and not moves.offsets and not moves.mirror:
         return _turns(base, rows, cols)
     return _fixpoint(base, moves, rows, cols)
 
@@ -103,7 +120,7 @@ def _fixpoint(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Pa
     translated: set[frozenset[tuple[int, int, str]]] = set()
     while frontier:
         member = frontier.pop()
-        found = _rotations(member, moves, rows, cols)
+        found = _rotations(member, moves, rows, cols) + _mirrors(member, moves, rows, cols)
         shape = _shape(member, cols) if moves.translate_all else None
         if shape is None or shape not in translated:
             found += _translations(member, moves, rows, cols)

@@ -144,6 +144,21 @@ def _rotate_about(pattern: Pattern, angle: int, rows: int, cols: int) -> Pattern
     return Pattern(pivot=pattern.pivot, pieces=frozenset(turned))
 
 
+def mirror(pattern: Pattern, rows: int, cols: int) -> Pattern | None:
+    """The pattern flipped over: reflected in the column of its pivot, so the pivot stays
+    where it is, as under Rotate, and every piece keeps its row (under gravity the
+    mirror image stands on the same supports). None when a cell leaves the board."""
+    p_col = pattern.pivot % cols
+    flipped = []
+    for cell, piece in pattern.pieces:
+        row, col = divmod(cell, cols)
+        col = 2 * p_col - col
+        if not 0 <= col < cols:
+            return None
+        flipped.append((row * cols + col, piece))
+    return Pattern(pivot=pattern.pivot, pieces=frozenset(flipped))
+
+
 def continuation(pattern: Pattern, rows: int, cols: int) -> tuple[int, ...]:
     """The cells that would make a straight line of the pattern longer: one step beyond
     each end along its direction (those on the board). Nothing for any other shape."""

@@ -20,6 +20,9 @@ from showme.service.knowledge.geometry import Pattern, Placement, continuation
 from showme.service.knowledge.realize import realize, stack_onto
 
 Denotation = tuple[tuple[Board, ...], Claim]
+#: What keeps a shape the same shape: moved, turned, flipped over (a rearrangement that is
+#: only the mirror image asks nothing about the shape: the mirror image is asked itself).
+CONGRUENT = Moves(translate_all=True, rotate_all=True, mirror=True)
 
 
 def other_pieces(spec: GameSpec, board: Board, player: int) -> list[str]:
@@ -78,9 +81,7 @@ def _cell_sets(members: frozenset[Pattern]) -> frozenset[tuple[int, ...]]:
 @lru_cache(maxsize=1 << 12)
 def _rearranged(game: str | GameSpec, base: Pattern) -> tuple[tuple[Placement, ...], ...]:
     spec = spec_of(game)
-    congruent = _cell_sets(
-        closure(base, Moves(translate_all=True, rotate_all=True), spec.rows, spec.cols)
-    )
+    congruent = _cell_sets(closure(base, CONGRUENT, spec.rows, spec.cols))
     pieces = sorted(base.pieces)
     occupied = {cell for cell, _ in pieces}
     near = sorted(_neighbourhood(spec, occupied) - occupied)

@@ -18,6 +18,7 @@ from showme.schema.acts import RequestInfo
 from showme.schema.functions import (
     AddPiece,
     Function,
+    Mirror,
     Permute,
     RemovePiece,
     ReplacePieces,
@@ -41,6 +42,7 @@ def _groups(state: LearnerState) -> list[tuple[Function, ...]]:
     groups += [(RemovePiece(),), (RemovePiece(position=0),), (Translate(offset=(0, 1)),)]
     groups += [(Rotate(angle=90),), (AddPiece(), Permute()), (Translate(), RemovePiece())]
     groups += list(combinations(shifts, 2))
+    groups += [(Mirror(),), (Translate(), Mirror()), (Rotate(), Mirror())]
     return groups
 
 

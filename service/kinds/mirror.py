@@ -17,14 +17,13 @@ asked).
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import TYPE_CHECKING, ClassVar
 
 from showme.schema.functions import ANGLES, Mirror
 from showme.schema.game import GameSpec
 from showme.service.kinds.base import Kind
-from showme.service.knowledge.extension import Moves
-from showme.service.knowledge.geometry import Pattern, mirror, rotate, rotate_offset
+from showme.service.knowledge.extension import Moves, flips_to_new_shape
+from showme.service.knowledge.geometry import Pattern, mirror, rotate
 
 if TYPE_CHECKING:
     from showme.service.knowledge.learner import LearnerState
@@ -32,32 +31,6 @@ if TYPE_CHECKING:
 
 MIRROR = Mirror()
 MOVES = Moves(mirror=True)
-
-Shape = frozenset[tuple[int, int]]
-
-
-def _normal(offsets: Shape) -> Shape:
-    """The shape moved to its corner: equal for all translations of one another."""
-    low_row = min(r for r, _ in offsets)
-    low_col = min(c for _, c in offsets)
-    return frozenset((r - low_row, c - low_col) for r, c in offsets)
-
-
-#: The turns that keep every shape rigid on a square grid (an eighth turn along the
-#: Chebyshev rings keeps a straight line straight but bends an L).
-QUARTER_TURNS = (90, 180, -90)
-
-
-@lru_cache(maxsize=1 << 12)
-def flips_to_new_shape(cells: tuple[int, ...], pivot: int, cols: int) -> bool:
-    """Whether the mirror image of these cells is none of their quarter turns and moves
-    (off the board or on it): only the cells count, so pieces that differ (Quarto's) do
-    not make a line asymmetric."""
-    p_row, p_col = divmod(pivot, cols)
-    shape = frozenset((r - p_row, c - p_col) for r, c in (divmod(cell, cols) for cell in cells))
-    turns = {_normal(shape)}
-    turns |= {_normal(frozenset(rotate_offset(r, c, a) for r, c in shape)) for a in QUARTER_TURNS}
-    return _normal(frozenset((r, -c) for r, c in shape)) not in turns
 
 
 class MirrorKind(Kind[Mirror]):

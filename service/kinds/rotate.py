@@ -3,6 +3,7 @@ that keeps it on the board (All)."""
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import ClassVar
 
 from showme.schema.functions import ANGLES, Rotate
@@ -13,6 +14,14 @@ from showme.service.knowledge.geometry import Pattern, rotate
 
 ROTATE = Rotate()
 MOVES = Moves(rotate_all=True)
+
+
+@lru_cache(maxsize=1 << 12)
+def turns_somewhere(base: Pattern, rows: int, cols: int) -> bool:
+    """Whether the pattern turns on the board somewhere it can be moved to (a row that
+    cannot turn where it stands may still turn once moved)."""
+    moved = closure(base, Moves(translate_all=True), rows, cols)
+    return any(rotate(m, a, rows, cols) for m in moved for a in ANGLES)
 
 
 class RotateKind(Kind[Rotate]):
@@ -41,9 +50,7 @@ class RotateKind(Kind[Rotate]):
 
     def generalising(self, base: Pattern, rows: int, cols: int) -> Rotate | None:
         """Asked when the pattern turns somewhere it can be moved to."""
-        moved = closure(base, Moves(translate_all=True), rows, cols)
-        turns = any(rotate(m, a, rows, cols) for m in moved for a in ANGLES)
-        return ROTATE if turns else None
+        return ROTATE if turns_somewhere(base, rows, cols) else None
 
     def visual_effects(self, f: Rotate, rule: int) -> tuple[Effect, ...]:
         return (Effect(rule, *self.key(f)), Effect(rule, "rotate", "All", INDUCTION))

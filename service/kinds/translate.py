@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, ClassVar
 
-from showme.schema.functions import ANGLES, Translate
+from showme.schema.functions import Translate
 from showme.schema.game import GameSpec
 from showme.service.kinds.base import INDUCTION, Effect, Kind
+from showme.service.kinds.rotate import turns_somewhere
 from showme.service.kinds.words import Sentence, steps
 from showme.service.knowledge.extension import Moves, closure
-from showme.service.knowledge.geometry import Pattern, offsets, rotate, translate
+from showme.service.knowledge.geometry import Pattern, offsets, translate
 
 if TYPE_CHECKING:
     from showme.service.knowledge.learner import LearnerState
@@ -51,8 +52,7 @@ class TranslateKind(Kind[Translate]):
         """Asked when the pattern can move, or can turn (a row that cannot turn where it
         stands may still turn once moved)."""
         moved = closure(base, MOVES, rows, cols)
-        turns = any(rotate(m, a, rows, cols) for m in moved for a in ANGLES)
-        return TRANSLATE if turns or len(moved) > 1 else None
+        return TRANSLATE if len(moved) > 1 or turns_somewhere(base, rows, cols) else None
 
     def visual(self, state: LearnerState, rule: Rule) -> list[Translate]:
         spec = state.spec

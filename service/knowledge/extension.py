@@ -14,7 +14,14 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from showme.schema.functions import ANGLES
-from showme.service.knowledge.geometry import Pattern, mirror, offsets, rotate, translate
+from showme.service.knowledge.geometry import (
+    Pattern,
+    mirror,
+    offsets,
+    rotate,
+    rotate_offset,
+    translate,
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,3 +143,29 @@ def _fixpoint(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Pa
 def single_step(base: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
     """The boards one function shows about the base alone (a question about one function)."""
     return _neighbours(base, moves, rows, cols)
+
+
+Shape = frozenset[tuple[int, int]]
+#: The turns that keep every shape rigid on a square grid (an eighth turn along the
+#: Chebyshev rings keeps a straight line straight but bends an L).
+QUARTER_TURNS = (90, 180, -90)
+
+
+def _normal(offsets: Shape) -> Shape:
+    """The shape moved to its corner: equal for all translations of one another."""
+    low_row = min(r for r, _ in offsets)
+    low_col = min(c for _, c in offsets)
+    return frozenset((r - low_row, c - low_col) for r, c in offsets)
+
+
+@lru_cache(maxsize=1 << 12)
+def flips_to_new_shape(cells: tuple[int, ...], pivot: int, cols: int) -> bool:
+    """Whether the mirror image of these cells is none of their quarter turns and moves
+    (off the board or on it): where it is one, flipping adds nothing to a closure under
+    turns and moves. Only the cells count, so pieces that differ (Quarto's) do not make
+    a line asymmetric."""
+    p_row, p_col = divmod(pivot, cols)
+    shape = frozenset((r - p_row, c - p_col) for r, c in (divmod(cell, cols) for cell in cells))
+    turns = {_normal(shape)}
+    turns |= {_normal(frozenset(rotate_offset(r, c, a) for r, c in shape)) for a in QUARTER_TURNS}
+    return _normal(frozenset((r, -c) for r, c in shape)) not in turns

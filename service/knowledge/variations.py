@@ -15,14 +15,17 @@ from itertools import combinations, product
 from showme.schema.acts import Claim
 from showme.schema.board import Board
 from showme.schema.game import GameSpec, spec_key, spec_of
-from showme.service.knowledge.extension import Moves, closure
+from showme.service.knowledge.extension import Moves, closure, flips_to_new_shape
 from showme.service.knowledge.geometry import Pattern, Placement, continuation
 from showme.service.knowledge.realize import realize, stack_onto
 
 Denotation = tuple[tuple[Board, ...], Claim]
 #: What keeps a shape the same shape: moved, turned, flipped over (a rearrangement that is
 #: only the mirror image asks nothing about the shape: the mirror image is asked itself).
+#: Flipping is left out where it makes nothing new (a line): the closure of `TURNED` is
+#: then the same, and one the rules' own beliefs have already built.
 CONGRUENT = Moves(translate_all=True, rotate_all=True, mirror=True)
+TURNED = Moves(translate_all=True, rotate_all=True)
 
 
 def other_pieces(spec: GameSpec, board: Board, player: int) -> list[str]:
@@ -81,7 +84,8 @@ def _cell_sets(members: frozenset[Pattern]) -> frozenset[tuple[int, ...]]:
 @lru_cache(maxsize=1 << 12)
 def _rearranged(game: str | GameSpec, base: Pattern) -> tuple[tuple[Placement, ...], ...]:
     spec = spec_of(game)
-    congruent = _cell_sets(closure(base, CONGRUENT, spec.rows, spec.cols))
+    same = CONGRUENT if flips_to_new_shape(base.cells, base.pivot, spec.cols) else TURNED
+    congruent = _cell_sets(closure(base, same, spec.rows, spec.cols))
     pieces = sorted(base.pieces)
     occupied = {cell for cell, _ in pieces}
     near = sorted(_neighbourhood(spec, occupied) - occupied)

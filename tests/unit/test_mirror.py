@@ -30,8 +30,8 @@ from showme.schema.functions import Mirror
 from showme.schema.game import game_spec
 from showme.service.dialog.manager import decide_answer, decide_next_question
 from showme.service.dialog.nl import robot_says
-from showme.service.kinds.mirror import flips_to_new_shape
 from showme.service.knowledge.beliefs import believed, denied
+from showme.service.knowledge.extension import flips_to_new_shape
 from showme.service.knowledge.geometry import mirror, pattern_from
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.report import belief_report

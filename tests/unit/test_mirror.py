@@ -26,16 +26,19 @@ from showme.schema.acts import (
 )
 from showme.schema.board import Board
 from showme.schema.events import BeliefValue
-from showme.schema.functions import Mirror
+from showme.schema.functions import Mirror, Rotate, Translate
 from showme.schema.game import game_spec
 from showme.service.dialog.manager import decide_answer, decide_next_question
 from showme.service.dialog.nl import robot_says
 from showme.service.knowledge.beliefs import believed, denied
+from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.extension import flips_to_new_shape
 from showme.service.knowledge.geometry import mirror, pattern_from
 from showme.service.knowledge.learner import LearnerState, evolve
+from showme.service.knowledge.realize import realize
 from showme.service.knowledge.report import belief_report
 from showme.service.knowledge.rules import Rule
+from showme.service.knowledge.showing import shows_a_board
 from showme.service.knowledge.tree import knowledge_tree, tree_text
 
 GAME = "connect4"
@@ -215,3 +218,29 @@ def test_a_line_is_never_asked_about_its_mirror_image() -> None:
         )
     )
     assert state.rules and not any("Mirror" in formal for formal in asked)
+
+
+def test_whether_a_flip_shows_a_board_agrees_with_its_full_denotation() -> None:
+    """`showing`'s lazy search and the full denotation say the same of every question
+    with a flip, at every state of the two dialogs (an L near the edge flips off it)."""
+    near_edge = _demonstration([0, 1, 7, 14], supports=[4, 5, 6])
+    for forms, shown in ((L_EVERY_FORM, L_SHOWN), (S_NOT_Z, S_SHOWN), (L_EVERY_FORM, near_edge)):
+        teacher, checked = ShapeTeacher(forms, shown), 0
+        state = LearnerState(game=GAME, policy="best", seed=0)
+        for _ in range(40):
+            question = decide_next_question(state)
+            for event in decide_answer(state, question, teacher.reply(question)):
+                state = evolve(state, event)
+            rule = state.current_rule
+            if isinstance(question.act, Finish):
+                break
+            if rule is None:
+                continue
+            for functions in ((Mirror(),), (Translate(), Mirror()), (Rotate(), Mirror())):
+                act = RequestInfo(player=1, rule=rule.id, functions=functions)
+                boards = denote(state, act)[0]
+                base = realize(SPEC, rule.base.pieces)
+                full = bool(boards) and not (len(boards) == 1 and boards[0] == base)
+                assert shows_a_board(state, act, other_than_base=True) == full, functions
+                checked += 1
+        assert checked

@@ -5,9 +5,10 @@ angle. Angles are multiples of 45 degrees, positive counter-clockwise (row up, c
 right), so a vertical line turned by 45 leans up-left: the anti-diagonal. The paper's
 Table 1 prints "125" where 135 is meant.
 
-Families: ShiftBoard functions (Permute, Translate, Rotate, and Mirror, the mirror image
-the paper's tables lack) re-arrange the pieces, ChangeDisk functions (AddPiece,
-RemovePiece) change how many there are, and WinProperty asks about a feature. Table 5
+Families: ShiftBoard functions (Permute, Translate, Rotate, and two the paper's tables
+lack: Mirror, the mirror image, and Spread, the gaps along a line) re-arrange the pieces,
+ChangeDisk functions (AddPiece, RemovePiece) change how many there are, and WinProperty
+asks about a feature. Table 5
 builds questions from at most one of each of the first two.
 """
 
@@ -62,6 +63,18 @@ class Mirror(_Function):
         return "Mirror()"
 
 
+class Spread(_Function):
+    """The pattern's pieces anywhere along their own straight line, in the same order,
+    touching or not: "does the gap matter?", asked of a line shown with a gap (four discs
+    in one column with another piece between them)."""
+
+    kind: Literal["Spread"] = "Spread"
+    family: Literal["shift"] = "shift"
+
+    def formal(self) -> str:
+        return "Spread()"
+
+
 class AddPiece(_Function):
     """Add a piece; `piece="other"` means one of the other player's, `position=None` anywhere."""
 
@@ -107,6 +120,14 @@ class WinProperty(_Function):
 
 
 Function = Annotated[
-    Permute | Translate | Rotate | Mirror | AddPiece | RemovePiece | ReplacePieces | WinProperty,
+    Permute
+    | Translate
+    | Rotate
+    | Mirror
+    | Spread
+    | AddPiece
+    | RemovePiece
+    | ReplacePieces
+    | WinProperty,
     Field(discriminator="kind"),
 ]

@@ -1,6 +1,6 @@
 """The one table of question kinds, keyed by the schema's `kind`, in the order the
 ShiftBoard functions are joined into compound questions (Permute, Translate, Rotate,
-Mirror)."""
+Mirror, Spread)."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from showme.service.kinds.permute import PermuteKind
 from showme.service.kinds.remove_piece import RemovePieceKind
 from showme.service.kinds.replace_pieces import ReplacePiecesKind
 from showme.service.kinds.rotate import RotateKind
+from showme.service.kinds.spread import SpreadKind
 from showme.service.kinds.translate import TranslateKind
 from showme.service.kinds.win_property import WinPropertyKind
 
@@ -24,6 +25,7 @@ KINDS: dict[str, Kind[Any]] = {
         TranslateKind(),
         RotateKind(),
         MirrorKind(),
+        SpreadKind(),
         RemovePieceKind(),
         AddPieceKind(),
         ReplacePiecesKind(),

@@ -1,5 +1,5 @@
 """A rule's extension: the closure of its base under the ShiftBoard functions it believes
-(moved, turned, flipped over).
+(moved, turned, flipped over, spread out along its line).
 
 Closure is iterated to a fixpoint and every member keeps its own pivot, so a line that is
 believed both to rotate and to translate covers every orientation everywhere, while the
@@ -20,6 +20,7 @@ from showme.service.knowledge.geometry import (
     offsets,
     rotate,
     rotate_offset,
+    spread,
     translate,
 )
 
@@ -33,12 +34,14 @@ class Moves:
     rotate_all: bool = False
     angles: frozenset[int] = frozenset()
     mirror: bool = False  # flipped over (`geometry.mirror`)
+    spread: bool = False  # along its line with any gaps (`geometry.spread`)
 
     def any(self) -> bool:
         return (
             self.translate_all
             or self.rotate_all
             or self.mirror
+            or self.spread
             or bool(self.offsets or self.angles)
         )
 
@@ -49,6 +52,7 @@ class Moves:
             rotate_all=self.rotate_all or other.rotate_all,
             angles=self.angles | other.angles,
             mirror=self.mirror or other.mirror,
+            spread=self.spread or other.spread,
         )
 
 
@@ -74,7 +78,8 @@ def _rotations(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Patt
 
 def _mirrors(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
     flipped = mirror(member, rows, cols) if moves.mirror else None
-    return [flipped] if flipped is not None else []
+    found = [flipped] if flipped is not None else []
+    return found + spread(member, rows, cols) if moves.spread else found
 
 
 def _neighbours(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
@@ -97,7 +102,7 @@ def closure(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Patt
     line in another place costs a lookup."""
     if moves.translate_all:
         return _shape_closure(_shape(base, cols), moves, rows, cols)
-    if moves.rotate_all and not moves.offsets and not moves.mirror:
+    if moves.rotate_all and not (moves.offsets or moves.mirror or moves.spread):
         return _turns(base, rows, cols)
     return _fixpoint(base, moves, rows, cols)
 

@@ -175,3 +175,49 @@ def continuation(pattern: Pattern, rows: int, cols: int) -> tuple[int, ...]:
         (coords[-1][0] + step[0], coords[-1][1] + step[1]),
     ]
     return tuple(r * cols + c for r, c in ends if 0 <= r < rows and 0 <= c < cols)
+
+
+def line_step(pattern: Pattern, cols: int) -> tuple[int, int] | None:
+    """The king step along which every cell of the pattern lies on one straight line,
+    touching or not (lowest cell first); None for any other shape, or a single piece."""
+    coords = sorted(divmod(cell, cols) for cell in pattern.cells)
+    if len(coords) < 2:
+        return None
+    (row0, col0), (row1, col1) = coords[0], coords[1]
+    d_row, d_col = row1 - row0, col1 - col0
+    size = max(abs(d_row), abs(d_col))
+    if (d_row, d_col) not in {(size * r, size * c) for r, c in ((0, 1), (1, 0), (1, 1), (1, -1))}:
+        return None
+    step = (d_row // size, d_col // size)
+    for row, col in coords[2:]:
+        k_row, k_col = row - row0, col - col0
+        along = max(abs(k_row), abs(k_col))
+        if (k_row, k_col) != (along * step[0], along * step[1]):
+            return None
+    return step
+
+
+def spread(pattern: Pattern, rows: int, cols: int) -> list[Pattern]:
+    """The pattern's pieces on every other choice of as many cells of its own straight
+    line across the board, in the same order along it, touching or not: what "the gap
+    does not matter" makes of it. Each keeps its first cell as its pivot. Nothing for
+    a pattern that is no line."""
+    step = line_step(pattern, cols)
+    if step is None:
+        return []
+    pieces = sorted(pattern.pieces)
+    row, col = divmod(pieces[0][0], cols)
+    while 0 <= row - step[0] < rows and 0 <= col - step[1] < cols:
+        row, col = row - step[0], col - step[1]
+    line = []
+    while 0 <= row < rows and 0 <= col < cols:
+        line.append(row * cols + col)
+        row, col = row + step[0], col + step[1]
+    if step[1] < 0:  # the anti-diagonal runs up to the left: its cells rise, as `pieces`
+        line.sort()
+    found = []
+    for cells in itertools.combinations(line, len(pieces)):
+        moved = frozenset(zip(cells, (code for _, code in pieces), strict=True))
+        if moved != pattern.pieces:
+            found.append(Pattern(pivot=cells[0], pieces=moved))
+    return found

@@ -23,6 +23,7 @@ from showme.schema.functions import (
     RemovePiece,
     ReplacePieces,
     Rotate,
+    Spread,
     Translate,
     WinProperty,
 )
@@ -43,6 +44,7 @@ def _groups(state: LearnerState) -> list[tuple[Function, ...]]:
     groups += [(Rotate(angle=90),), (AddPiece(), Permute()), (Translate(), RemovePiece())]
     groups += list(combinations(shifts, 2))
     groups += [(Mirror(),), (Translate(), Mirror()), (Rotate(), Mirror())]
+    groups += [(Spread(),), (Translate(), Spread()), (AddPiece(), Spread())]
     return groups
 
 

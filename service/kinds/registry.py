@@ -1,5 +1,6 @@
 """The one table of question kinds, keyed by the schema's `kind`, in the order the
-ShiftBoard functions are joined into compound questions (Permute, Translate, Rotate)."""
+ShiftBoard functions are joined into compound questions (Permute, Translate, Rotate,
+Mirror, Spread)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,12 @@ from typing import Any
 from showme.schema.functions import Function
 from showme.service.kinds.add_piece import AddPieceKind
 from showme.service.kinds.base import Kind
+from showme.service.kinds.mirror import MirrorKind
 from showme.service.kinds.permute import PermuteKind
 from showme.service.kinds.remove_piece import RemovePieceKind
 from showme.service.kinds.replace_pieces import ReplacePiecesKind
 from showme.service.kinds.rotate import RotateKind
+from showme.service.kinds.spread import SpreadKind
 from showme.service.kinds.translate import TranslateKind
 from showme.service.kinds.win_property import WinPropertyKind
 
@@ -21,6 +24,8 @@ KINDS: dict[str, Kind[Any]] = {
         PermuteKind(),
         TranslateKind(),
         RotateKind(),
+        MirrorKind(),
+        SpreadKind(),
         RemovePieceKind(),
         AddPieceKind(),
         ReplacePiecesKind(),

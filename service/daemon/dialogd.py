@@ -78,12 +78,10 @@ def bootstrap(
 
         def robot_token(key: str, up: bool) -> None:
             log.info("liveliness: %s %s", key, "up" if up else "gone")
-            daemon.inbox.put(("robot", up))
+            daemon.robot_token(up)
 
         bus.watch_alive(alive_key, robot_token)
-    bus.watch_alive(
-        bus.keys.teachers_alive(), lambda key, up: daemon.inbox.put(("teacher", (key, up)))
-    )
+    bus.watch_alive(bus.keys.teachers_alive(), daemon.teacher_token)
     engine.load_unfinished()
     for command in SESSION_COMMANDS:
         bus.serve_raw(bus.keys.dialogd_served(command), daemon.on_query)

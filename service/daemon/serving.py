@@ -1,10 +1,15 @@
-"""dialogd's side of the bus: queries in, the engine's work done in order, replies out.
+"""dialogd's side of the bus: queries in, each learner's commands applied in order,
+replies out.
 
 Zenoh delivers queries on its own threads; they are weighed and counted in there
-(`admission.py`) and queued, and one worker applies them in order, so the engine has one
-writer and robot requests are never made from inside a Zenoh callback. The robot's move
-searches run in worker processes (`searches.py`): a learner waits for its move, every
-other learner goes on.
+(`admission.py`) and queued. One router thread decodes each and hands it to the lane of
+its learner (`lane_of`): a fixed number of worker threads, each applying its commands in
+the order they came, so one learner's commands keep their order while other learners'
+commands go on beside them (docs/design.md, section 8). The store takes one write at a
+time (its writer connection's lock), so lanes overlap in everything but the commit. Robot
+requests are never made from inside a Zenoh callback. The robot's move searches run in
+worker processes (`searches.py`): a learner waits for its move, every other learner goes
+on.
 """
 
 from __future__ import annotations
@@ -13,6 +18,8 @@ import logging
 import queue
 import threading
 import time
+import zlib
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,6 +32,7 @@ from showme.schema.wire import (
     ErrorReply,
     GetGame,
     ListSessions,
+    Place,
     ReadStream,
     SessionStatus,
     WireError,
@@ -41,6 +49,12 @@ from showme.service.sessions.writers import DaemonLease
 log = logging.getLogger("dialogd")
 RECHECK_S = 2.0
 """How often an absent robot is looked for again."""
+LANES = 16
+"""Worker threads that apply commands, each for the learners `lane_of` gives it: enough
+that a lane rarely holds more than one busy learner under a hundred teachers, few enough
+that their threads cost nothing next to the engine."""
+IDLE_S = 0.5
+"""How often an idle lane pauses the sessions whose teachers have gone (`engine.tick`)."""
 
 
 COMMAND_OF = {
@@ -91,9 +105,37 @@ READS = (ListSessions, ReadStream)
 """Commands answered even while their learner's move is searched: they only read."""
 
 
+def lane_of(learner: str, lanes: int = LANES) -> int:
+    """The lane that applies `learner`'s commands: the same one for as long as dialogd
+    runs (a stable hash, not Python's salted `hash`)."""
+    return zlib.crc32(learner.encode()) % lanes
+
+
+class Lane:
+    """One worker thread and its queue: applies, in order, what the router gives it."""
+
+    def __init__(self, index: int, act: Callable[[Lane, str, Any], None]) -> None:
+        self.index, self.act = index, act
+        self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
+        self.thread = threading.Thread(target=self._run, name=f"lane-{index}", daemon=True)
+        self.stop = threading.Event()
+
+    def owns(self, learner: str) -> bool:
+        return lane_of(learner) == self.index
+
+    def _run(self) -> None:
+        while not self.stop.is_set():
+            try:
+                kind, item = self.inbox.get(timeout=IDLE_S)
+            except queue.Empty:
+                kind, item = "idle", None
+            self.act(self, kind, item)
+
+
 class Dialogd:
-    """The session engine behind Zenoh: `on_query` on Zenoh's threads, `run` on the one
-    worker that applies every command and every robot or teacher coming and going."""
+    """The session engine behind Zenoh: `on_query` on Zenoh's threads, `run` on the router
+    that decodes every command and hands it to its learner's lane, `LANES` lanes that
+    apply them, and a control thread for the robot coming and going."""
 
     def __init__(
         self,
@@ -104,7 +146,11 @@ class Dialogd:
     ) -> None:
         self.bus, self.engine, self.lease, self.searches = bus, engine, lease, searches
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
+        """What the router hands out in order: queries and teachers' tokens."""
+        self.control: queue.Queue[bool] = queue.Queue()
+        """robotd's token coming (True) or going (False)."""
         self.admission = Admission()
+        self.lanes = [Lane(i, self._act_on) for i in range(LANES)]
         self.parked: dict[str, Parked] = {}
         self.lost: str | None = None
         """Why dialogd stopped serving (its lease was taken): it answers nothing more."""
@@ -122,41 +168,123 @@ class Dialogd:
             return
         self.inbox.put(("query", (query, caller, size, time.perf_counter())))
 
-    def run(self, stop: threading.Event) -> None:
-        last_tick = time.monotonic()
-        while not stop.is_set() and self.lost is None:
-            try:
-                kind, item = self.inbox.get(timeout=0.5)
-            except queue.Empty:
-                kind, item = "idle", None
-            if self.lost is not None:
-                break
-            try:
-                self._act_on(kind, item)
-                self.engine.tick()
-                if time.monotonic() - last_tick > RECHECK_S:
-                    last_tick = time.monotonic()
-                    self._recheck_robot()
-            except Exception:  # the one worker must outlive a bug: it is all dialogd does
-                log.exception("dialogd's worker failed on a %s; it goes on", kind)
+    def robot_token(self, up: bool) -> None:
+        """robotd's liveliness token came or went (on Zenoh's thread)."""
+        self.control.put(up)
 
-    def _act_on(self, kind: str, item: Any) -> None:
-        if kind == "robot":
-            self._robot_changed(bool(item))
-        elif kind == "teacher":
-            self._teacher_changed(*item)
-        elif kind == "query":
-            self._answer_query(*item)
-        elif kind == "found":
-            self._take_up(item)
+    def teacher_token(self, key: str, up: bool) -> None:
+        """A teacher's token came or went: it goes through the router, after the commands
+        that came before it, so a session's start is applied before its teacher is seen."""
+        self.inbox.put(("teacher", (key, up)))
 
     def move_found(self, learner: str) -> None:
         """A search ended (on its pool's thread): the learner's command goes on in turn."""
-        self.inbox.put(("found", learner))
+        self.lanes[lane_of(learner)].inbox.put(("found", learner))
 
     def lose_lease(self, why: str) -> None:
         """Another process holds the store now: stop serving before anything more is done."""
         self.lost = why
+
+    def run(self, stop: threading.Event) -> None:
+        """Route until `stop` (or the lease is lost); the lanes and the control thread
+        run meanwhile and end with it."""
+        for lane in self.lanes:
+            lane.thread.start()
+        control = threading.Thread(target=self._control, args=(stop,), name="robot", daemon=True)
+        control.start()
+        try:
+            while not stop.is_set() and self.lost is None:
+                try:
+                    kind, item = self.inbox.get(timeout=IDLE_S)
+                except queue.Empty:
+                    continue
+                try:
+                    self._route(kind, item)
+                except Exception:  # the router must outlive a bug: every command passes it
+                    log.exception("dialogd's router failed on a %s; it goes on", kind)
+        finally:
+            for lane in self.lanes:
+                lane.stop.set()
+            for lane in self.lanes:
+                lane.thread.join(timeout=5)
+            control.join(timeout=5)
+
+    def _route(self, kind: str, item: Any) -> None:
+        if kind == "teacher":  # every lane sees it; the one that owns its session acts
+            for lane in self.lanes:
+                lane.inbox.put((kind, item))
+            return
+        query, caller, size, arrived = item
+        try:
+            payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
+            message = decode(payload)
+            command = str(query.key_expr).rsplit("/", 1)[-1]
+            if COMMAND_OF.get(message.type) != command:
+                raise WireError(f"a {message.type} is not sent to dialogd's {command!r} key")
+        except WireError as error:
+            self.admission.done(caller, size)
+            log.warning("malformed payload on %s: %s", query.key_expr, error)
+            self._reply(query, ErrorReply(code="malformed", message=str(error)))
+            return
+        learner, known = self._learner_of(message)
+        work = (Parked(query, message, caller), learner, known, size, arrived)
+        self.lanes[lane_of(learner)].inbox.put(("query", work))
+
+    def _learner_of(self, message: BaseModel) -> tuple[str, bool]:
+        """The learner a command acts on, which picks its lane: named, or that of its
+        session (live, or as the store has it); and whether it is known. A session nobody
+        knows yet goes to the lane of its id, a command of no learner to that of ''."""
+        learner = getattr(message, "learner", None)
+        if isinstance(learner, str):
+            return learner, True
+        session_id = getattr(message, "session_id", None)
+        if isinstance(message, Place):
+            session_id = (message.board_for or "").partition("#")[0].rpartition(".")[0]
+        if not isinstance(session_id, str) or not session_id:
+            return "", True
+        live = self.engine.live.get(session_id)
+        if live is not None:
+            return live.state.learner, True
+        row = self.engine.store.session(session_id)
+        return (row.stream_id, True) if row is not None else (session_id, False)
+
+    def _act_on(self, lane: Lane, kind: str, item: Any) -> None:
+        """What a lane does with one item, on its thread; never raises."""
+        if self.lost is not None:
+            if kind == "query":
+                self.admission.done(item[0].caller, item[3])
+            return
+        try:
+            if kind == "query":
+                self._answer_query(lane, *item)
+            elif kind == "found":
+                self._take_up(item)
+            elif kind == "teacher":
+                self._teacher_changed(lane, *item)
+            elif kind == "robot":
+                self.engine.robot_changed(bool(item), owns=lane.owns)
+            self.engine.tick(owns=lane.owns)
+        except Exception:  # a lane must outlive a bug: its learners have no other
+            log.exception("dialogd's lane %d failed on a %s; it goes on", lane.index, kind)
+
+    def _control(self, stop: threading.Event) -> None:
+        """robotd coming and going, confirmed here (a confirmation waits up to a second)
+        and then told to every lane, each for its own sessions; and, while sessions wait
+        for the robot, a look for it now and then."""
+        last_check = time.monotonic()
+        while not stop.is_set() and self.lost is None:
+            try:
+                up: bool | None = self.control.get(timeout=IDLE_S)
+            except queue.Empty:
+                up = None
+            try:
+                if up is not None:
+                    self._robot_changed(up)
+                elif time.monotonic() - last_check > RECHECK_S:
+                    last_check = time.monotonic()
+                    self._recheck_robot()
+            except Exception:
+                log.exception("dialogd's robot watch failed; it goes on")
 
     def _robot_changed(self, up: bool) -> None:
         """Act on robotd's token coming or going, once it is confirmed: a router may
@@ -165,72 +293,67 @@ class Dialogd:
             log.info("robotd's token was withdrawn but robotd still answers: going on")
             return
         if up != self.engine.robot_alive or not up:
-            self.engine.robot_changed(up)
+            self._tell_lanes(up)
 
-    def _teacher_changed(self, key: str, up: bool) -> None:
+    def _tell_lanes(self, up: bool) -> None:
+        self.engine.robot_alive = up and self.engine.robot is not None
+        for lane in self.lanes:
+            lane.inbox.put(("robot", up))
+
+    def _teacher_changed(self, lane: Lane, key: str, up: bool) -> None:
         found = self.bus.keys.session_of_teacher(key)
-        if found is not None:
-            identity, session_id = found
+        if found is None:
+            return
+        identity, session_id = found
+        live = self.engine.live.get(session_id)
+        if live is not None and lane.owns(live.state.learner):
             self.engine.teacher_seen(session_id, key, up, identity)
 
     def _recheck_robot(self) -> None:
         """While sessions wait for the robot, ask for its token now and then: a token's
         return can go unnoticed (seen with a router between), a query cannot."""
-        waiting = any(v.state.paused_by == "robot" for v in self.engine.live.values())
+        waiting = any(v.state.paused_by == "robot" for v in self.engine.lives())
         if waiting and self.bus.is_alive(self.bus.keys.alive("robotd"), timeout=0.5):
             log.info("robotd answers again")
-            self.engine.robot_changed(True)
+            self._tell_lanes(True)
 
-    def _answer_query(self, query: Any, caller: str, size: int, arrived: float) -> None:
-        try:
-            payload = b"" if query.payload is None else bytes(query.payload.to_bytes())
-            message = decode(payload)
-            command = str(query.key_expr).rsplit("/", 1)[-1]
-            if COMMAND_OF.get(message.type) != command:
-                raise WireError(f"a {message.type} is not sent to dialogd's {command!r} key")
-        except WireError as error:
-            log.warning("malformed payload on %s: %s", query.key_expr, error)
-            self._reply(query, ErrorReply(code="malformed", message=str(error)))
+    def _answer_query(
+        self, lane: Lane, work: Parked, learner: str, known: bool, size: int, arrived: float
+    ) -> None:
+        if not known:  # its session may have started on its learner's lane meanwhile
+            learner, known = self._learner_of(work.message)
+            if known and not lane.owns(learner):
+                item = (work, learner, known, size, arrived)
+                self.lanes[lane_of(learner)].inbox.put(("query", item))
+                return
+        self.admission.done(work.caller, size)
+        if learner in self.parked and not isinstance(work.message, READS):
+            text = f"the robot is choosing its move for learner {learner!r}: ask again in a moment"
+            self._reply(work.query, ErrorReply(code="busy", message=text))
             return
-        finally:
-            self.admission.done(caller, size)
-        busy = self._searching_for(message)
-        if busy is not None:
-            text = f"the robot is choosing its move for learner {busy!r}: ask again in a moment"
-            self._reply(query, ErrorReply(code="busy", message=text))
-            return
-        steps = self.engine.turn_steps
-        before = len(steps) if steps is not None else 0
-        self._apply(Parked(query, message, caller))
-        if steps is not None and len(steps) > before:
-            steps[-1]["receive_ms"] = (time.perf_counter() - arrived) * 1e3
+        waited_ms = (time.perf_counter() - arrived) * 1e3
+        step = self._apply(work)
+        if step is not None:
+            step["receive_ms"] = waited_ms
 
-    def _searching_for(self, message: BaseModel) -> str | None:
-        """The learner `message` acts on, when its move is being searched."""
-        if not self.parked or isinstance(message, READS):
-            return None
-        learner = getattr(message, "learner", None)
-        session_id = getattr(message, "session_id", None)
-        if not isinstance(learner, str) and isinstance(session_id, str):
-            live = self.engine.live.get(session_id)
-            row = None if live else self.engine.store.session(session_id)
-            learner = live.state.learner if live else row.stream_id if row else None
-        return learner if isinstance(learner, str) and learner in self.parked else None
-
-    def _apply(self, work: Parked) -> None:
-        """Apply a command and answer it, or park it while its learner's move is searched."""
+    def _apply(self, work: Parked) -> dict[str, float] | None:
+        """Apply a command and answer it, or park it while its learner's move is searched;
+        the turn's step times, when it answered a question and someone measures them."""
+        step = None
         try:
             reply: BaseModel = self.engine.handle(work.message, work.caller)
+            step = self.engine.last_turn_steps()
         except SearchPending as pending:
             again = work.message if pending.rerun else GetGame(learner=pending.learner)
             self.parked[pending.learner] = Parked(work.query, again, work.caller)
-            return
+            return None
         except SearchesFull as error:
             reply = ErrorReply(code="busy", message=f"{error}: ask again in a moment")
         except Exception as error:  # a bug answers as an error and dialogd goes on
             log.exception("command on %s failed", work.query.key_expr)
             reply = ErrorReply(code="internal", message=f"{type(error).__name__}: {error}")
         self._reply(work.query, reply)
+        return step
 
     def _take_up(self, learner: str) -> None:
         work = self.parked.pop(learner, None)

@@ -59,18 +59,19 @@ def place(engine: SessionEngine, m: Place, caller: str) -> BaseModel:
         return ErrorReply(code="out_of_turn", message=message)
     if engine.robot is None or not engine.robot_alive:
         return ErrorReply(code="robot_unavailable", message="no robot to place the disc on")
-    loan = engine.board
-    try:
-        if loan.setup != m.board_for:
-            if _held_by_another(engine, loan, question):
-                message = "the robot's board holds another teacher's demonstration: try again"
-                return ErrorReply(code="busy", message=message + " once the robot has read it")
-            engine.robot.reset()
-            engine.board = loan = BoardLoan(m.board_for or "", session_id, question)
-        row = engine.robot.place(m.column, m.piece, "hand")
-    except RobotUnavailable as error:
-        return ErrorReply(code="robot_unavailable", message=str(error))
-    loan.last_at = engine.clock()
+    with engine.board_lock:  # two learners' teachers may place at once (dialogd's lanes)
+        loan = engine.board
+        try:
+            if loan.setup != m.board_for:
+                if _held_by_another(engine, loan, question):
+                    message = "the robot's board holds another teacher's demonstration: try again"
+                    return ErrorReply(code="busy", message=message + " once the robot has read it")
+                engine.robot.reset()
+                engine.board = loan = BoardLoan(m.board_for or "", session_id, question)
+            row = engine.robot.place(m.column, m.piece, "hand")
+        except RobotUnavailable as error:
+            return ErrorReply(code="robot_unavailable", message=str(error))
+        loan.last_at = engine.clock()
     return Placed(column=m.column, piece=m.piece, row=row)
 
 
@@ -82,3 +83,4 @@ def _held_by_another(engine: SessionEngine, loan: BoardLoan, question: str) -> b
     ask = holder.ask if holder is not None else None
     waiting = ask is not None and ask.correlation_id == loan.question
     return waiting and engine.clock() - loan.last_at < HOLD_S
+

@@ -13,6 +13,11 @@ an input of that decision, never an edit after it), the exchange is committed in
 transaction, the next question is decided and published, and only then the committed
 events are published.
 
+dialogd applies the commands of different learners on different threads (one learner's
+always on the same one, `service/daemon/serving.py`): what one command builds up (its
+outbox of committed events, its turn's step times) is the calling thread's, the live
+sessions are read as a copy, and the one robot board is lent under a lock.
+
 What is known about a session lives in its events: a pause says who must come back
 (`SessionPaused.cause`), so a restarted engine knows it as well as the one that paused.
 A learner belongs to the identity that first taught it. Finished sessions leave memory.
@@ -21,6 +26,7 @@ A learner belongs to the identity that first taught it. Finished sessions leave 
 from __future__ import annotations
 
 import logging
+import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -61,6 +67,7 @@ from showme.service.sessions.games_hosted import HostedGames, RobotMoves
 from showme.service.sessions.learners import commit, load_learner
 from showme.service.sessions.live import REASONS, Live, info_of_row
 from showme.service.sessions.ports import Clock, Publisher, SessionIds
+from showme.service.sessions.presence import Owns
 from showme.service.sessions.questions import RobotView, ask_for
 from showme.service.store import EventStore
 from showme.service.store.leases import learner_lease
@@ -96,10 +103,13 @@ class SessionEngine:
         self._owners: dict[str, str] = {}
         self.turn_steps: list[dict[str, float]] | None = None
         """Where each answered turn's step times go, when someone measures them."""
-        self._outbox: list[tuple[str, str, int, tuple[Event, ...]]] = []
-        """(owner, learner, version before, events) of each commit not yet published."""
+        self._mine = threading.local()
+        """The calling thread's outbox: (owner, learner, version before, events) of each
+        commit not yet published; and the step times of the turn it answered last."""
         self.board = board.BoardLoan()
         """Which question's demonstration the robot's board is lent to (`board.py`)."""
+        self.board_lock = threading.Lock()
+        """Held while a disc is placed: the loan is checked and taken with the board."""
         self.hosted = HostedGames(self, moves)
         """Games against the robot; `moves` searches its moves (default: in this thread)."""
 
@@ -123,13 +133,37 @@ class SessionEngine:
         refusal = command_refusal(message)
         if refusal is not None:
             return refusal
+        self._mine.steps = None
         try:
             return handler(message, caller)
         finally:
             flushing = self.clock()
             self.flush()
-            if self.turn_steps and isinstance(message, AnswerQuestion):
-                self.turn_steps[-1]["publish_ms"] = (self.clock() - flushing) * 1e3
+            steps = self.last_turn_steps()
+            if steps is not None:
+                steps["publish_ms"] = (self.clock() - flushing) * 1e3
+
+    def record_turn(self, steps: dict[str, float]) -> None:
+        """Keep a turn's step times, when someone measures them (`turn_steps`)."""
+        if self.turn_steps is not None:
+            self.turn_steps.append(steps)
+            self._mine.steps = steps
+
+    def last_turn_steps(self) -> dict[str, float] | None:
+        """The step times of the turn this thread's last command answered, if measured."""
+        steps: dict[str, float] | None = getattr(self._mine, "steps", None)
+        return steps
+
+    def lives(self) -> list[Live]:
+        """The live sessions now, as a copy: another thread may start one meanwhile."""
+        return list(self.live.values())
+
+    def _outbox(self) -> list[tuple[str, str, int, tuple[Event, ...]]]:
+        outbox: list[tuple[str, str, int, tuple[Event, ...]]] | None
+        outbox = getattr(self._mine, "outbox", None)
+        if outbox is None:
+            outbox = self._mine.outbox = []
+        return outbox
 
     # --- loading and committing ---------------------------------------------------------
 
@@ -191,10 +225,12 @@ class SessionEngine:
         live.state = commit(self.store, learner, live.state, events)
         if live.state.owner:  # a learner's owner never changes: `owner_of` need not fold
             self._owners.setdefault(learner, live.state.owner)
-        self._outbox.append((live.owner, learner, before, tuple(events)))
+        self._outbox().append((live.owner, learner, before, tuple(events)))
 
     def flush(self) -> None:
-        outbox, self._outbox = self._outbox, []
+        mine = self._outbox()
+        outbox = mine[:]
+        mine.clear()
         for owner, learner, before, events in outbox:
             for version, e in enumerate(events, before + 1):
                 committed = CommittedEvent.of(learner, e.session_id, version, e)
@@ -317,8 +353,9 @@ class SessionEngine:
 
     # --- the robot and the teachers coming and going (`presence`) -------------------------
 
-    def robot_changed(self, alive: bool) -> None:
-        presence.robot_changed(self, alive)
+    def robot_changed(self, alive: bool, owns: Owns = presence.every_learner) -> None:
+        """The robot came or went: the sessions of the learners `owns` pause or go on."""
+        presence.robot_changed(self, alive, owns)
 
     def teacher_seen(
         self, session_id: str, token: str, present: bool, identity: str = DEFAULT_IDENTITY
@@ -326,6 +363,7 @@ class SessionEngine:
         """A teacher's client for `session_id` appeared or vanished (its liveliness token)."""
         presence.teacher_seen(self, session_id, token, present, identity)
 
-    def tick(self) -> None:
-        """Pause the sessions whose teachers have been gone longer than the grace period."""
-        presence.tick(self)
+    def tick(self, owns: Owns = presence.every_learner) -> None:
+        """Pause the sessions (of the learners `owns`) whose teachers have been gone longer
+        than the grace period."""
+        presence.tick(self, owns)

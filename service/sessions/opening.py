@@ -43,7 +43,7 @@ def start(engine: SessionEngine, m: StartSession, caller: str) -> BaseModel:
         who = elsewhere.rsplit(":", 1)[0]
         message = f"learner {m.learner!r} is being taught by {who}: wait, or pick another"
         return ErrorReply(code="conflict", message=message)
-    current = next((v for v in engine.live.values() if v.state.learner == m.learner), None)
+    current = next((v for v in engine.lives() if v.state.learner == m.learner), None)
     state = current.state if current else load_learner(engine.store, m.learner)
     if state.game and state.game != m.game:
         message = f"learner {m.learner!r} learns {state.game}, not {m.game}: pick another name"
@@ -92,7 +92,7 @@ def _start(
 
 def current(engine: SessionEngine, learner: str) -> Live | None:
     """The learner's unfinished session, live or taken up from the store."""
-    live = next((v for v in engine.live.values() if v.state.learner == learner), None)
+    live = next((v for v in engine.lives() if v.state.learner == learner), None)
     if live is not None:
         return live
     state = load_learner(engine.store, learner)

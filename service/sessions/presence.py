@@ -6,6 +6,7 @@ away pauses, and goes on when it is back. What a pause waits for is in its event
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from showme.schema.keys import DEFAULT_IDENTITY
@@ -14,13 +15,20 @@ if TYPE_CHECKING:
     from showme.service.sessions.engine import SessionEngine
 
 log = logging.getLogger("dialogd")
+Owns = Callable[[str], bool]
+"""Whether a learner's sessions are the caller's to act on (dialogd's lanes split them)."""
 
 
-def robot_changed(engine: SessionEngine, alive: bool) -> None:
+def every_learner(learner: str) -> bool:
+    """`Owns` for one engine that acts on every session (in process, and dialogd at boot)."""
+    return True
+
+
+def robot_changed(engine: SessionEngine, alive: bool, owns: Owns = every_learner) -> None:
     engine.robot_alive = alive and engine.robot is not None
     view = engine.view()
-    for live in list(engine.live.values()):
-        if not view.on_board(live.state.game):
+    for live in engine.lives():
+        if not owns(live.state.learner) or not view.on_board(live.state.game):
             continue
         if not alive and live.status == "running":
             log.warning("%s: robotd went away; pausing", live.session_id)
@@ -58,14 +66,14 @@ def teacher_seen(
     engine.flush()
 
 
-def tick(engine: SessionEngine) -> None:
+def tick(engine: SessionEngine, owns: Owns = every_learner) -> None:
     """Pause the sessions whose teachers have been gone longer than the grace period."""
     now = engine.clock()
     for session_id, since in list(engine.teacher_gone_at.items()):
-        if now - since < engine.teacher_grace_s:
-            continue
-        del engine.teacher_gone_at[session_id]
         live = engine.live.get(session_id)
+        if now - since < engine.teacher_grace_s or (live and not owns(live.state.learner)):
+            continue
+        engine.teacher_gone_at.pop(session_id, None)
         if live is not None and live.status == "running":
             log.info("%s: its teacher is gone; pausing", session_id)
             engine.pause_live(live, "teacher_gone")

@@ -83,7 +83,7 @@ def answer(engine: SessionEngine, m: AnswerQuestion, caller: str) -> BaseModel:
         engine.prepare(live)
     if engine.turn_steps is not None:
         drawn = live.ask is not None and live.ask.image_png_b64 is not None
-        engine.turn_steps.append(
+        engine.record_turn(
             {
                 "observe_ms": (observed_at - began) * 1e3,
                 "decide_ms": (decided - observed_at) * 1e3,

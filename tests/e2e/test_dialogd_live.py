@@ -2,7 +2,8 @@
 file): a Connect Four move searched 12 plies deep (about 40 s in full) runs off the command
 path with a time limit, another learner's commands are answered meanwhile, the searching
 learner's own are refused as `busy`, and the move that time cut short replays exactly.
-A dialogd whose store lease is taken stops serving at once."""
+Any other slow command of one learner holds up no other learner either. A dialogd whose
+store lease is taken stops serving at once."""
 
 from __future__ import annotations
 
@@ -14,6 +15,8 @@ from pathlib import Path
 from sqlalchemy import update
 
 from showme.bus import Bus, BusError, wait_alive
+from showme.clients.bench.store import LEARNER, RealExchanges, start
+from showme.clients.bench.store_logs import build_log
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS, run_session
 from showme.schema.events import MovePlayed
 from showme.schema.wire import (
@@ -22,12 +25,15 @@ from showme.schema.wire import (
     GetPending,
     ListSessions,
     PendingQuestion,
+    ReadStream,
     SessionInfo,
     SessionList,
     StartGame,
     StartSession,
+    StreamEvents,
     decode,
 )
+from showme.service.daemon.serving import lane_of
 from showme.service.sessions.ports import CountingSessionIds
 from showme.service.store import open_store
 from showme.service.store import tables as t
@@ -162,3 +168,33 @@ def test_a_flood_of_large_queries_is_refused_before_it_is_queued(
     assert codes == ["too_large"] * 300
     assert time.monotonic() - began < 15, "the refusals waited for the search"
     assert peak - before < 100, f"dialogd grew from {before:.0f} to {peak:.0f} MiB"
+
+
+def test_a_slow_command_holds_up_no_other_learner(
+    procs: Processes, client: Bus, tmp_path: Path
+) -> None:
+    """One learner's long log read back (seconds of work in dialogd) while another
+    learner's command is asked: that one is answered at once, not after the read (one
+    worker applied every command in turn before)."""
+    db_file = tmp_path / "events.db"
+    long, other = "long", "bob"
+    assert lane_of(long) != lane_of(other)  # the two are applied on different lanes
+    build_log(f"sqlite:///{db_file}", long, 12_000, 100, LEARNER, start, RealExchanges())
+    procs.dialogd("--no-robot", "--db", f"sqlite:///{db_file}")
+    assert wait_alive(client, client.keys.alive("dialogd"), 20)
+    reading: list[float] = []
+
+    def read_long() -> None:
+        began = time.monotonic()
+        client.expect(client.keys.dialogd("stream"), ReadStream(learner=long), StreamEvents, 120)
+        reading.append(time.monotonic() - began)
+
+    reader = threading.Thread(target=read_long)
+    reader.start()
+    time.sleep(0.3)  # the read is under way in dialogd
+    listing = ListSessions(learner=other)
+    listed = _timed(lambda: client.expect(client.keys.dialogd("list"), listing, SessionList, 120))
+    reader.join(timeout=150)
+    assert reading, "the long read got no reply"
+    assert reading[0] > 1.0, f"the read took only {reading[0]:.2f} s: no slow command to test"
+    assert listed < reading[0] / 3, f"bob waited {listed:.2f} s of a {reading[0]:.2f} s read"

@@ -5,7 +5,10 @@ first disc cleared the first teacher's demonstration before the robot read it. T
 place their discs through the engine instead (`Place` to `showme/dialogd/<you>/place`);
 the engine lends the board to the set-up of one question that waits for a demonstration
 on it, refuses other teachers' discs as `busy` while that question waits (up to
-`HOLD_S` after its last disc), and clears the board when a new set-up takes it.
+`HOLD_S` after its last disc), and clears the board when a new set-up takes it. An answer
+is read from the board only when the board holds no other question's discs
+(`lent_elsewhere`): a teacher who answers without placing would otherwise be read the
+discs another teacher set up.
 """
 
 from __future__ import annotations
@@ -84,3 +87,20 @@ def _held_by_another(engine: SessionEngine, loan: BoardLoan, question: str) -> b
     waiting = ask is not None and ask.correlation_id == loan.question
     return waiting and engine.clock() - loan.last_at < HOLD_S
 
+
+def lent_elsewhere(engine: SessionEngine, question: str) -> ErrorReply | None:
+    """The refusal of an answer to `question` while the board holds discs set up for
+    another question (`busy` while that one still waits to be read); None when the board is
+    this question's, or lent to nobody (a teacher in process sets it up by hand)."""
+    with engine.board_lock:
+        loan = engine.board
+        if not loan.setup or loan.question == question:
+            return None
+        if _held_by_another(engine, loan, question):
+            message = "the robot's board holds another teacher's demonstration: answer again"
+            return ErrorReply(code="busy", message=message + " once the robot has read it")
+    message = (
+        "the robot's board holds the discs of another question: place this demonstration's "
+        "discs (Place with board_for) and answer again"
+    )
+    return ErrorReply(code="bad_answer", message=message)

@@ -24,6 +24,7 @@ from showme.schema.wire import (
     SessionInfo,
 )
 from showme.service.dialog.manager import AnswerError, WrongActError, decide_answer
+from showme.service.sessions import board
 from showme.service.sessions.live import Live
 from showme.service.sessions.questions import image_digest, turn_of
 
@@ -51,6 +52,8 @@ def answer(engine: SessionEngine, m: AnswerQuestion, caller: str) -> BaseModel:
     ask = live.ask
     if ask is None or m.correlation_id != ask.correlation_id:
         return _stale(m, live)
+    if _robot_reads(ask, m) and (refused := board.lent_elsewhere(engine, ask.correlation_id)):
+        return refused
     began = engine.clock()
     try:
         observed = _observe(engine, ask, m)
@@ -97,11 +100,16 @@ def answer(engine: SessionEngine, m: AnswerQuestion, caller: str) -> BaseModel:
 
 def _observe(engine: SessionEngine, ask: AskQuestion, m: AnswerQuestion) -> Board | None:
     """The demonstration as the camera sees it, when the robot is to read it."""
-    if not (ask.robot_observes and isinstance(m.answer, Inform) and m.answer.demonstration):
+    if not _robot_reads(ask, m):
         return None
     if engine.robot is None:
         raise RobotUnavailable("no robot to read the demonstration")
     return engine.robot.observe()
+
+
+def _robot_reads(ask: AskQuestion, m: AnswerQuestion) -> bool:
+    """Whether the answer is a demonstration the robot's camera is to read."""
+    return bool(ask.robot_observes and isinstance(m.answer, Inform) and m.answer.demonstration)
 
 
 def _stale(m: AnswerQuestion, live: Live) -> BaseModel:

@@ -1,7 +1,8 @@
 """The robot's board is lent to one teacher's demonstration at a time (real dialogd and
 robotd, Zenoh loopback): a second teacher's disc is refused as `busy` while the first
 one's demonstration waits to be read, instead of clearing it; once the robot has read it,
-the board is the second teacher's."""
+the board is the second teacher's. An answer is never read from discs another question
+set up."""
 
 from __future__ import annotations
 
@@ -74,5 +75,22 @@ def test_a_second_teacher_cannot_clear_the_first_ones_demonstration(
     answer = AnswerQuestion(
         correlation_id=first.correlation_id, session_id=first.session_id, answer=shown
     )
+    unplaced = AnswerQuestion(
+        correlation_id=second.correlation_id, session_id=second.session_id, answer=shown
+    )
+    assert _refused(client, unplaced) == "busy"  # the first one's discs are not the second's
     client.expect(client.keys.dialogd("answer"), answer, AnswerAccepted)  # read as placed
+    assert _refused(client, unplaced) == "bad_answer"  # read, but still not the second's
     assert _place(client, second, 6, "b").row == 0  # read: the board is the next one's
+    for column in ROW:
+        assert _place(client, second, column, "c").row == 0
+    client.expect(client.keys.dialogd("answer"), unplaced, AnswerAccepted)  # placed now
+
+
+def _refused(bus: Bus, answer: AnswerQuestion) -> str:
+    try:
+        bus.request(bus.keys.dialogd("answer"), answer)
+    except BusError as error:
+        assert error.reply is not None, error
+        return error.reply.code
+    raise AssertionError("an answer was read from discs another question set up")

@@ -116,7 +116,9 @@ def _teacher(stack: Stack, index: int, timings: Path, config: Path | None) -> li
                       str(timings / f"{index}.json"), "--wait", "120")  # fmt: skip
 
 
-def bench_load(teachers: int, robot: str, mode: str, as_json: bool) -> int:
+def bench_load(
+    teachers: int, robot: str, mode: str, as_json: bool, lanes: int | None = None
+) -> int:
     scratch = tempfile.TemporaryDirectory(prefix="bench-load-")
     folder = Path(scratch.name)
     profile = folder / "turns.json"
@@ -125,6 +127,8 @@ def bench_load(teachers: int, robot: str, mode: str, as_json: bool) -> int:
         config = folder / "peer.json5"
         config.write_text(PEER_CONFIG)
     dialogd_args = ["--db", "memory:", "--turn-profile", str(profile)]
+    if lanes is not None:
+        dialogd_args += ["--lanes", str(lanes)]
     robotd_args = ["--symbolic"] if robot == "symbolic" else []
     with running_stack(
         robot=robot != "none", dialogd_args=dialogd_args, robotd_args=robotd_args
@@ -177,6 +181,7 @@ def bench_load(teachers: int, robot: str, mode: str, as_json: bool) -> int:
     figures: dict[str, Any] = {
         "teachers": teachers,
         "mode": mode,
+        "lanes": lanes,
         "robot": robot,
         "sessions_started": len(ours),
         "sessions_finished": sum(1 for s in ours if s.status == "finished"),

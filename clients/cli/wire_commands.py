@@ -294,6 +294,13 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
         default="client",
         help="the teachers' Zenoh mode: client (the default of every client) or peer",
     )
+    load.add_argument(
+        "--lanes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="dialogd's --lanes (default: dialogd's own); 1 applies every command in turn",
+    )
     load.add_argument("--json", action="store_true", help="print one JSON object")
     load.set_defaults(run=cmd_bench_load)
     return benches
@@ -302,7 +309,7 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
 def cmd_bench_load(args: argparse.Namespace) -> int:
     from showme.clients.bench.load import bench_load
 
-    return bench_load(args.teachers, args.robot, args.mode, args.json)
+    return bench_load(args.teachers, args.robot, args.mode, args.json, args.lanes)
 
 
 def cmd_bench_memory(args: argparse.Namespace) -> int:

@@ -23,7 +23,7 @@ from showme.schema.keys import SESSION_COMMANDS
 from showme.service.daemon.lease_keeper import LeaseKeeper
 from showme.service.daemon.robot_remote import RemoteRobot
 from showme.service.daemon.searches import MOVE_TIME_S, BackgroundSearches
-from showme.service.daemon.serving import COMMAND_OF, BusPublisher, Dialogd
+from showme.service.daemon.serving import COMMAND_OF, LANES, BusPublisher, Dialogd
 from showme.service.sessions.engine import TEACHER_GRACE_S, SessionEngine
 from showme.service.sessions.games import RegisteredGames
 from showme.service.sessions.ports import RandomSessionIds
@@ -46,6 +46,7 @@ def bootstrap(
     teacher_grace_s: float = TEACHER_GRACE_S,
     games: RegisteredGames | None = None,
     move_time_s: float = MOVE_TIME_S,
+    lanes: int = LANES,
 ) -> Dialogd:
     """Wire everything, take up unfinished sessions, then open for business (queryables
     and the liveliness token last, so a teacher that sees dialogd finds its question)."""
@@ -64,7 +65,7 @@ def bootstrap(
         games=games or RegisteredGames(),
         moves=searches,
     )
-    daemon = Dialogd(bus, engine, lease, searches)
+    daemon = Dialogd(bus, engine, lease, searches, lanes)
     if robot is not None:
         alive_key = bus.keys.alive("robotd")
         waits = any(r.status != "finished" and r.game in BOARD_GAMES for r in store.sessions())
@@ -139,12 +140,24 @@ def main(argv: Sequence[str] | None = None) -> int:
         "meanwhile; the learner's own commands are refused as busy",
     )
     parser.add_argument(
+        "--lanes",
+        type=int,
+        default=LANES,
+        metavar="N",
+        help=f"worker threads that apply commands (default {LANES}): each learner's commands "
+        "go to one of them, in order, so a learner's slow command holds up only the learners "
+        "of its lane; 1 applies every command in turn",
+    )
+    parser.add_argument(
         "--no-robot",
         action="store_true",
         help="run without robotd: demonstrations are taken as the teacher states them and "
         "visual questions go out as boards, without a picture",
     )
     args = parser.parse_args(argv)
+    if args.lanes < 1:
+        print(f"dialogd: --lanes {args.lanes}: give 1 or more", file=sys.stderr)
+        return 2
     for folder in args.games_dir:
         if not folder.is_dir():
             print(f"dialogd: --games-dir {folder}: no such folder", file=sys.stderr)
@@ -160,7 +173,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     keeper: LeaseKeeper | None = None
     try:
         games = RegisteredGames(tuple(d.resolve() for d in args.games_dir))
-        daemon = bootstrap(bus, store, args.no_robot, args.teacher_grace, games, args.move_time)
+        daemon = bootstrap(
+            bus, store, args.no_robot, args.teacher_grace, games, args.move_time, args.lanes
+        )
         if args.turn_profile:
             daemon.engine.turn_steps = []
         keeper = LeaseKeeper(daemon.lease, _losing(daemon, stop))

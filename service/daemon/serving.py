@@ -50,9 +50,9 @@ log = logging.getLogger("dialogd")
 RECHECK_S = 2.0
 """How often an absent robot is looked for again."""
 LANES = 16
-"""Worker threads that apply commands, each for the learners `lane_of` gives it: enough
-that a lane rarely holds more than one busy learner under a hundred teachers, few enough
-that their threads cost nothing next to the engine."""
+"""Worker threads that apply commands, each for the learners `lane_of` gives it (dialogd's
+`--lanes`): with more, a slow learner holds up fewer others; every lane shares one
+interpreter and one store writer, so more lanes add no throughput (docs/performance.md)."""
 IDLE_S = 0.5
 """How often an idle lane pauses the sessions whose teachers have gone (`engine.tick`)."""
 
@@ -114,14 +114,14 @@ def lane_of(learner: str, lanes: int = LANES) -> int:
 class Lane:
     """One worker thread and its queue: applies, in order, what the router gives it."""
 
-    def __init__(self, index: int, act: Callable[[Lane, str, Any], None]) -> None:
-        self.index, self.act = index, act
+    def __init__(self, index: int, count: int, act: Callable[[Lane, str, Any], None]) -> None:
+        self.index, self.count, self.act = index, count, act
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
         self.thread = threading.Thread(target=self._run, name=f"lane-{index}", daemon=True)
         self.stop = threading.Event()
 
     def owns(self, learner: str) -> bool:
-        return lane_of(learner) == self.index
+        return lane_of(learner, self.count) == self.index
 
     def _run(self) -> None:
         while not self.stop.is_set():
@@ -134,7 +134,7 @@ class Lane:
 
 class Dialogd:
     """The session engine behind Zenoh: `on_query` on Zenoh's threads, `run` on the router
-    that decodes every command and hands it to its learner's lane, `LANES` lanes that
+    that decodes every command and hands it to its learner's lane, the lanes that
     apply them, and a control thread for the robot coming and going."""
 
     def __init__(
@@ -143,6 +143,7 @@ class Dialogd:
         engine: SessionEngine,
         lease: DaemonLease,
         searches: BackgroundSearches | None = None,
+        lanes: int = LANES,
     ) -> None:
         self.bus, self.engine, self.lease, self.searches = bus, engine, lease, searches
         self.inbox: queue.Queue[tuple[str, Any]] = queue.Queue()
@@ -150,7 +151,7 @@ class Dialogd:
         self.control: queue.Queue[bool] = queue.Queue()
         """robotd's token coming (True) or going (False)."""
         self.admission = Admission()
-        self.lanes = [Lane(i, self._act_on) for i in range(LANES)]
+        self.lanes = [Lane(i, lanes, self._act_on) for i in range(lanes)]
         self.parked: dict[str, Parked] = {}
         self.lost: str | None = None
         """Why dialogd stopped serving (its lease was taken): it answers nothing more."""
@@ -179,7 +180,7 @@ class Dialogd:
 
     def move_found(self, learner: str) -> None:
         """A search ended (on its pool's thread): the learner's command goes on in turn."""
-        self.lanes[lane_of(learner)].inbox.put(("found", learner))
+        self._lane(learner).inbox.put(("found", learner))
 
     def lose_lease(self, why: str) -> None:
         """Another process holds the store now: stop serving before anything more is done."""
@@ -228,7 +229,10 @@ class Dialogd:
             return
         learner, known = self._learner_of(message)
         work = (Parked(query, message, caller), learner, known, size, arrived)
-        self.lanes[lane_of(learner)].inbox.put(("query", work))
+        self._lane(learner).inbox.put(("query", work))
+
+    def _lane(self, learner: str) -> Lane:
+        return self.lanes[lane_of(learner, len(self.lanes))]
 
     def _learner_of(self, message: BaseModel) -> tuple[str, bool]:
         """The learner a command acts on, which picks its lane: named, or that of its
@@ -324,7 +328,7 @@ class Dialogd:
             learner, known = self._learner_of(work.message)
             if known and not lane.owns(learner):
                 item = (work, learner, known, size, arrived)
-                self.lanes[lane_of(learner)].inbox.put(("query", item))
+                self._lane(learner).inbox.put(("query", item))
                 return
         self.admission.done(work.caller, size)
         if learner in self.parked and not isinstance(work.message, READS):

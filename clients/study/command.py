@@ -1,8 +1,9 @@
 """`showme study`: write a study file, check it (with its assignment), report its results.
 
 `init` writes the commented template; `check` validates a study file and shows who is
-assigned to what; `report` reads the study's sessions from the event store (or the tables
-that `showme export` wrote) and gives the figures of each condition (docs/study.md).
+assigned to what; `serve` serves it to its participants (`serve.py`); `report` reads the
+study's sessions from the event store (or the tables that `showme export` wrote) and gives
+the figures of each condition (docs/study.md).
 """
 
 from __future__ import annotations
@@ -221,3 +222,6 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("-o", "--output", type=Path, help="also plot the figures (.png, .svg, .pdf)")
     p.set_defaults(run=_run(cmd_report))
+    from showme.clients.study.serve import add_serve_command, cmd_serve
+
+    add_serve_command(study_sub).set_defaults(run=_run(cmd_serve))

@@ -4,6 +4,11 @@ The page is served from the package (`static/`): it loads nothing from elsewhere
 works offline. Each WebSocket carries JSON both ways: commands from the page (`op`), and
 what the bridge hears from dialogd (`kind`). Bridge calls block on Zenoh, so they run in a
 worker thread; what Zenoh delivers on its own threads comes back onto the event loop.
+
+Serving a study (`desk`), every request carries its link's token (`?token=`): the page and
+its socket open for a participant's, the progress page for the experimenter's, and a
+missing, forged or expired token is refused with a 403 and one line, the socket at its
+handshake; each message is checked again (a token can expire while its tab is open).
 """
 
 from __future__ import annotations
@@ -12,21 +17,25 @@ import asyncio
 import contextlib
 import logging
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import anyio.to_thread
 from starlette.applications import Starlette
 from starlette.requests import Request
-from starlette.responses import FileResponse, Response
+from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, Response
 from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
+from showme.clients.study.tokens import Grant, Role, TokenRefused
 from showme.clients.web.answering import Refused
 from showme.clients.web.bridge import WebBridge, whole
 from showme.clients.web.watched import Listener
 from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
+
+if TYPE_CHECKING:
+    from showme.clients.study.desk import Desk
 
 log = logging.getLogger("web")
 STATIC = Path(__file__).parent / "static"
@@ -85,11 +94,43 @@ async def _pump(websocket: WebSocket, outbox: asyncio.Queue[dict[str, Any]]) -> 
         await websocket.send_json(await outbox.get())
 
 
-def build_app(bridge: WebBridge) -> Starlette:
-    async def page(_request: Request) -> Response:
-        return FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-cache"})
+def _refused(reason: str) -> Response:
+    return PlainTextResponse(f"refused: {reason}\n", status_code=403)
+
+
+def build_app(bridge: WebBridge, desk: Desk | None = None) -> Starlette:
+    def grant_of(token: str | None, role: Role | None = None) -> Grant | None:
+        """The grant of a request's token when serving a study (None: no study)."""
+        if desk is None:
+            return None
+        return desk.access.grant(token, role)
+
+    async def page(request: Request) -> Response:
+        try:
+            grant = grant_of(request.query_params.get("token"))
+        except TokenRefused as error:
+            return _refused(str(error))
+        name = (
+            "progress.html" if grant is not None and grant.role == "experimenter" else "index.html"
+        )
+        return FileResponse(STATIC / name, headers={"Cache-Control": "no-cache"})
+
+    async def progress(request: Request) -> Response:
+        try:
+            grant_of(request.query_params.get("token"), "experimenter")
+        except TokenRefused as error:
+            return _refused(str(error))
+        if desk is None:
+            return _refused("no study is served here")
+        return JSONResponse(await anyio.to_thread.run_sync(desk.progress))
 
     async def teacher_socket(websocket: WebSocket) -> None:
+        token = websocket.query_params.get("token")
+        try:
+            grant = grant_of(token, "participant")
+        except TokenRefused as error:
+            await websocket.send_denial_response(_refused(str(error)))
+            return
         await websocket.accept()
         loop = asyncio.get_running_loop()
         outbox: asyncio.Queue[dict[str, Any]] = asyncio.Queue()
@@ -98,7 +139,19 @@ def build_app(bridge: WebBridge) -> Starlette:
             with contextlib.suppress(RuntimeError):  # the loop closed under a late message
                 loop.call_soon_threadsafe(outbox.put_nowait, payload)
 
-        outbox.put_nowait(hello())
+        def one(command: dict[str, Any]) -> dict[str, Any]:
+            if desk is None or grant is None:
+                return run_command(bridge, command, listener)
+            try:
+                desk.access.grant(token, "participant")  # still valid: not expired since
+            except TokenRefused as error:
+                return {"kind": "refused", "op": command.get("op"), "message": str(error)}
+            return desk.run(grant, command, listener, lambda c: run_command(bridge, c, listener))
+
+        greeting = hello()
+        if desk is not None and grant is not None:
+            greeting["study"] = desk.hello(grant)
+        outbox.put_nowait(greeting)
         bridge.join(listener)
         sender = asyncio.create_task(_pump(websocket, outbox))
         try:
@@ -111,7 +164,7 @@ def build_app(bridge: WebBridge) -> Starlette:
                 if not isinstance(command, dict):
                     outbox.put_nowait({"kind": "refused", "message": "the page sent no command"})
                     continue
-                reply = await anyio.to_thread.run_sync(run_command, bridge, command, listener)
+                reply = await anyio.to_thread.run_sync(one, command)
                 outbox.put_nowait(reply)
         except WebSocketDisconnect:
             pass
@@ -122,6 +175,7 @@ def build_app(bridge: WebBridge) -> Starlette:
     return Starlette(
         routes=[
             Route("/", page),
+            Route("/study/progress.json", progress),
             WebSocketRoute("/ws", teacher_socket),
             Mount("/static", StaticFiles(directory=STATIC), name="static"),
         ]

@@ -163,8 +163,9 @@ class WebBridge:
 
     # --- sessions -------------------------------------------------------------------
 
-    def sessions(self) -> list[dict[str, Any]]:
-        listing = self._expect("list", ListSessions(), SessionList)
+    def sessions(self, learner: str | None = None) -> list[dict[str, Any]]:
+        """The sessions dialogd lists (of `learner` alone when given), each with its game."""
+        listing = self._expect("list", ListSessions(learner=learner), SessionList)
         rows = []
         for info in listing.sessions:
             row = info.model_dump()
@@ -204,6 +205,10 @@ class WebBridge:
         learner = learner.strip()
         game_spec(game)
         request = StartSession(learner=learner, game=game, policy=policy, seed=seed, teacher="web")
+        return self.open_session(request)
+
+    def open_session(self, request: StartSession) -> SessionInfo:
+        """Start the session `request` asks for (a study's start names its params)."""
         try:
             return self.calls.start(request)
         except BusError as error:

@@ -15,6 +15,7 @@ serve`'s links): `showme web` has one identity for every browser, so there it ne
 from __future__ import annotations
 
 import argparse
+import signal
 import socket
 import sys
 from pathlib import Path
@@ -25,6 +26,9 @@ from showme.clients.web.daemons import DEFAULT_ENDPOINT, add_daemon_options, dae
 from showme.clients.web.guard import GuardMiddleware, guard_for, is_loopback_host
 
 DEFAULT_HTTP = "127.0.0.1:8080"
+GRACEFUL_S = 3
+"""How long a stop waits on open pages before closing them: the daemons this command
+started are stopped after it, so a tab left open must not hold them up."""
 
 
 def http_address(text: str) -> tuple[str, int]:
@@ -112,10 +116,25 @@ def serve(app: Any, args: argparse.Namespace) -> None:
         port=port,
         log_level="warning",
         ws="websockets-sansio",
+        timeout_graceful_shutdown=GRACEFUL_S,
         ssl_certfile=str(files[0]) if files else None,
         ssl_keyfile=str(files[1]) if files else None,
     )
-    uvicorn.Server(config).run()
+    # uvicorn stops on SIGTERM or SIGINT and then raises the signal again for the handler
+    # it found: Python's default for SIGTERM ends the process at once (SIGINT's prints a
+    # traceback), and the daemons this command started (`daemons.py`) and its Zenoh session
+    # would be left behind. So a stop ends the command as an exit does, through every
+    # `finally` on the way out.
+    previous = {sig: signal.signal(sig, _stopped) for sig in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        uvicorn.Server(config).run()
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def _stopped(signum: int, _frame: object) -> None:
+    raise SystemExit(0)
 
 
 def page_address(args: argparse.Namespace) -> str:

@@ -31,8 +31,13 @@ function sessionFromAddress() {
   return match ? decodeURIComponent(match[1]) : null;
 }
 
+// A study's link carries its token (?token=...): the socket presents it, and the page
+// shows the participant's instructions and Begin instead of the forms.
+const token = new URLSearchParams(location.search).get("token");
+
 function connect() {
-  const socket = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws`);
+  const query = token ? `?token=${encodeURIComponent(token)}` : "";
+  const socket = new WebSocket(`${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/ws${query}`);
   state.socket = socket;
   socket.onopen = () => {
     banner("web", null);
@@ -57,6 +62,7 @@ function banner(key, text) {
 
 const handlers = {
   hello(m) {
+    if (m.study) showStudy(m.study);
     $("game").replaceChildren(...m.games.map((g) => new Option(g.title, g.name)));
     $("play-game-name").replaceChildren(...m.games.map((g) => new Option(g.title, g.name)));
     $("policy").replaceChildren(...m.policies.map((p) => new Option(p, p, p === "best", p === "best")));
@@ -70,14 +76,15 @@ const handlers = {
     }
     banner("dialogd", m.dialogd ? null
       : "dialogd is not running (start it with `showme dialogd` or use `showme teach`): the page waits for it.");
-    for (const id of ["start", "play"]) {
+    for (const id of ["start", "play", "study-begin"]) {
       $(id).disabled = !m.dialogd;
       $(id).title = m.dialogd ? "" : "dialogd is not running";
     }
     banner("robotd", m.robotd ? null : "robotd is away: sessions on the robot's board wait for it.");
     $("question").classList.toggle("offline", !m.dialogd);
   },
-  sessions(m) { drawSessions(m.sessions); },
+  sessions(m) { drawSessions(m.sessions); if (m.study) drawStudy(m.study); },
+  "study-done"() { send({ op: "list" }); },
   started(m) { setSession(m.session); send({ op: "list" }); },
   watching(m) { setSession(m.session); },
   paused() { send({ op: "list" }); },
@@ -139,7 +146,8 @@ const handlers = {
       return;
     }
     state.clickAt = null;
-    if (m.op === "start" || m.op === "list" || !state.session) $("form-error").textContent = m.message;
+    if (state.study && (m.op === "begin" || !state.session)) $("study-error").textContent = m.message;
+    else if (m.op === "start" || m.op === "list" || !state.session) $("form-error").textContent = m.message;
     else panel.refused(m.message);
   },
 };
@@ -159,6 +167,33 @@ function statusText(status, reason) {
     return `The session is paused${reason ? ` (${reason})` : ""}. ${then}`;
   }
   return "Waiting for the robot's next question…";
+}
+
+function showStudy(study) {
+  state.study = study;
+  $("study-card").hidden = false;
+  $("start-card").hidden = true;
+  $("play-card").hidden = true;
+  document.querySelector(".games-title").hidden = true;
+  $("games").closest("table").hidden = true;
+  $("no-games").hidden = true;
+  $("study-title").textContent = study.title || "Teach the robot";
+  $("study-who").textContent = `You are participant ${study.participant}.`;
+  $("study-instructions").textContent = study.instructions;
+  $("session-title").textContent = "Read the instructions, then press Begin";
+}
+
+function drawStudy(progress) {
+  $("study-games").replaceChildren(...progress.games.map((g, n) => {
+    const item = document.createElement("li");
+    item.textContent = `Game ${n + 1}: ${g.game}, ${g.status}`;
+    item.dataset.status = g.status;
+    return item;
+  }));
+  const teaching = progress.games.some((g) => g.status === "running");
+  $("study-done").hidden = !progress.done;
+  $("study-begin").hidden = progress.done || teaching;
+  $("study-begin").textContent = progress.games.some((g) => g.status === "finished") ? "Next game" : "Begin";
 }
 
 function showTeaching(shown) {
@@ -242,6 +277,7 @@ $("play-form").addEventListener("submit", (event) => {
     depth: Number($("play-depth").value || 4),
   });
 });
+$("study-begin").addEventListener("click", () => { $("study-error").textContent = ""; send({ op: "begin" }); });
 $("pause").addEventListener("click", () => send({ op: "pause", session: state.session }));
 $("resume").addEventListener("click", () => send({ op: "resume", session: state.session }));
 $("refresh").addEventListener("click", () => send({ op: "list" }));

@@ -69,7 +69,8 @@ class SessionParams(BaseModel):
 class StartSession(_Wire):
     """Start teaching `learner` (sent to `showme/dialogd/<you>/start`); the reply is
     `SessionInfo`. A learner belongs to the identity that first taught it; a learner with
-    an unfinished session has it superseded by this one."""
+    an unfinished session has it superseded by this one, unless its last session was
+    another study participant's (`params.participant`): that start is refused."""
 
     type: Literal["StartSession"] = "StartSession"
     learner: str = Field(description="whose knowledge: 1-64 of A-Z a-z 0-9 . _ -, first not . _ -")

@@ -1,7 +1,8 @@
 """`showme study serve` end to end: a two-participant study, each participant teaching in
-a Chromium context of their own through their link, the second unable to open the
-first's learner, the experimenter's page showing both, and `showme export --format
-parquet` read back with pandas against the store dialogd wrote.
+a Chromium context of their own through their link (the first closing their tab midway
+and going on where they were), the second unable to open the first's learner, the
+experimenter's page showing both, and `showme export --format parquet` read back with
+pandas against the store dialogd wrote.
 
 The daemons are the ones `study serve` starts itself (nothing else on the default
 endpoint), so its stopping stops them too; the knowledge is judged by the tables' measure
@@ -25,7 +26,7 @@ from conftest import Processes, until
 from test_web_teacher import chromium  # noqa: F401  (the fixture)
 from websockets.sync.client import connect
 
-from showme.clients.bench.web_page import PageTeacher
+from showme.clients.bench.web_page import PageTeacher, wait_for_question
 from showme.clients.cli.stack import free_port, showme_cmd
 from showme.service.store import open_store
 
@@ -126,8 +127,29 @@ def test_a_two_participant_study_is_served_taught_kept_apart_and_exported(
     first = open_link(chromium, rows["p01"]["link"])
     assert "show it a win" in first.text_content("#study-instructions")
     assert first.is_hidden("#start-card") and first.is_hidden("#play-card")
-    answered_first = teach_through_link(first, seed=1)
+    # Two answers, then the tab is closed; the link opened again goes on where it was.
+    first.click("[data-testid=study-begin]")
+    teacher = PageTeacher(first, "tictactoe", seed=1)
+    ask = wait_for_question(first)
+    assert ask is not None
+    teacher.answer(ask)
+    ask = wait_for_question(first, ask.correlation_id)
+    assert ask is not None
+    teacher.answer(ask)
+    before = wait_for_question(first, ask.correlation_id)
+    assert before is not None
     first_session = first.evaluate("location.hash").removeprefix("#session=")
+    first.context.close()
+    first = open_link(chromium, rows["p01"]["link"])
+    first.wait_for_selector("[data-testid=study-begin]:has-text('Go on')")
+    first.click("[data-testid=study-begin]")
+    teacher.page = first
+    again = wait_for_question(first)
+    assert again is not None and again.correlation_id == before.correlation_id
+    answered_first = 2 + teacher.teach(again)
+    assert first.get_attribute("#session-status", "data-status") == "finished"
+    first.wait_for_selector("#study-done:not([hidden])")
+    assert first.evaluate("location.hash").removeprefix("#session=") == first_session
 
     # The second participant's link cannot open the first's learner, however it asks.
     second = open_link(chromium, rows["p02"]["link"])

@@ -190,10 +190,14 @@ function drawStudy(progress) {
     item.dataset.status = g.status;
     return item;
   }));
-  const teaching = progress.games.some((g) => g.status === "running");
+  // A game left unfinished (a tab closed, a pause) is gone on with; the button hides only
+  // while this tab shows that session running.
+  const current = progress.games.find((g) => g.status === "running" || g.status === "paused");
+  const shown = current && current.session === state.session && state.info && state.info.status === "running";
   $("study-done").hidden = !progress.done;
-  $("study-begin").hidden = progress.done || teaching;
-  $("study-begin").textContent = progress.games.some((g) => g.status === "finished") ? "Next game" : "Begin";
+  $("study-begin").hidden = progress.done || !!shown;
+  $("study-begin").textContent = current ? "Go on"
+    : progress.games.some((g) => g.status === "finished") ? "Next game" : "Begin";
 }
 
 function showTeaching(shown) {

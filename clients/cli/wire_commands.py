@@ -296,7 +296,26 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     )
     load.add_argument("--json", action="store_true", help="print one JSON object")
     load.set_defaults(run=cmd_bench_load)
+    study = benches.add_parser(
+        "study",
+        help="N simulated participants through one showme study serve, and the access table",
+    )
+    study.add_argument("--participants", type=int, default=100, help="WebSocket clients (100)")
+    study.add_argument(
+        "--think-ms", type=float, default=50.0, help="each answer this long after its question"
+    )
+    study.add_argument(
+        "--browsers", type=int, default=5, help="real Chromium participants beside them (5)"
+    )
+    study.add_argument("--json", action="store_true", help="print one JSON object")
+    study.set_defaults(run=cmd_bench_study)
     return benches
+
+
+def cmd_bench_study(args: argparse.Namespace) -> int:
+    from showme.clients.bench.study import bench_study
+
+    return bench_study(args.participants, args.think_ms, args.browsers, args.json)
 
 
 def cmd_bench_load(args: argparse.Namespace) -> int:

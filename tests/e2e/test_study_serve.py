@@ -12,6 +12,7 @@ against the true rules, not by the page.
 from __future__ import annotations
 
 import csv
+import http.client
 import json
 import re
 import socket
@@ -218,3 +219,36 @@ def test_a_two_participant_study_is_served_taught_kept_apart_and_exported(
         mine = exchanges[exchanges["session"] == session]
         assert len(mine) == sum(e.type == "TurnExchanged" for e in events) == answered
         assert set(mine["participant"]) == {participant}
+
+
+def test_beyond_loopback_a_study_is_served_over_tls_only(procs: Processes, tmp_path: Path) -> None:
+    import ssl
+
+    cert, key = tmp_path / "cert.pem", tmp_path / "key.pem"
+    subprocess.run(
+        ["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", str(key),
+         "-out", str(cert), "-days", "1", "-subj", "/CN=127.0.0.1"],
+        check=True, capture_output=True, timeout=60,
+    )  # fmt: skip
+    study, links = tmp_path / "study.toml", tmp_path / "links.csv"
+    study.write_text(STUDY)
+    procs.dialogd("--no-robot")
+    port = free_port()
+    where = ["--connect", procs.endpoint, "--db", str(tmp_path / "tls.db")]
+    tls = ["--http", f"0.0.0.0:{port}", "--tls-cert", str(cert), "--tls-key", str(key)]
+    procs.start(
+        "serve", showme_cmd("study", "serve", str(study), *where, *tls, "--links", str(links))
+    )
+    until(links.exists, what="the links file")
+    link = next(csv.DictReader(links.open()))["link"]
+    assert link.startswith(f"https://127.0.0.1:{port}/?token=")
+    context = ssl.create_default_context(cafile=str(cert))
+    context.check_hostname = False  # a certificate made for the test names no address
+    until(lambda: listening(port), what="the TLS server")
+    with urllib.request.urlopen(link, context=context, timeout=10) as page:
+        assert page.status == 200 and b"study-begin" in page.read()
+    with pytest.raises(urllib.error.HTTPError) as denied:
+        urllib.request.urlopen(link.split("?")[0], context=context, timeout=10)
+    assert denied.value.code == 403
+    with pytest.raises((OSError, http.client.HTTPException)):
+        urllib.request.urlopen(link.replace("https://", "http://"), timeout=10)

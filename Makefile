@@ -78,7 +78,8 @@ lint: $(STAMP)
 # paired sample of two policies (the README's "Larger samples"):
 #   make bench-learn LEARN_POLICIES=best,learned LEARN_EPISODES=300 LEARN_LARGE_EPISODES=100 \
 #     LEARN_SEED=30001 LEARN=build/learn-large
-SMALL_GAMES := connect4 tictactoe gobblet connect4-straight tictactoe-4x4 tictactoe-4x4-straight connect5
+SMALL_GAMES := connect4 tictactoe gobblet connect4-straight tictactoe-4x4 tictactoe-4x4-straight connect5 \
+  connect4-squares connect4-l connect4-s connect4-column corners
 LARGE_GAMES := quarto quarto-squares gomoku
 LEARN ?= build/learn
 LEARN_POLICIES ?= all

@@ -48,17 +48,35 @@ class WinShape(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    shape: Literal["line", "square", "cells", "count"] = "line"
-    #: Cells of a line, a square's side, or how many pieces a count rule takes.
-    length: int | None = Field(default=None, ge=1, le=30)
-    #: A line's directions, or the lines (rows, columns, diagonals) a count rule counts in.
-    directions: tuple[Direction, ...] = ("horizontal", "vertical", "diagonal", "antidiagonal")
-    #: With shape = "cells": the shape's cells as (row, column) offsets, row 0 the lowest.
-    cells: tuple[Offset, ...] = ()
-    #: With shape = "cells": the turns under which the shape still wins.
-    rotate: Literal["quarter", "half", "none"] = "none"
-    #: With shape = "cells": its mirror image (flipped left to right) wins too.
-    mirror: bool = False
+    shape: Literal["line", "square", "cells", "count"] = Field(
+        default="line",
+        description="line; square (length x length); cells (any set of cells); count "
+        "(length pieces anywhere in one row, column or diagonal, touching or not)",
+    )
+    length: int | None = Field(
+        default=None,
+        ge=1,
+        le=30,
+        description="cells of a line, a square's side, or the pieces a count takes; "
+        "not with shape = cells",
+    )
+    directions: tuple[Direction, ...] = Field(
+        default=("horizontal", "vertical", "diagonal", "antidiagonal"),
+        description="a line's directions, or the lines a count counts in (horizontal: a row)",
+    )
+    cells: tuple[Offset, ...] = Field(
+        default=(),
+        description="with shape = cells: the shape's cells as [row, column] offsets, row 0 "
+        "the lowest; they need not touch",
+    )
+    rotate: Literal["quarter", "half", "none"] = Field(
+        default="none",
+        description="with shape = cells: the turns under which it still wins",
+    )
+    mirror: bool = Field(
+        default=False,
+        description="with shape = cells: its mirror image (flipped left to right) wins too",
+    )
     share: Literal["owner", "feature"] = "owner"
     #: With share = "feature": the features that may be shared (default: all of them).
     features: tuple[str, ...] = ()

@@ -197,3 +197,13 @@ def test_gravity_counts_the_pieces_under_a_shape(tmp_path: Path) -> None:
         else:
             with pytest.raises(GameFileError, match="with this gravity"):
                 read_true_rules(path, spec)
+
+
+def test_the_exported_schema_writes_every_shape(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    assert main(["schema"]) == 0
+    shape = json.loads(capsys.readouterr().out)["game-file"]["$defs"]["WinShape"]["properties"]
+    assert shape["shape"]["enum"] == ["line", "square", "cells", "count"]
+    assert shape["rotate"]["enum"] == ["quarter", "half", "none"]
+    assert {"cells", "mirror"} <= set(shape) and "offsets" in shape["cells"]["description"]

@@ -36,14 +36,14 @@ from pathlib import Path
 from typing import Any
 
 from showme.clients.bench.load import percentile, trivial_round_trip
-from showme.clients.cli.stack import free_port, running_stack, showme_cmd
-from showme.clients.simulated.measure import knowledge_report
+from showme.clients.evaluation.measure import knowledge_report
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.clients.study.tokens import Grant, sign_token
 from showme.schema.game import CONNECT4
 from showme.schema.wire import AskQuestion
 from showme.service.knowledge.learner import replay
 from showme.service.store import open_store
+from showme.stack import free_port, running_stack, showme_cmd
 
 STUDY = """name = "load"
 participants = {participants}

@@ -28,8 +28,8 @@ from test_web_teacher import chromium  # noqa: F401  (the fixture)
 from websockets.sync.client import connect
 
 from showme.clients.bench.web_page import PageTeacher, wait_for_question
-from showme.clients.cli.stack import free_port, showme_cmd
 from showme.service.store import open_store
+from showme.stack import free_port, showme_cmd
 
 STUDY = """
 name = "duo"

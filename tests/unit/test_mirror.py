@@ -40,6 +40,7 @@ from showme.service.knowledge.report import belief_report
 from showme.service.knowledge.rules import Rule
 from showme.service.knowledge.showing import shows_a_board
 from showme.service.knowledge.tree import knowledge_tree, tree_text
+from showme.service.sessions.policy_file import shipped_policies
 
 GAME = "connect4"
 SPEC = game_spec(GAME)
@@ -118,7 +119,7 @@ def _teach(teacher: ShapeTeacher) -> tuple[LearnerState, list[str]]:
     state = LearnerState(game=GAME, policy="best", seed=0)
     asked: list[str] = []
     for _ in range(60):
-        question = decide_next_question(state)
+        question = decide_next_question(state, shipped_policies())
         asked.append(question.act.formal())
         for event in decide_answer(state, question, teacher.reply(question)):
             state = evolve(state, event)
@@ -228,7 +229,7 @@ def test_whether_a_flip_shows_a_board_agrees_with_its_full_denotation() -> None:
         teacher, checked = ShapeTeacher(forms, shown), 0
         state = LearnerState(game=GAME, policy="best", seed=0)
         for _ in range(40):
-            question = decide_next_question(state)
+            question = decide_next_question(state, shipped_policies())
             for event in decide_answer(state, question, teacher.reply(question)):
                 state = evolve(state, event)
             rule = state.current_rule

@@ -37,6 +37,7 @@ from showme.service.knowledge.geometry import pattern_from, spread
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.realize import realize
 from showme.service.knowledge.showing import shows_a_board
+from showme.service.sessions.policy_file import shipped_policies
 
 GAME = "connect4"
 SPEC = game_spec(GAME)
@@ -86,7 +87,7 @@ def _teach(teacher: RuleTeacher) -> tuple[LearnerState, list[str]]:
     state = LearnerState(game=GAME, policy="best", seed=0)
     asked: list[str] = []
     for _ in range(60):
-        question = decide_next_question(state)
+        question = decide_next_question(state, shipped_policies())
         asked.append(question.act.formal())
         for event in decide_answer(state, question, teacher.reply(question)):
             state = evolve(state, event)
@@ -158,7 +159,7 @@ def test_whether_a_spread_shows_a_board_agrees_with_its_full_denotation() -> Non
         teacher, checked = RuleTeacher(wins, GAPPED), 0
         state = LearnerState(game=GAME, policy="best", seed=0)
         for _ in range(40):
-            question = decide_next_question(state)
+            question = decide_next_question(state, shipped_policies())
             for event in decide_answer(state, question, teacher.reply(question)):
                 state = evolve(state, event)
             rule = state.current_rule

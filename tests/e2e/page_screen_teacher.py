@@ -51,7 +51,10 @@ READINGS: tuple[tuple[re.Pattern[str], str], ...] = (
     (re.compile(r"^Is it still a win in any row and any column\?$"), ALL_WIN),
     (re.compile(r"^Do my .+ still win in any row and any column.*\?$"), ALL_WIN),
 )
-ASKS_FOR_A_WIN = re.compile(r"show me (a|another) way to win\?$")
+ASKS_FOR_A_WIN = re.compile(
+    r"show me (a|another) way to win\?$|is there another way to win\? If there is, could you "
+    r"show me\?$"
+)
 PIECE_AT = re.compile(
     r"^(?P<what>.+?)(?: on top of \d+ more)? in row (?P<row>\d+) column (?P<col>\d+)(?P<rest>.*)$"
 )

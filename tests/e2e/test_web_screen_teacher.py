@@ -39,11 +39,15 @@ def simulated_questions(game: str, seed: int) -> int:
     return len(json.loads(run.stdout)["turns"])
 
 
-# One game of each kind: gravity, a flat board, stacks, pieces nobody owns. The others take
-# about six minutes more here (gomoku's questions are about hundreds of boards):
-# SHOWME_EVERY_GAME=1 runs them too (docs/web.md has their figures).
-KINDS = ("connect4", "tictactoe", "gobblet", "quarto")
+# One game of each kind: gravity, a flat board, stacks, pieces nobody owns, a shape of
+# cells (an L, demonstrated by clicking). The others take about six minutes more here
+# (gomoku's questions are about hundreds of boards): SHOWME_EVERY_GAME=1 runs them too
+# (docs/web.md has their figures). connect4-column is left out as in test_screen_teacher.py.
+KINDS = ("connect4", "tictactoe", "gobblet", "quarto", "connect4-l")
 OTHERS = (
+    "connect4-squares",
+    "connect4-s",
+    "corners",
     "connect4-straight",
     "tictactoe-4x4",
     "tictactoe-4x4-straight",

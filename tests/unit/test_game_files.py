@@ -18,6 +18,7 @@ def test_the_paper_games_and_the_variants_ship_as_files() -> None:
     expected = {"connect4", "tictactoe", "quarto", "gobblet"}
     expected |= {"connect4-straight", "quarto-squares", "gomoku", "tictactoe-4x4"}
     expected |= {"tictactoe-4x4-straight"}
+    expected |= {"connect4-squares", "connect4-l", "connect4-s", "connect4-column", "corners"}
     assert expected <= set(SHIPPED)
     assert SHIPPED[:4] == ["connect4", "tictactoe", "quarto", "gobblet"]
 

@@ -44,14 +44,6 @@ def kinds() -> tuple[Kind[Any], ...]:
     return tuple(KINDS.values())
 
 
-def moves_kind(component: str) -> Kind[Any] | None:
-    """The kind whose believed positions of `component` move a rule's pattern."""
-    for kind in KINDS.values():
-        if kind.component == component and kind.moves_from("All") is not None:
-            return kind
-    return None
-
-
 def meaning(component: str, position: str) -> str | None:
     """A believed position in words, as the kind of its component says it."""
     for kind in KINDS.values():

@@ -18,8 +18,8 @@ from showme.bus import (
     wait_alive,
 )
 from showme.clients.cli.router import add_router_command
-from showme.clients.cli.stack import running_stack, showme_cmd
-from showme.clients.presentation.session_report import SessionResult, print_session
+from showme.clients.presentation.session_report import print_session
+from showme.clients.simulated.result import SessionResult
 from showme.clients.simulated.sessions import PAPER_DEMONSTRATIONS
 from showme.clients.simulated.teacher import SimulatedTeacher, simulated_teacher
 from showme.clients.teachers.dialogd_calls import (
@@ -35,6 +35,7 @@ from showme.schema.game import builtin_games, game_path, game_spec
 from showme.schema.ports import Teacher
 from showme.schema.wire import AskQuestion, SessionParams, StartSession
 from showme.service.knowledge.learner import replay
+from showme.stack import running_stack, showme_cmd
 
 DEFAULT_ENDPOINT = "tcp/127.0.0.1:7447"
 
@@ -261,7 +262,15 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
     benches = bench.add_subparsers(dest="bench_command", required=True)
     turn = benches.add_parser("turn", help="turn round trips over Zenoh, and the demo's wall time")
     turn.add_argument("--json", action="store_true", help="print one JSON object")
-    turn.add_argument("--sessions", type=int, default=12, help="sessions per kind of turn")
+    turn.add_argument(
+        "--sessions", type=int, default=12, help="plain sessions, the floor between them (12)"
+    )
+    turn.add_argument(
+        "--visual-sessions", type=int, default=3, help="sessions of visual questions (3)"
+    )
+    turn.add_argument(
+        "--demo", action="store_true", help="also time showme demo as a user runs it (demo_s)"
+    )
     turn.add_argument("--symbolic", action="store_true", help="robotd without the simulation")
     turn.add_argument(
         "--policy",
@@ -314,7 +323,15 @@ def cmd_bench_memory(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     from showme.clients.bench.turn import bench_turn
 
-    return int(bench_turn(args.json, args.sessions, args.symbolic, args.policy))
+    if args.sessions < 1 or args.visual_sessions < 0:
+        print("showme bench turn: --sessions must be 1 or more, --visual-sessions 0 or more",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    return int(
+        bench_turn(
+            args.json, args.sessions, args.symbolic, args.policy, args.visual_sessions, args.demo
+        )
+    )
 
 
 def demo_through_stack(as_json: bool, p_u: float, symbolic: bool = False) -> int:

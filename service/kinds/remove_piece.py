@@ -37,7 +37,8 @@ class RemovePieceKind(Kind[RemovePiece]):
         visual: bool,
     ) -> tuple[list[Board], Claim]:
         candidates = [r for p in patterns for r in reduced(p, f.position)]
-        return boards_of(spec, candidates), "all" if visual else "none"
+        like = patterns[0] if patterns else None
+        return boards_of(spec, candidates, like=like), "all" if visual else "none"
 
     def lazy_change(
         self, f: RemovePiece, patterns: Iterator[Pattern]

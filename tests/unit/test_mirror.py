@@ -30,6 +30,7 @@ from showme.schema.functions import Mirror, Rotate, Translate
 from showme.schema.game import game_spec
 from showme.service.dialog.manager import decide_answer, decide_next_question
 from showme.service.dialog.nl import robot_says
+from showme.service.dialog.policies import FIXED_POLICIES
 from showme.service.knowledge.beliefs import believed, denied
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.extension import flips_to_new_shape
@@ -40,7 +41,6 @@ from showme.service.knowledge.report import belief_report
 from showme.service.knowledge.rules import Rule
 from showme.service.knowledge.showing import shows_a_board
 from showme.service.knowledge.tree import knowledge_tree, tree_text
-from showme.service.sessions.policy_file import shipped_policies
 
 GAME = "connect4"
 SPEC = game_spec(GAME)
@@ -119,7 +119,7 @@ def _teach(teacher: ShapeTeacher) -> tuple[LearnerState, list[str]]:
     state = LearnerState(game=GAME, policy="best", seed=0)
     asked: list[str] = []
     for _ in range(60):
-        question = decide_next_question(state, shipped_policies())
+        question = decide_next_question(state, FIXED_POLICIES)
         asked.append(question.act.formal())
         for event in decide_answer(state, question, teacher.reply(question)):
             state = evolve(state, event)
@@ -229,7 +229,7 @@ def test_whether_a_flip_shows_a_board_agrees_with_its_full_denotation() -> None:
         teacher, checked = ShapeTeacher(forms, shown), 0
         state = LearnerState(game=GAME, policy="best", seed=0)
         for _ in range(40):
-            question = decide_next_question(state, shipped_policies())
+            question = decide_next_question(state, FIXED_POLICIES)
             for event in decide_answer(state, question, teacher.reply(question)):
                 state = evolve(state, event)
             rule = state.current_rule

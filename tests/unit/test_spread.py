@@ -31,13 +31,13 @@ from showme.schema.functions import Rotate, Spread, Translate
 from showme.schema.game import game_spec
 from showme.service.dialog.manager import decide_answer, decide_next_question
 from showme.service.dialog.nl import choices, robot_says
+from showme.service.dialog.policies import FIXED_POLICIES
 from showme.service.knowledge.beliefs import believed, denied
 from showme.service.knowledge.denotation import denote
 from showme.service.knowledge.geometry import pattern_from, spread
 from showme.service.knowledge.learner import LearnerState, evolve
 from showme.service.knowledge.realize import realize
 from showme.service.knowledge.showing import shows_a_board
-from showme.service.sessions.policy_file import shipped_policies
 
 GAME = "connect4"
 SPEC = game_spec(GAME)
@@ -87,7 +87,7 @@ def _teach(teacher: RuleTeacher) -> tuple[LearnerState, list[str]]:
     state = LearnerState(game=GAME, policy="best", seed=0)
     asked: list[str] = []
     for _ in range(60):
-        question = decide_next_question(state, shipped_policies())
+        question = decide_next_question(state, FIXED_POLICIES)
         asked.append(question.act.formal())
         for event in decide_answer(state, question, teacher.reply(question)):
             state = evolve(state, event)
@@ -159,7 +159,7 @@ def test_whether_a_spread_shows_a_board_agrees_with_its_full_denotation() -> Non
         teacher, checked = RuleTeacher(wins, GAPPED), 0
         state = LearnerState(game=GAME, policy="best", seed=0)
         for _ in range(40):
-            question = decide_next_question(state, shipped_policies())
+            question = decide_next_question(state, FIXED_POLICIES)
             for event in decide_answer(state, question, teacher.reply(question)):
                 state = evolve(state, event)
             rule = state.current_rule

@@ -76,6 +76,15 @@ def links(access: Access, base: str, expires: int) -> list[dict[str, str]]:
     return rows
 
 
+def link_base(args: argparse.Namespace, served: str) -> str:
+    """Where participants reach the server: the first `--allow-origin` when given (a proxy
+    in front, or this host's name on its network), else the address served."""
+    from showme.clients.web.guard import origin_of
+
+    given = [origin_of(o) for o in args.allow_origin or ()]
+    return next((o for o in given if o), served)
+
+
 def _write_links(path: Path, rows: list[dict[str, str]]) -> None:
     partial = path.with_name(path.name + ".partial")
     with partial.open("w", newline="") as out:
@@ -107,7 +116,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         return 2
     access = Access(study, load_secret(secret_path(args, study)))
     expires = int(time.time() + args.days * DAY_S)
-    rows = links(access, page_address(args), expires)
+    rows = links(access, link_base(args, page_address(args)), expires)
     if args.links:
         _write_links(args.links, rows)
     with daemons(args, "showme study serve") as where:

@@ -63,3 +63,14 @@ def test_what_opens_nothing(token: str | None, reason: str) -> None:
     with pytest.raises(TokenRefused) as refused:
         _access().grant(token, "participant")
     assert refused.value.reason == reason
+
+
+def test_links_name_the_first_allowed_origin_else_the_address_served() -> None:
+    from argparse import Namespace
+
+    from showme.clients.study.serve import link_base
+
+    served = "http://127.0.0.1:8080"
+    assert link_base(Namespace(allow_origin=None), served) == served
+    proxied = Namespace(allow_origin=["https://Lab.Example.org:443/", "https://other.org"])
+    assert link_base(proxied, served) == "https://lab.example.org"

@@ -1,23 +1,27 @@
 """The floor of a turn: what this machine allows a durable turn, measured beside the turns.
 
 A durable turn cannot take less than one Zenoh round trip between two processes carrying
-its payloads plus one commit of its rows at the store's durability, so `showme bench
-turn` measures both in the same run, in chunks between its sessions, and reports the
-turns as multiples of their sum (`floor_ms`):
+its payloads plus one commit of its rows at the store's durability. `showme bench turn`
+measures that bare turn in the same run, in chunks between its sessions, and reports the
+turns as multiples of it (`floor_ms`):
 
-- `zenoh_ms`: the teacher's side opens a Zenoh client to a second Python process (a peer
-  listening on loopback, as dialogd is) and sends an answer-sized query; the other side,
-  on Zenoh's own thread, puts a question-sized sample on a key the teacher subscribes to
-  and replies, as dialogd sends a question; the clock stops when the sample arrives. No
-  decoding, no queue, no work: the messaging alone.
-- `sqlite_ms`: one transaction of plain `sqlite3` writing a turn's rows (its events, its
-  session's row, a snapshot when the store's policy takes one) with the rows encoded
-  before the clock starts, in a WAL file at `synchronous=FULL` in the temporary folder
-  dialogd's scratch store uses (`plain_writer.py`, the floor of `showme bench store`).
+- The teacher's side opens a Zenoh client to a second Python process (a peer listening
+  on loopback, as dialogd is) and sends an answer-sized query. The other side, on Zenoh's
+  own thread, commits the turn's rows with plain `sqlite3` (its events, its session's
+  row, a snapshot when the store's policy takes one; the rows encoded before any clock
+  started: `plain_writer.py`, the floor of `showme bench store`) in a WAL file at
+  `synchronous=FULL` in the temporary folder dialogd's scratch store uses, then puts a
+  question-sized sample on a key the teacher subscribes to, and replies, as dialogd
+  sends a question. The clock stops when the sample arrives. No decoding, no queue, no
+  other work.
+- Its parts: `floor_zenoh_ms`, the same trip without the commit, and `floor_sqlite_ms`,
+  the commit as the other side timed it.
 
-The turns and their payloads are the bench's own dialog decided in this process (the
-session engine on a memory store, the same start, seed and teacher), so the rows and
-sizes are those of the sessions measured. Each figure is a median over its chunks.
+The bare turns come one after another as the bench's turns do (each commit follows a
+round trip, never another commit): a disk's fsync costs several times more after a pause
+than straight after another fsync, so commits timed back to back would set the floor too
+low. The rows and payload sizes are those of the bench's own dialog, decided in each
+process (the session engine on a memory store, the same start, seed and teacher).
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ from showme.clients.bench.plain_writer import PlainWriter, PreparedExchange
 from showme.clients.cli.stack import endpoint, free_port
 from showme.clients.simulated.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.schema.events import Event
 from showme.schema.game import CONNECT4
 from showme.schema.wire import AnswerQuestion, StartSession, encode
 from showme.service.knowledge.snapshot import SNAPSHOT_VERSION, state_to_json
@@ -50,27 +55,32 @@ from showme.service.store import StateSource
 ANSWER_KEY = "showme-floor/answer"
 QUESTION_KEY = "showme-floor/question"
 ALIVE_KEY = "showme-floor/alive"
+COMMIT, TRIP_ONLY = b"c", b"z"
+"""The first byte of a query: commit a turn's rows before the question goes, or not."""
 
 
 @dataclass(frozen=True)
 class Dialog:
     """One session's turns as the bench's dialogd commits and sends them."""
 
-    exchanges: list[PreparedExchange]
+    learner: str
+    start: Event
+    turns: list[tuple[int, list[Event], StateSource]]
+    """(the stream's version before, the events committed, the state after) of each answer."""
     answer_bytes: int
     question_bytes: int
 
 
-def decide_dialog(start: StartSession, writer: PlainWriter) -> Dialog:
-    """The session `start` with the simulated teacher (noise 0, its seed), in process: each
-    answer's committed rows prepared for `writer`, and the median payload sizes."""
+def decide_dialog(start: StartSession) -> Dialog:
+    """The session `start` (its `session_id` set) with the simulated teacher (noise 0, its
+    seed), in this process: what each answer commits, and the median payload sizes."""
     engine = local_engine()
     session_id = start.session_id or ""
     open_locally(engine, start)
+    learner = start.learner
+    first = next(iter(engine.store.read(learner))).event
     teacher = SimulatedTeacher(CONNECT4, seed=start.seed or 0, noise=0.0)
-    learner, exchanges = start.learner, []
-    answers: list[int] = []
-    questions: list[int] = []
+    turns, answers, questions = [], [], []
     while (live := engine.live.get(session_id)) is not None and live.ask is not None:
         ask = live.ask
         questions.append(len(encode(ask)))
@@ -85,34 +95,69 @@ def decide_dialog(start: StartSession, writer: PlainWriter) -> Dialog:
         events = [r.event for r in engine.store.read(learner, after=version)]
         done = engine.live.get(session_id)
         state = done.state if done is not None else load_learner(engine.store, learner)
-        dump = partial(state_to_json, state)
-        exchanges.append(writer.prepare(version, events, StateSource(SNAPSHOT_VERSION, dump)))
-    return Dialog(exchanges, round(statistics.median(answers)), round(statistics.median(questions)))
+        turns.append(
+            (version, events, StateSource(SNAPSHOT_VERSION, partial(state_to_json, state)))
+        )
+    return Dialog(
+        learner,
+        first,
+        turns,
+        round(statistics.median(answers)),
+        round(statistics.median(questions)),
+    )
 
 
-def writer_for(folder: Path, start: StartSession) -> PlainWriter:
-    """Plain `sqlite3` on a fresh WAL file at `synchronous=FULL`, its stream begun as the
-    store begins a session's (`start` names its session, so the turns' rows advance it)."""
-    engine = local_engine()
-    open_locally(engine, start)
-    first = next(iter(engine.store.read(start.learner))).event
-    return PlainWriter(folder / "floor.db", "FULL", start.learner, first)
+def fair_start(start: StartSession) -> StartSession:
+    """`start` under a session id of its own, so its rows advance its session's row."""
+    return start.model_copy(update={"session_id": start.session_id or "bench-floor"})
+
+
+class Committer:
+    """Plain `sqlite3` committing the dialog's turns one by one, the session again from
+    its start (on a fresh file) once its turns are done."""
+
+    def __init__(self, dialog: Dialog, folder: Path) -> None:
+        self.dialog, self.folder = dialog, folder
+        self._writer: PlainWriter | None = None
+        self._prepared: list[PreparedExchange] = []
+        self._next = 0
+
+    def commit(self) -> float:
+        """Commit the next turn; its ms."""
+        if self._writer is None or self._next == len(self._prepared):
+            self._fresh()
+        assert self._writer is not None
+        started = time.perf_counter()
+        self._writer.write(self._prepared[self._next], encoded=True)
+        self._next += 1
+        return (time.perf_counter() - started) * 1e3
+
+    def _fresh(self) -> None:
+        self.close()
+        for name in ("floor.db", "floor.db-wal", "floor.db-shm"):
+            (self.folder / name).unlink(missing_ok=True)
+        start = self.dialog.start
+        self._writer = PlainWriter(self.folder / "floor.db", "FULL", self.dialog.learner, start)
+        self._prepared = [self._writer.prepare(*turn) for turn in self.dialog.turns]
+        self._next = 0
+
+    def close(self) -> None:
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
 
 
 class Floor:
-    """The echo process, the client that times it, and plain `sqlite3`; `chunk()` measures
-    a few of each, so the chunks can take turns with the sessions measured."""
+    """The echo process and the client that times it; `chunk()` measures a few bare
+    turns, so the chunks can take turns with the sessions measured."""
 
     def __init__(self, start: StartSession) -> None:
-        self._start = start.model_copy(update={"session_id": start.session_id or "bench-floor"})
-        start = self._start
-        self._scratch = tempfile.TemporaryDirectory(prefix="bench-floor-")
-        self._writer = writer_for(Path(self._scratch.name), start)
-        self.dialog = decide_dialog(start, self._writer)
+        start = fair_start(start)
+        self.dialog = decide_dialog(start)
         where = endpoint(free_port())
         self._echo = subprocess.Popen(
             [sys.executable, "-m", "showme.clients.bench.floor", "--listen", where,
-             "--question-bytes", str(self.dialog.question_bytes)],
+             "--start", start.model_dump_json()],
             stdin=subprocess.DEVNULL,
         )  # fmt: skip
         self._bus = Bus.open(zenoh_config(connect=[where]))
@@ -121,49 +166,34 @@ class Floor:
         if not wait_alive(self._bus, ALIVE_KEY, 60):
             self.close()
             raise SystemExit("showme bench: the floor's echo process did not come up")
-        self._answer = b"a" * self.dialog.answer_bytes
-        self._next = 0
+        self._padding = b"a" * (self.dialog.answer_bytes - 1)
+        self.turn_ms: list[float] = []
         self.zenoh_ms: list[float] = []
         self.sqlite_ms: list[float] = []
 
     def _on_question(self, _sample: Any) -> None:
         self._arrived.put(time.perf_counter())
 
-    def _zenoh_trip(self) -> float:
+    def _trip(self, kind: bytes) -> tuple[float, bytes]:
         sent = time.perf_counter()
-        for _reply in self._bus.session.get(ANSWER_KEY, payload=self._answer, timeout=10.0):
-            pass
-        return (self._arrived.get(timeout=10.0) - sent) * 1e3
+        replies = self._bus.session.get(ANSWER_KEY, payload=kind + self._padding, timeout=30.0)
+        said = b"".join(bytes(r.ok.payload.to_bytes()) for r in replies if r.ok is not None)
+        return (self._arrived.get(timeout=30.0) - sent) * 1e3, said
 
-    def chunk(self, trips: int = 20, commits: int = 10) -> None:
-        """`trips` Zenoh round trips and `commits` turn commits, timed one by one."""
-        self.zenoh_ms += [self._zenoh_trip() for _ in range(trips)]
-        exchanges = self.dialog.exchanges
-        for _ in range(commits):
-            if self._next == len(exchanges):  # the session again, on a stream of its own
-                self._writer.close()
-                self._writer = writer_for(self._fresh_file(), self._start)
-                self._next = 0
-            started = time.perf_counter()
-            self._writer.write(exchanges[self._next], encoded=True)
-            self.sqlite_ms.append((time.perf_counter() - started) * 1e3)
-            self._next += 1
-
-    def _fresh_file(self) -> Path:
-        """The folder with the file gone: the session is written again from its start."""
-        folder = Path(self._scratch.name)
-        for name in ("floor.db", "floor.db-wal", "floor.db-shm"):
-            (folder / name).unlink(missing_ok=True)
-        return folder
+    def chunk(self, turns: int = 10) -> None:
+        """`turns` bare durable turns, each followed by a trip without the commit."""
+        for _ in range(turns):
+            ms, said = self._trip(COMMIT)
+            self.turn_ms.append(ms)
+            self.sqlite_ms.append(float(said))
+            self.zenoh_ms.append(self._trip(TRIP_ONLY)[0])
 
     def figures(self) -> dict[str, float]:
-        zenoh = statistics.median(self.zenoh_ms)
-        sqlite = statistics.median(self.sqlite_ms)
         return {
-            "floor_ms": round(zenoh + sqlite, 3),
-            "floor_zenoh_ms": round(zenoh, 3),
-            "floor_sqlite_ms": round(sqlite, 3),
-            "floor_samples": len(self.zenoh_ms),
+            "floor_ms": round(statistics.median(self.turn_ms), 3),
+            "floor_zenoh_ms": round(statistics.median(self.zenoh_ms), 3),
+            "floor_sqlite_ms": round(statistics.median(self.sqlite_ms), 3),
+            "floor_samples": len(self.turn_ms),
             "answer_bytes": self.dialog.answer_bytes,
             "question_bytes": self.dialog.question_bytes,
         }
@@ -177,8 +207,6 @@ class Floor:
         except subprocess.TimeoutExpired:
             self._echo.kill()
             self._echo.wait()
-        self._writer.close()
-        self._scratch.cleanup()
 
     def __enter__(self) -> Floor:
         return self
@@ -192,32 +220,40 @@ class Floor:
         self.close()
 
 
-def serve(listen: str, question_bytes: int) -> None:
-    """The echo side: a peer listening on `listen` that answers each query on Zenoh's
-    thread with a question-sized sample and a reply."""
-    bus = Bus.open(zenoh_config(listen=[listen]))
-    question = b"q" * question_bytes
-    session = bus.session
+def serve(listen: str, start: StartSession) -> None:
+    """The echo side: a peer listening on `listen` that takes each query on Zenoh's
+    thread, commits the next turn's rows when asked to, puts a question-sized sample and
+    replies with the commit's ms."""
+    dialog = decide_dialog(start)
+    question = b"q" * dialog.question_bytes
+    with tempfile.TemporaryDirectory(prefix="bench-floor-") as scratch:
+        committer = Committer(dialog, Path(scratch))
+        bus = Bus.open(zenoh_config(listen=[listen]))
+        session = bus.session
 
-    def on_query(query: Any) -> None:
-        session.put(QUESTION_KEY, question)
-        query.reply(query.key_expr, b"ok")
-        query.drop()
+        def on_query(query: Any) -> None:
+            payload = query.payload
+            kind = b"" if payload is None else bytes(payload.to_bytes())[:1]
+            ms = committer.commit() if kind == COMMIT else 0.0
+            session.put(QUESTION_KEY, question)
+            query.reply(query.key_expr, repr(ms).encode())
+            query.drop()
 
-    bus.serve_raw(ANSWER_KEY, on_query)
-    bus.declare_alive(ALIVE_KEY)
-    try:
-        wait_for_signal()
-    finally:
-        bus.close()
+        bus.serve_raw(ANSWER_KEY, on_query)
+        bus.declare_alive(ALIVE_KEY)
+        try:
+            wait_for_signal()
+        finally:
+            bus.close()
+            committer.close()
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description="the echo side of showme bench turn's floor")
     parser.add_argument("--listen", required=True)
-    parser.add_argument("--question-bytes", type=int, required=True)
+    parser.add_argument("--start", required=True, help="the session's StartSession, as JSON")
     args = parser.parse_args(argv)
-    serve(args.listen, args.question_bytes)
+    serve(args.listen, StartSession.model_validate_json(args.start))
     return 0
 
 

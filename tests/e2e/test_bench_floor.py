@@ -7,10 +7,11 @@ import sqlite3
 import subprocess
 from pathlib import Path
 
-from showme.clients.bench.floor import Floor
+from showme.clients.bench.floor import Committer, Floor, decide_dialog, fair_start
 from showme.clients.cli.stack import showme_cmd
 from showme.clients.simulated.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
+from showme.schema.events import TurnExchanged
 from showme.schema.game import CONNECT4
 from showme.schema.wire import StartSession
 from showme.service.sessions.local import open_locally, teach_locally
@@ -18,26 +19,28 @@ from showme.service.sessions.local import open_locally, teach_locally
 START = StartSession(learner="bench-best-1", game="connect4", policy="best", seed=1)
 
 
-def test_the_floor_times_a_round_trip_and_commits_the_sessions_rows() -> None:
+def test_the_floor_commits_the_sessions_rows_inside_a_round_trip(tmp_path: Path) -> None:
     engine = local_engine()
     info = open_locally(engine, START)
     teach_locally(engine, info.session_id, SimulatedTeacher(CONNECT4, seed=1, noise=0.0))
     taught = len(list(engine.store.read(START.learner)))
+    dialog = decide_dialog(fair_start(START))
+    assert 1 + sum(len(events) for _, events, _ in dialog.turns) == taught  # the very dialog
+    committer = Committer(dialog, tmp_path)
+    ms = [committer.commit() for _ in dialog.turns]
+    with sqlite3.connect(tmp_path / "floor.db") as conn:
+        (rows,) = conn.execute("SELECT count(*) FROM events").fetchone()
+        (mode,) = conn.execute("PRAGMA journal_mode").fetchone()
+        (turns,) = conn.execute("SELECT turns FROM sessions").fetchone()
+    committer.close()
+    assert rows == taught and mode == "wal" and min(ms) > 0
+    exchanged = sum(isinstance(e, TurnExchanged) for _, events, _ in dialog.turns for e in events)
+    assert turns == exchanged  # the session's row advanced with every turn
     with Floor(START) as floor:
-        exchanges = floor.dialog.exchanges
-        assert 1 + sum(len(e.events) for e in exchanges) == taught  # the very dialog
-        floor.chunk(trips=5, commits=len(exchanges))
-        db = Path(floor._scratch.name) / "floor.db"
-        with sqlite3.connect(db) as conn:
-            (rows,) = conn.execute("SELECT count(*) FROM events").fetchone()
-            (mode,) = conn.execute("PRAGMA journal_mode").fetchone()
-            (turns,) = conn.execute("SELECT turns FROM sessions").fetchone()
-        assert rows == taught and mode == "wal"
-        assert turns == sum(e.turns for e in exchanges)  # the session's row advanced too
+        floor.chunk(turns=3)
         figures = floor.figures()
-    assert figures["floor_samples"] == 5
-    assert figures["floor_ms"] == round(figures["floor_zenoh_ms"] + figures["floor_sqlite_ms"], 3)
-    assert figures["floor_zenoh_ms"] > 0 and figures["floor_sqlite_ms"] > 0
+    assert figures["floor_samples"] == 3
+    assert min(figures["floor_ms"], figures["floor_zenoh_ms"], figures["floor_sqlite_ms"]) > 0
     assert figures["question_bytes"] > figures["answer_bytes"] > 0
 
 

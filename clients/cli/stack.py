@@ -16,6 +16,11 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 STOP_TIMEOUT_S = 10.0
+ROBOTD_ENV = {"MALLOC_ARENA_MAX": os.environ.get("MALLOC_ARENA_MAX", "2")}
+"""glibc gives each thread that allocates an arena of its own, and robotd renders and reads
+its images on Zenoh's threads, several of them: two arenas keep its peak about 22 MiB
+lower for the same work (272 against 294 MiB in `showme bench turn`, one run after the
+other; docs/performance.md)."""
 
 
 def free_port() -> int:
@@ -56,8 +61,10 @@ class Stack:
     def endpoint(self) -> str:
         return endpoint(self.port)
 
-    def spawn(self, cmd: Sequence[str], quiet: bool = True) -> subprocess.Popen[bytes]:
-        env = dict(os.environ, PYTHONUNBUFFERED="1")
+    def spawn(
+        self, cmd: Sequence[str], quiet: bool = True, env: dict[str, str] | None = None
+    ) -> subprocess.Popen[bytes]:
+        env = {**os.environ, "PYTHONUNBUFFERED": "1", **(env or {})}
         proc = subprocess.Popen(
             list(cmd),
             env=env,
@@ -95,7 +102,7 @@ def running_stack(
         extra = list(dialogd_args) if robot else [*dialogd_args, "--no-robot"]
         stack.spawn(dialogd_cmd(stack.port, *extra), quiet)
         if robot:
-            stack.spawn(robotd_cmd(stack.port, *robotd_args), quiet)
+            stack.spawn(robotd_cmd(stack.port, *robotd_args), quiet, ROBOTD_ENV)
         yield stack
     finally:
         stack.stop_all()

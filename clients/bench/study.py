@@ -38,7 +38,7 @@ from typing import Any
 from showme.clients.bench.load import percentile, trivial_round_trip
 from showme.clients.evaluation.measure import knowledge_report
 from showme.clients.simulated.teacher import SimulatedTeacher
-from showme.clients.study.tokens import Grant, sign_token
+from showme.clients.web.tokens import Grant, sign_token
 from showme.schema.game import CONNECT4
 from showme.schema.wire import AskQuestion
 from showme.service.knowledge.learner import replay

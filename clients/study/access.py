@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 from showme.clients.study.assignment import Plan, assign
 from showme.clients.study.study_file import StudyFile
-from showme.clients.study.tokens import Grant, Role, TokenRefused, check_token, sign_token
+from showme.clients.web.tokens import Grant, Role, TokenRefused, check_token, sign_token
 
 
 @dataclass

@@ -17,9 +17,9 @@ from typing import Any
 
 from showme.clients.study.access import Access
 from showme.clients.study.starts import start_request
-from showme.clients.study.tokens import Grant
 from showme.clients.web.answering import Refused
 from showme.clients.web.bridge import WebBridge
+from showme.clients.web.tokens import Grant
 from showme.clients.web.watched import Listener
 
 UNFINISHED = ("running", "paused")

@@ -22,8 +22,8 @@ from urllib.parse import urlsplit
 from showme.bus import add_bus_options, bus_from_args
 from showme.clients.study.access import Access
 from showme.clients.study.study_file import StudyFile, StudyFileError, load_study
-from showme.clients.study.tokens import MIN_SECRET_BYTES
 from showme.clients.web.daemons import DEFAULT_ENDPOINT, add_daemon_options, daemons
+from showme.clients.web.tokens import MIN_SECRET_BYTES
 from showme.schema.game import builtin_games
 
 DAY_S = 86_400

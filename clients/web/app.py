@@ -16,8 +16,9 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import anyio.to_thread
 from starlette.applications import Starlette
@@ -27,15 +28,37 @@ from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
-from showme.clients.study.tokens import Grant, Role, TokenRefused
 from showme.clients.web.answering import Refused
 from showme.clients.web.bridge import WebBridge, whole
+from showme.clients.web.tokens import Grant, Role, TokenRefused
 from showme.clients.web.watched import Listener
 from showme.schema.game import UnknownGameError, builtin_games, game_spec
 from showme.service.dialog.policies import POLICIES, UnknownPolicyError
 
-if TYPE_CHECKING:
-    from showme.clients.study.desk import Desk
+
+class StudyAccess(Protocol):
+    def grant(self, token: str | None, role: Role | None = None) -> Grant: ...
+
+
+class Desk(Protocol):
+    """What the page asks of a study being served (`clients/study/desk.py`): the study
+    builds on the page, so the page names only this much of it."""
+
+    @property
+    def access(self) -> StudyAccess: ...
+
+    def hello(self, grant: Grant) -> dict[str, Any]: ...
+
+    def progress(self) -> dict[str, Any]: ...
+
+    def run(
+        self,
+        grant: Grant,
+        command: dict[str, Any],
+        listener: Listener,
+        run_command: Callable[[dict[str, Any]], dict[str, Any]],
+    ) -> dict[str, Any]: ...
+
 
 log = logging.getLogger("web")
 STATIC = Path(__file__).parent / "static"

@@ -10,7 +10,7 @@ import pytest
 
 from showme.clients.study.access import Access
 from showme.clients.study.study_file import parse_study
-from showme.clients.study.tokens import Grant, TokenRefused, sign_token
+from showme.clients.web.tokens import Grant, TokenRefused, sign_token
 
 STUDY = """
 name = "pilot"

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from showme.clients.study.tokens import Grant, TokenRefused, check_token, sign_token
+from showme.clients.web.tokens import Grant, TokenRefused, check_token, sign_token
 
 SECRET = bytes(range(32))
 OTHER_SECRET = bytes(range(1, 33))

@@ -142,6 +142,7 @@ def test_training_is_reproducible_from_the_seed(tmp_path: Path) -> None:
     assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.slow
 def test_training_on_two_workers_writes_what_one_writes() -> None:
     """The episodes go to worker processes; the result is the same, seed for seed."""
     settings = {"rounds": 2, "validation": 3, "population": 2, "refine": 4}

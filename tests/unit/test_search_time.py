@@ -12,7 +12,7 @@ from showme.service.play.position import MoveRules
 from showme.service.play.search import Search
 
 
-@pytest.mark.parametrize("budget", [1, 3_000, 20_000, 60_000])
+@pytest.mark.parametrize("budget", [1, 3_000, 20_000, pytest.param(60_000, marks=pytest.mark.slow)])
 def test_a_cut_search_plays_what_its_finished_depth_plays(budget: int) -> None:
     rules = MoveRules(game_spec("connect4"))
     truth = reference_predicate(rules.spec)

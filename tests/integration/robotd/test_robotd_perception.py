@@ -33,6 +33,7 @@ def test_perceive_of_render_is_the_board_under_jitter(scene: Scene) -> None:
         assert observation.min_confidence > 0.5
 
 
+@pytest.mark.slow
 def test_a_saved_png_is_read_the_same(scene: Scene, tmp_path: Path) -> None:
     board = parse_board(CONNECT4, "YRYRYRY/RY...Y./Y....../......./......./.......")
     path = tmp_path / "board.png"

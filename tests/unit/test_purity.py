@@ -1,6 +1,6 @@
-"""The domain stays pure: knowledge, dialog and play import no I/O, clock or global
-randomness, and touch no file and no import machinery: what they need from a file (the
-learned policy's numbers) the edge reads and hands in."""
+"""The domain stays pure: knowledge, dialog, play and the question kinds import no I/O,
+clock or global randomness, and touch no file and no import machinery: what they need from
+a file (the learned policy's numbers) the edge reads and hands in."""
 
 import ast
 from pathlib import Path
@@ -43,7 +43,7 @@ FORBIDDEN_CALLS = {"open", "__import__", "exec", "eval", "compile", "input", "pr
 #: Methods that read or write a file, whatever object they are called on.
 FORBIDDEN_METHODS = {"read_text", "write_text", "read_bytes", "write_bytes", "open", "joinpath"}
 ROOT = Path(__file__).resolve().parents[2]
-PURE = ("knowledge", "dialog", "play")
+PURE = ("knowledge", "dialog", "play", "kinds")
 
 
 def _imports(tree: ast.AST) -> set[str]:

@@ -37,7 +37,7 @@ from typing import Any
 
 from showme.bus import Bus, wait_alive, wait_for_signal, zenoh_config
 from showme.clients.bench.plain_writer import PlainWriter, PreparedExchange
-from showme.clients.simulated.sessions import local_engine
+from showme.clients.evaluation.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import CONNECT4
 from showme.schema.wire import AnswerQuestion, StartSession, encode

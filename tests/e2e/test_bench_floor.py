@@ -8,7 +8,7 @@ import subprocess
 from pathlib import Path
 
 from showme.clients.bench.floor import Floor
-from showme.clients.simulated.sessions import local_engine
+from showme.clients.evaluation.sessions import local_engine
 from showme.clients.simulated.teacher import SimulatedTeacher
 from showme.schema.game import CONNECT4
 from showme.schema.wire import StartSession

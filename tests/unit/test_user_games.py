@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from showme.clients.simulated.evaluate import evaluate
+from showme.clients.evaluation.evaluate import evaluate
 from showme.clients.simulated.rules import game_lines
 from showme.schema.game import game_spec
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from showme.clients.simulated.sessions import local_engine
+from showme.clients.evaluation.sessions import local_engine
 from showme.schema.wire import ErrorReply, SessionInfo, SessionParams, StartSession
 from showme.service.sessions.ports import RandomSessionIds
 from showme.service.store import open_store

@@ -303,15 +303,41 @@ def add_wire_commands(sub: Any, session_options: Any, policy_type: Any) -> Any:
         default="client",
         help="the teachers' Zenoh mode: client (the default of every client) or peer",
     )
+    load.add_argument(
+        "--lanes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="dialogd's --lanes (default: dialogd's own); 1 applies every command in turn",
+    )
     load.add_argument("--json", action="store_true", help="print one JSON object")
     load.set_defaults(run=cmd_bench_load)
+    study = benches.add_parser(
+        "study",
+        help="N simulated participants through one showme study serve, and the access table",
+    )
+    study.add_argument("--participants", type=int, default=100, help="WebSocket clients (100)")
+    study.add_argument(
+        "--think-ms", type=float, default=50.0, help="each answer this long after its question"
+    )
+    study.add_argument(
+        "--browsers", type=int, default=5, help="real Chromium participants beside them (5)"
+    )
+    study.add_argument("--json", action="store_true", help="print one JSON object")
+    study.set_defaults(run=cmd_bench_study)
     return benches
+
+
+def cmd_bench_study(args: argparse.Namespace) -> int:
+    from showme.clients.bench.study import bench_study
+
+    return bench_study(args.participants, args.think_ms, args.browsers, args.json)
 
 
 def cmd_bench_load(args: argparse.Namespace) -> int:
     from showme.clients.bench.load import bench_load
 
-    return bench_load(args.teachers, args.robot, args.mode, args.json)
+    return bench_load(args.teachers, args.robot, args.mode, args.json, args.lanes)
 
 
 def cmd_bench_memory(args: argparse.Namespace) -> int:

@@ -1,5 +1,6 @@
 """The one table of question kinds, keyed by the schema's `kind`, in the order the
-ShiftBoard functions are joined into compound questions (Permute, Translate, Rotate)."""
+ShiftBoard functions are joined into compound questions (Permute, Translate, Rotate,
+Mirror, Spread)."""
 
 from __future__ import annotations
 
@@ -8,10 +9,12 @@ from typing import Any
 from showme.schema.functions import Function
 from showme.service.kinds.add_piece import AddPieceKind
 from showme.service.kinds.base import Kind
+from showme.service.kinds.mirror import MirrorKind
 from showme.service.kinds.permute import PermuteKind
 from showme.service.kinds.remove_piece import RemovePieceKind
 from showme.service.kinds.replace_pieces import ReplacePiecesKind
 from showme.service.kinds.rotate import RotateKind
+from showme.service.kinds.spread import SpreadKind
 from showme.service.kinds.translate import TranslateKind
 from showme.service.kinds.win_property import WinPropertyKind
 
@@ -21,6 +24,8 @@ KINDS: dict[str, Kind[Any]] = {
         PermuteKind(),
         TranslateKind(),
         RotateKind(),
+        MirrorKind(),
+        SpreadKind(),
         RemovePieceKind(),
         AddPieceKind(),
         ReplacePiecesKind(),
@@ -37,14 +42,6 @@ def kind_of(f: Function) -> Kind[Any]:
 def kinds() -> tuple[Kind[Any], ...]:
     """Every kind, in the table's order."""
     return tuple(KINDS.values())
-
-
-def moves_kind(component: str) -> Kind[Any] | None:
-    """The kind whose believed positions of `component` move a rule's pattern."""
-    for kind in KINDS.values():
-        if kind.component == component and kind.moves_from("All") is not None:
-            return kind
-    return None
 
 
 def meaning(component: str, position: str) -> str | None:

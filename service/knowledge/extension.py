@@ -1,4 +1,5 @@
-"""A rule's extension: the closure of its base under the transformations it believes.
+"""A rule's extension: the closure of its base under the ShiftBoard functions it believes
+(moved, turned, flipped over, spread out along its line).
 
 Closure is iterated to a fixpoint and every member keeps its own pivot, so a line that is
 believed both to rotate and to translate covers every orientation everywhere, while the
@@ -13,7 +14,15 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from showme.schema.functions import ANGLES
-from showme.service.knowledge.geometry import Pattern, offsets, rotate, translate
+from showme.service.knowledge.geometry import (
+    Pattern,
+    mirror,
+    offsets,
+    rotate,
+    rotate_offset,
+    spread,
+    translate,
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -24,9 +33,17 @@ class Moves:
     offsets: frozenset[tuple[int, int]] = frozenset()
     rotate_all: bool = False
     angles: frozenset[int] = frozenset()
+    mirror: bool = False  # flipped over (`geometry.mirror`)
+    spread: bool = False  # along its line with any gaps (`geometry.spread`)
 
     def any(self) -> bool:
-        return self.translate_all or self.rotate_all or bool(self.offsets or self.angles)
+        return (
+            self.translate_all
+            or self.rotate_all
+            or self.mirror
+            or self.spread
+            or bool(self.offsets or self.angles)
+        )
 
     def union(self, other: Moves) -> Moves:
         return Moves(
@@ -34,6 +51,8 @@ class Moves:
             offsets=self.offsets | other.offsets,
             rotate_all=self.rotate_all or other.rotate_all,
             angles=self.angles | other.angles,
+            mirror=self.mirror or other.mirror,
+            spread=self.spread or other.spread,
         )
 
 
@@ -57,8 +76,18 @@ def _rotations(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Patt
     return [m for angle in angles if (m := rotate(member, angle, rows, cols)) is not None]
 
 
+def _mirrors(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
+    flipped = mirror(member, rows, cols) if moves.mirror else None
+    found = [flipped] if flipped is not None else []
+    return found + spread(member, rows, cols) if moves.spread else found
+
+
 def _neighbours(member: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
-    return _translations(member, moves, rows, cols) + _rotations(member, moves, rows, cols)
+    return (
+        _translations(member, moves, rows, cols)
+        + _rotations(member, moves, rows, cols)
+        + _mirrors(member, moves, rows, cols)
+    )
 
 
 @lru_cache(maxsize=1 << 16)
@@ -73,7 +102,7 @@ def closure(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Patt
     line in another place costs a lookup."""
     if moves.translate_all:
         return _shape_closure(_shape(base, cols), moves, rows, cols)
-    if moves.rotate_all and not moves.offsets:
+    if moves.rotate_all and not (moves.offsets or moves.mirror or moves.spread):
         return _turns(base, rows, cols)
     return _fixpoint(base, moves, rows, cols)
 
@@ -103,7 +132,7 @@ def _fixpoint(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Pa
     translated: set[frozenset[tuple[int, int, str]]] = set()
     while frontier:
         member = frontier.pop()
-        found = _rotations(member, moves, rows, cols)
+        found = _rotations(member, moves, rows, cols) + _mirrors(member, moves, rows, cols)
         shape = _shape(member, cols) if moves.translate_all else None
         if shape is None or shape not in translated:
             found += _translations(member, moves, rows, cols)
@@ -119,3 +148,29 @@ def _fixpoint(base: Pattern, moves: Moves, rows: int, cols: int) -> frozenset[Pa
 def single_step(base: Pattern, moves: Moves, rows: int, cols: int) -> list[Pattern]:
     """The boards one function shows about the base alone (a question about one function)."""
     return _neighbours(base, moves, rows, cols)
+
+
+Shape = frozenset[tuple[int, int]]
+#: The turns that keep every shape rigid on a square grid (an eighth turn along the
+#: Chebyshev rings keeps a straight line straight but bends an L).
+QUARTER_TURNS = (90, 180, -90)
+
+
+def _normal(offsets: Shape) -> Shape:
+    """The shape moved to its corner: equal for all translations of one another."""
+    low_row = min(r for r, _ in offsets)
+    low_col = min(c for _, c in offsets)
+    return frozenset((r - low_row, c - low_col) for r, c in offsets)
+
+
+@lru_cache(maxsize=1 << 12)
+def flips_to_new_shape(cells: tuple[int, ...], pivot: int, cols: int) -> bool:
+    """Whether the mirror image of these cells is none of their quarter turns and moves
+    (off the board or on it): where it is one, flipping adds nothing to a closure under
+    turns and moves. Only the cells count, so pieces that differ (Quarto's) do not make
+    a line asymmetric."""
+    p_row, p_col = divmod(pivot, cols)
+    shape = frozenset((r - p_row, c - p_col) for r, c in (divmod(cell, cols) for cell in cells))
+    turns = {_normal(shape)}
+    turns |= {_normal(frozenset(rotate_offset(r, c, a) for r, c in shape)) for a in QUARTER_TURNS}
+    return _normal(frozenset((r, -c) for r, c in shape)) not in turns

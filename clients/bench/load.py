@@ -177,6 +177,7 @@ def bench_load(
     ours = [s for s in listing.sessions if s.learner.startswith("load-")]
     work = [sum(s.get(k, 0.0) for k in WORK_STEPS) for s in steps]
     waited = [s.get("receive_ms", 0.0) for s in steps]
+    commits = [s.get("commit_ms", 0.0) for s in steps]  # the writer's wait included
     failed = [(i, e.strip().splitlines()[-1:]) for i, e in enumerate(errors) if procs[i].returncode]
     figures: dict[str, Any] = {
         "teachers": teachers,
@@ -193,6 +194,8 @@ def bench_load(
         "round_trip_ms_p99": percentile(trips, 0.99),
         "dialogd_work_ms_p50": percentile(work, 0.5),
         "dialogd_work_ms_p99": percentile(work, 0.99),
+        "dialogd_commit_ms_p50": percentile(commits, 0.5),
+        "dialogd_commit_ms_p99": percentile(commits, 0.99),
         "dialogd_wait_ms_p50": percentile(waited, 0.5),
         "dialogd_wait_ms_p99": percentile(waited, 0.99),
         "trivial_ms_p50_idle": percentile(idle, 0.5),

@@ -39,6 +39,11 @@ READINGS: tuple[tuple[re.Pattern[str], str], ...] = (
     (re.compile(r"^Do I need every one of these \w+ to win\?$"), NONE_WINS),
     (re.compile(r"^Does it matter in which order .+\?$"), SOME_NOT),
     (re.compile(r"^Does the .+ matter for this win\?$"), SOME_NOT),
+    (re.compile(r"^Do the gaps between .+ matter for this win\?$"), SOME_NOT),
+    (
+        re.compile(r"^If I flip .+ over(, | and .+, )(do I still win|do my .+ still win)\?$"),
+        ALL_WIN,
+    ),
     (re.compile(r"^Do the .+ count here as they did in my first way to win.*\?$"), ALL_WIN),
     (
         re.compile(

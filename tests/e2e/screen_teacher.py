@@ -190,6 +190,12 @@ READINGS: list[tuple[re.Pattern[str], Callable[[Seen], bool]]] = [
     # "Is it a win because of the number of ...?": read as the paper's teacher did (four
     # are needed), yes when none of the boards with fewer wins
     (re.compile(r"need every one of these|because of the number", re.I), Seen.none_wins),
+    # "Do the gaps between my four discs matter for this win?": yes, when some board
+    # with the discs spread out along their line, gaps elsewhere, is no win
+    (re.compile(r"\bgaps? between .+ matter", re.I), lambda s: not s.all_win()),
+    # "If I flip my four discs over, do I still win?" (alone or with a turn or a move):
+    # yes, when every board, the discs as in a mirror, is a win
+    (re.compile(r"\bflip .+ over\b.*\bstill (?:be )?(?:a |my )?win", re.I), Seen.all_win),
     # "Does the shape ... matter" / "Does the <feature> ... matter": yes, when some
     # board with that changed is no win
     (re.compile(r"\bmatter\b", re.I), lambda s: not s.all_win()),
@@ -229,6 +235,8 @@ class Outcome:
     demonstrations: int
     full_knowledge: bool
     transcript: str = field(repr=False)
+    #: Every yes/no question as the screen said it, with the word typed back.
+    asked: list[tuple[str, str]] = field(default_factory=list, repr=False)
 
 
 class ScreenTeacher:
@@ -242,6 +250,7 @@ class ScreenTeacher:
         self.questions = 0
         self.demonstrations = 0
         self.marked: tuple[int, ...] = ()
+        self.asked: list[tuple[str, str]] = []
 
     def whose(self, text: str) -> None:
         """Whose win the terminal asks for: `Set up a win for yellow ...`."""
@@ -271,6 +280,7 @@ class ScreenTeacher:
             for board in seen.boards:
                 self.accepted.update(winning_lines(self.spec, board, player))
         self.questions += 1
+        self.asked.append((sentence, "yes" if yes else "no"))
         child.sendline("yes" if yes else "no")
 
     def confirm(self, child: pexpect.spawn, screen: str) -> None:
@@ -396,6 +406,7 @@ def teach(game: str, seed: int, workdir: Path, timeout: float = 120.0) -> Outcom
         teacher.demonstrations,
         "full knowledge: yes" in " ".join(text.split()),
         text,
+        teacher.asked,
     )
 
 

@@ -11,13 +11,20 @@ from screen_teacher import simulated_questions, teach
 
 from showme.schema.game import builtin_games
 
-# gomoku: about a minute, by command. connect4-column: a count rule, learned shape by shape
-# (ten demonstrations); a picture of "do I need every disc?" may stand the column's fourth
-# disc of the player among its supports, a win of the count the robot has no question for.
+# gomoku: about a minute, by command. connect4-column: a count rule, whose gaps the robot
+# now asks about (the simulated teacher: 10 questions on seed 0), but a picture of "do I
+# need every disc?" may stand the player's fourth disc of the column among the supports
+# (the disc taken out turned the other player's, a support below turned the player's), a
+# true win of the count, so the honest "no" teaches that fewer discs win (seed 0: 20
+# questions, no full knowledge, the same on the page).
 GAMES = [g for g in builtin_games() if g not in ("gomoku", "connect4-column")]
 #: Questions more than the simulated teacher's, where the screen teacher shows another win
 #: first (connect4-squares: a square first, then a line; the simulated teacher a line first).
 SLACK = {"connect4-squares": 2}
+#: Games whose demonstrated shape has a mirror image no turn makes, and the answer the
+#: game's definition gives to "do I still win flipped over?" (games/*.toml: every form of
+#: the L wins; the S's mirror image, the Z, does not).
+FLIPPED = {"connect4-l": "yes", "connect4-s": "no"}
 
 
 @pytest.mark.parametrize("game", GAMES)
@@ -35,3 +42,7 @@ def test_a_teacher_who_reads_only_the_screen_teaches_to_full_knowledge(
     sim, sim_full = simulated_questions(game, 0)
     assert sim_full
     assert outcome.questions <= sim + SLACK.get(game, 0), outcome.transcript
+    if game in FLIPPED:
+        flips = [word for sentence, word in outcome.asked if "flip" in sentence]
+        assert flips, outcome.asked  # the mirror question was put on the screen
+        assert set(flips) == {FLIPPED[game]}, outcome.asked

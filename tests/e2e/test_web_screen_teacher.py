@@ -40,13 +40,16 @@ def simulated_questions(game: str, seed: int) -> int:
 
 
 # One game of each kind: gravity, a flat board, stacks, pieces nobody owns, a shape of
-# cells (an L, demonstrated by clicking). The others take about six minutes more here
-# (gomoku's questions are about hundreds of boards): SHOWME_EVERY_GAME=1 runs them too
-# (docs/web.md has their figures). connect4-column is left out as in test_screen_teacher.py.
-KINDS = ("connect4", "tictactoe", "gobblet", "quarto", "connect4-l")
+# cells (an L, demonstrated by clicking, and an S, whose mirror image is no win). The
+# others take about six minutes more here (gomoku's questions are about hundreds of
+# boards): SHOWME_EVERY_GAME=1 runs them too (docs/web.md has their figures).
+# connect4-column is left out as in test_screen_teacher.py.
+KINDS = ("connect4", "tictactoe", "gobblet", "quarto", "connect4-l", "connect4-s")
+#: The answer the game's definition gives to "do I still win flipped over?" (games/*.toml:
+#: every form of the L wins; the S's mirror image, the Z, does not).
+FLIPPED = {"connect4-l": "Yes", "connect4-s": "No"}
 OTHERS = (
     "connect4-squares",
-    "connect4-s",
     "corners",
     "connect4-straight",
     "tictactoe-4x4",
@@ -77,3 +80,8 @@ def test_a_teacher_who_reads_only_the_screen_teaches_the_page_to_full_knowledge(
     print(f"\n{game}: the screen teacher answered {answered} questions, the simulated teacher")
     print(f"{simulated} (seed 0)\n" + "\n".join(teacher.log))
     assert answered <= simulated, teacher.log  # reading the words costs no question
+    if game in FLIPPED:
+        said = [entry.rpartition(" -> ") for entry in teacher.log]
+        flips = [label.split(",")[0] for sentence, _, label in said if " flip " in sentence]
+        assert flips, teacher.log  # the mirror question was on the page
+        assert set(flips) == {FLIPPED[game]}, teacher.log

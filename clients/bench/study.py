@@ -223,16 +223,19 @@ def _rss_peak_mib(pid: int) -> float:
     return float("nan")
 
 
-def _wait_up(port: int, proc: subprocess.Popen[bytes], timeout: float = 120.0) -> None:
+def _wait_up(port: int, links: Path, proc: subprocess.Popen[bytes], timeout: float = 120.0) -> None:
+    """Until the page listens and its links are written (serve writes them just after)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if proc.poll() is not None:
             raise SystemExit(f"showme bench study: study serve ended ({proc.returncode})")
         try:
             with socket.create_connection(("127.0.0.1", port), timeout=1):
-                return
+                if links.exists():
+                    return
         except OSError:
-            time.sleep(0.2)
+            pass
+        time.sleep(0.2)
     raise SystemExit("showme bench study: study serve did not come up")
 
 
@@ -252,7 +255,7 @@ def _run(folder: Path, count: int, think_ms: float, browsers: int, as_json: bool
         quiet = subprocess.DEVNULL
         serve = subprocess.Popen(command, stdin=quiet, stdout=quiet, stderr=quiet)
         stack.procs.append(serve)
-        _wait_up(port, serve)
+        _wait_up(port, links, serve)
         baseline = Baseline(stack.endpoint)
         rows = list(csv.DictReader(links.open()))
         people = [Participant(r["participant"], r["link"]) for r in rows[:-1]]

@@ -2,9 +2,10 @@
 
 It loads the study and its plans, keeps the secret that signs the links (a file of 32
 random bytes, mode 0600, made on the first start and read on every later one, so the links
-survive a restart; a new file revokes every link), prints (and with `--links` writes) one
-link per participant and one for the experimenter, and serves the teacher's page behind
-them (`clients/web`), attached to dialogd or with dialogd and robotd of its own.
+survive a restart; a new file revokes every link), serves the teacher's page
+(`clients/web`), attached to dialogd or with dialogd and robotd of its own, and once the
+page listens prints (and with `--links` writes) one link per participant and one for the
+experimenter.
 """
 
 from __future__ import annotations
@@ -117,8 +118,6 @@ def cmd_serve(args: argparse.Namespace) -> int:
     access = Access(study, load_secret(secret_path(args, study)))
     expires = int(time.time() + args.days * DAY_S)
     rows = links(access, link_base(args, page_address(args)), expires)
-    if args.links:
-        _write_links(args.links, rows)
     with daemons(args, "showme study serve") as where:
         bus = bus_from_args(
             args, default_connect=DEFAULT_ENDPOINT, mode="peer", who="showme study serve"
@@ -126,8 +125,11 @@ def cmd_serve(args: argparse.Namespace) -> int:
         try:
             bridge = WebBridge(bus)
             bridge.open()
-            _announce(args, study, rows, where, expires)
-            serve(build_app(bridge, Desk(access, bridge)), args)
+            serve(
+                build_app(bridge, Desk(access, bridge)),
+                args,
+                on_listening=lambda: _announce(args, study, rows, where, expires),
+            )
         finally:
             bus.close()
     return 0
@@ -136,6 +138,9 @@ def cmd_serve(args: argparse.Namespace) -> int:
 def _announce(
     args: argparse.Namespace, study: StudyFile, rows: list[dict[str, str]], where: str, exp: int
 ) -> None:
+    """The links, printed and written once the page answers them."""
+    if args.links:
+        _write_links(args.links, rows)
     until = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(exp))
     if args.json:
         print(json.dumps({"study": study.name, "expires": exp, "links": rows}), flush=True)

@@ -18,6 +18,7 @@ import argparse
 import signal
 import socket
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -102,9 +103,19 @@ def _tls_files(args: argparse.Namespace) -> tuple[Path, Path] | str | None:
     return cert, key
 
 
-def serve(app: Any, args: argparse.Namespace) -> None:
-    """uvicorn serving `app` behind the guard on `--http`, over TLS when asked; until a signal."""
+def serve(
+    app: Any, args: argparse.Namespace, on_listening: Callable[[], None] | None = None
+) -> None:
+    """uvicorn serving `app` behind the guard on `--http`, over TLS when asked; until a signal.
+    `on_listening` runs once the socket accepts connections: a link handed out before then
+    would be refused."""
     import uvicorn
+
+    class _Server(uvicorn.Server):
+        async def startup(self, sockets: list[socket.socket] | None = None) -> None:
+            await super().startup(sockets)
+            if self.started and on_listening is not None:
+                on_listening()
 
     host, port = args.http
     tls = _tls_files(args)
@@ -127,7 +138,7 @@ def serve(app: Any, args: argparse.Namespace) -> None:
     # `finally` on the way out.
     previous = {sig: signal.signal(sig, _stopped) for sig in (signal.SIGTERM, signal.SIGINT)}
     try:
-        uvicorn.Server(config).run()
+        _Server(config).run()
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)

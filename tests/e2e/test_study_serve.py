@@ -120,9 +120,8 @@ def test_a_two_participant_study_is_served_taught_kept_apart_and_exported(
             str(links),
         ),
     )
-    until(links.exists, what="the links file")
-    # The links are written before dialogd and robotd start and the page listens.
-    until(lambda: listening(port), timeout=120, what="the study's page")
+    until(links.exists, timeout=120, what="the links file")
+    assert listening(port), "the links were handed out before the page listened"
     rows = {r["participant"]: r for r in csv.DictReader(links.open())}
     assert set(rows) == {"p01", "p02", "experimenter"}
     assert (tmp_path / "duo.study-secret").stat().st_mode & 0o777 == 0o600

@@ -12,13 +12,18 @@ from showme.stack import showme_cmd
 DEMO, CONFIRM = "demo > ", r"Is that the win you mean\? \(yes / no\) > "
 
 
-def test_a_mark_a_person_may_not_mean_is_asked_about_and_red_may_win(tmp_path: Path) -> None:
-    argv = showme_cmd("teach", "--teacher", "terminal", "--game", "connect4", "--symbolic")
+def _teach(game: str, tmp_path: Path) -> pexpect.spawn:
+    """A person's terminal session of `game`, on the symbolic robot and its own store."""
+    argv = showme_cmd("teach", "--teacher", "terminal", "--game", game, "--symbolic")
     db = f"sqlite:///{tmp_path / 'events.db'}"
-    child = pexpect.spawn(
+    return pexpect.spawn(
         argv[0], [*argv[1:], "--db", db], encoding="utf-8", timeout=60,
         dimensions=(50, 200), env={"NO_COLOR": "1", "TERM": "dumb"},
     )  # fmt: skip
+
+
+def test_a_mark_a_person_may_not_mean_is_asked_about_and_red_may_win(tmp_path: Path) -> None:
+    child = _teach("connect4", tmp_path)
     child.expect("begin")
     child.sendline("go")
     child.expect("Set up a win for yellow")
@@ -49,12 +54,7 @@ def test_a_mark_a_person_may_not_mean_is_asked_about_and_red_may_win(tmp_path: P
 
 
 def test_a_gap_in_the_mark_is_asked_about(tmp_path: Path) -> None:
-    argv = showme_cmd("teach", "--teacher", "terminal", "--game", "tictactoe", "--symbolic")
-    db = f"sqlite:///{tmp_path / 'events.db'}"
-    child = pexpect.spawn(
-        argv[0], [*argv[1:], "--db", db], encoding="utf-8", timeout=60,
-        dimensions=(50, 200), env={"NO_COLOR": "1", "TERM": "dumb"},
-    )  # fmt: skip
+    child = _teach("tictactoe", tmp_path)
     child.expect("begin")
     child.sendline("go")
     child.expect(DEMO)
